@@ -1,0 +1,11 @@
+//! Analysis figures of a mechanism: Grashof class, limit positions and flap range, time
+//! ratio, transmission angle extremes, mobility. Everything here reads a mechanism or a
+//! [`crate::linkage::Cycle`]; nothing here changes one.
+
+pub mod extrema;
+pub mod flapping;
+pub mod grashof;
+pub mod mobility;
+
+pub use flapping::{analyze_four_bar, FourBarAnalysis};
+pub use grashof::{GrashofClass, GrashofTerms};

@@ -1,0 +1,9 @@
+//! flapsynth: synthesis and optimisation of flapping-wing robot mechanisms.
+//!
+//! Data flows one way: [`problem`] (a validated problem file) -> [`linkage`] (mechanism and
+//! sampled cycle) -> [`analysis`] and [`constraints`] (figures and signed margins) ->
+//! [`evaluate`] (one design, everything about it) -> [`optimize`] (design search) ->
+//! [`report`] (Markdown, SVG, JSON). See ARCHITECTURE.md.
+
+pub mod analysis;
+pub mod linkage;

@@ -1,0 +1,451 @@
+//! A mechanism as an ordered list of named points, each placed by one rule: fixed to the
+//! ground, carried by a crank, closed by a dyad, or fixed to an already-placed link. Solving
+//! walks the list once; velocities and accelerations follow the same order.
+
+use super::dyad::{self, Branch, DyadFailure};
+use super::{cross, direction, perp, Vec2};
+use std::fmt;
+
+/// Index of a point in its mechanism.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct PointId(pub usize);
+
+/// How a point is placed, given the points before it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Placement {
+    /// A ground point.
+    Fixed(Vec2),
+    /// A crank pin: `pivot + radius * direction(ratio * crank_angle + phase)`. Gear-coupled
+    /// cranks share the crank angle with their own ratio (-1: the opposite sense).
+    Crank {
+        pivot: PointId,
+        radius: f64,
+        ratio: f64,
+        phase: f64,
+    },
+    /// An RRR dyad: `|x - first| = first_length`, `|x - second| = second_length`, on the given
+    /// side of the directed line `first -> second`.
+    Dyad {
+        first: PointId,
+        first_length: f64,
+        second: PointId,
+        second_length: f64,
+        branch: Branch,
+    },
+    /// A point of the rigid link through `origin` and `toward`, at `along` on the line
+    /// `origin -> toward` and `across` to its left (metres).
+    Rigid {
+        origin: PointId,
+        toward: PointId,
+        along: f64,
+        across: f64,
+    },
+}
+
+/// A rigid body: the points it carries (the ground link carries every fixed point).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Link {
+    pub name: String,
+    pub points: Vec<PointId>,
+}
+
+/// Crank angle, speed and acceleration (rad, rad/s, rad/s^2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrankState {
+    pub angle: f64,
+    pub speed: f64,
+    pub acceleration: f64,
+}
+
+/// Positions, velocities and accelerations of every point at one crank state.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Pose {
+    pub position: Vec<Vec2>,
+    pub velocity: Vec<Vec2>,
+    pub acceleration: Vec<Vec2>,
+}
+
+/// Why a mechanism cannot be placed at some crank angle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AssemblyFailure {
+    /// The dyad's two known points are out of its links' reach.
+    Unreachable(DyadFailure),
+    /// The dyad is at a toggle (its two links collinear): velocity is not defined.
+    Toggle,
+}
+
+/// A point that could not be placed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AssemblyError {
+    pub point: PointId,
+    pub failure: AssemblyFailure,
+}
+
+/// A planar linkage driven by one crank angle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mechanism {
+    names: Vec<String>,
+    placements: Vec<Placement>,
+    links: Vec<Link>,
+}
+
+impl Mechanism {
+    pub fn point_count(&self) -> usize {
+        self.names.len()
+    }
+
+    pub fn name(&self, id: PointId) -> &str {
+        &self.names[id.0]
+    }
+
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    pub fn id(&self, name: &str) -> Option<PointId> {
+        self.names.iter().position(|n| n == name).map(PointId)
+    }
+
+    pub fn placement(&self, id: PointId) -> &Placement {
+        &self.placements[id.0]
+    }
+
+    pub fn placements(&self) -> &[Placement] {
+        &self.placements
+    }
+
+    pub fn links(&self) -> &[Link] {
+        &self.links
+    }
+
+    /// A one-line description of an assembly error, naming the point and the crank angle.
+    pub fn describe(&self, error: &AssemblyError, crank_angle: f64) -> String {
+        let at = format!("crank angle {:.2} deg", crank_angle.to_degrees());
+        let name = self.name(error.point);
+        match error.failure {
+            AssemblyFailure::Unreachable(DyadFailure::TooFar { distance, reach }) => format!(
+                "point {name} cannot be assembled at {at}: its links reach {:.3} mm but the joints are {:.3} mm apart",
+                reach * 1e3,
+                distance * 1e3
+            ),
+            AssemblyFailure::Unreachable(DyadFailure::TooClose { distance, minimum }) => format!(
+                "point {name} cannot be assembled at {at}: its joints are {:.3} mm apart, closer than the {:.3} mm its links allow",
+                distance * 1e3,
+                minimum * 1e3
+            ),
+            AssemblyFailure::Toggle => format!("point {name} is at a toggle position at {at}"),
+        }
+    }
+
+    /// Place every point at `crank_angle`, writing into `position` (length `point_count`).
+    #[inline]
+    pub fn solve_positions(
+        &self,
+        crank_angle: f64,
+        position: &mut [Vec2],
+    ) -> Result<(), AssemblyError> {
+        for (i, placement) in self.placements.iter().enumerate() {
+            position[i] = match *placement {
+                Placement::Fixed(at) => at,
+                Placement::Crank {
+                    pivot,
+                    radius,
+                    ratio,
+                    phase,
+                } => position[pivot.0] + direction(ratio * crank_angle + phase) * radius,
+                Placement::Dyad {
+                    first,
+                    first_length,
+                    second,
+                    second_length,
+                    branch,
+                } => dyad::position(
+                    &position[first.0],
+                    first_length,
+                    &position[second.0],
+                    second_length,
+                    branch,
+                )
+                .map_err(|f| AssemblyError {
+                    point: PointId(i),
+                    failure: AssemblyFailure::Unreachable(f),
+                })?,
+                Placement::Rigid {
+                    origin,
+                    toward,
+                    along,
+                    across,
+                } => rigid_point(&position[origin.0], &position[toward.0], along, across),
+            };
+        }
+        Ok(())
+    }
+
+    /// Positions, velocities and accelerations of every point at one crank state.
+    pub fn solve(&self, crank: CrankState, pose: &mut Pose) -> Result<(), AssemblyError> {
+        let n = self.point_count();
+        pose.position.resize(n, Vec2::zeros());
+        pose.velocity.resize(n, Vec2::zeros());
+        pose.acceleration.resize(n, Vec2::zeros());
+        self.solve_positions(crank.angle, &mut pose.position)?;
+        let (x, v, a) = (&pose.position, &mut pose.velocity, &mut pose.acceleration);
+        for (i, placement) in self.placements.iter().enumerate() {
+            let toggle = AssemblyError {
+                point: PointId(i),
+                failure: AssemblyFailure::Toggle,
+            };
+            match *placement {
+                Placement::Fixed(_) => {
+                    v[i] = Vec2::zeros();
+                    a[i] = Vec2::zeros();
+                }
+                Placement::Crank { pivot, ratio, .. } => {
+                    let r = x[i] - x[pivot.0];
+                    let w = ratio * crank.speed;
+                    let alpha = ratio * crank.acceleration;
+                    v[i] = v[pivot.0] + perp(&r) * w;
+                    a[i] = a[pivot.0] + perp(&r) * alpha - r * (w * w);
+                }
+                Placement::Dyad { first, second, .. } => {
+                    let (p, q) = (first.0, second.0);
+                    v[i] = dyad::velocity(&x[i], &x[p], &v[p], &x[q], &v[q]).ok_or(toggle)?;
+                    a[i] =
+                        dyad::acceleration(&x[i], &v[i], &x[p], &v[p], &a[p], &x[q], &v[q], &a[q])
+                            .ok_or(toggle)?;
+                }
+                Placement::Rigid { origin, toward, .. } => {
+                    let (o, t) = (origin.0, toward.0);
+                    let base = x[t] - x[o];
+                    let len2 = base.norm_squared();
+                    let w = cross(&base, &(v[t] - v[o])) / len2;
+                    let alpha = cross(&base, &(a[t] - a[o])) / len2;
+                    let r = x[i] - x[o];
+                    v[i] = v[o] + perp(&r) * w;
+                    a[i] = a[o] + perp(&r) * alpha - r * (w * w);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Smallest slack, in metres, by which every dyad closes at `crank_angle` given the
+    /// positions of its known points (negative: by how much it fails to close).
+    pub fn closure_slack(&self, position: &[Vec2]) -> f64 {
+        let mut slack = f64::INFINITY;
+        for placement in &self.placements {
+            if let Placement::Dyad {
+                first,
+                first_length,
+                second,
+                second_length,
+                ..
+            } = *placement
+            {
+                let d = (position[second.0] - position[first.0]).norm();
+                let s = (first_length + second_length - d)
+                    .min(d - (first_length - second_length).abs());
+                slack = slack.min(s);
+            }
+        }
+        slack
+    }
+}
+
+/// The point at (`along`, `across`) in the frame of the line `origin -> toward`.
+#[inline]
+pub fn rigid_point(origin: &Vec2, toward: &Vec2, along: f64, across: f64) -> Vec2 {
+    let e = (toward - origin).normalize();
+    origin + e * along + perp(&e) * across
+}
+
+/// Why a mechanism definition is refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DefinitionError {
+    #[error("duplicate point name '{0}'")]
+    DuplicateName(String),
+    #[error("point '{point}' refers to unknown point '{missing}'")]
+    UnknownPoint { point: String, missing: String },
+    #[error("point '{point}': {what} must be a positive finite length, got {value}")]
+    BadLength {
+        point: String,
+        what: &'static str,
+        value: f64,
+    },
+    #[error("point '{point}': {what} must be finite, got {value}")]
+    NotFinite {
+        point: String,
+        what: &'static str,
+        value: f64,
+    },
+}
+
+/// Builds a [`Mechanism`] by name, checking every reference and length as it goes.
+#[derive(Debug, Default)]
+pub struct MechanismBuilder {
+    names: Vec<String>,
+    placements: Vec<Placement>,
+    links: Vec<(String, Vec<String>)>,
+}
+
+impl MechanismBuilder {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    fn find(&self, point: &str, name: &str) -> Result<PointId, DefinitionError> {
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .map(PointId)
+            .ok_or_else(|| DefinitionError::UnknownPoint {
+                point: point.into(),
+                missing: name.into(),
+            })
+    }
+
+    fn push(&mut self, name: &str, placement: Placement) -> Result<PointId, DefinitionError> {
+        if self.names.iter().any(|n| n == name) {
+            return Err(DefinitionError::DuplicateName(name.into()));
+        }
+        self.names.push(name.into());
+        self.placements.push(placement);
+        Ok(PointId(self.names.len() - 1))
+    }
+
+    fn length(point: &str, what: &'static str, value: f64) -> Result<f64, DefinitionError> {
+        if value.is_finite() && value > 0.0 {
+            Ok(value)
+        } else {
+            Err(DefinitionError::BadLength {
+                point: point.into(),
+                what,
+                value,
+            })
+        }
+    }
+
+    fn finite(point: &str, what: &'static str, value: f64) -> Result<f64, DefinitionError> {
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(DefinitionError::NotFinite {
+                point: point.into(),
+                what,
+                value,
+            })
+        }
+    }
+
+    pub fn fixed(&mut self, name: &str, at: Vec2) -> Result<PointId, DefinitionError> {
+        Self::finite(name, "x", at.x)?;
+        Self::finite(name, "y", at.y)?;
+        self.push(name, Placement::Fixed(at))
+    }
+
+    pub fn crank(
+        &mut self,
+        name: &str,
+        pivot: &str,
+        radius: f64,
+        ratio: f64,
+        phase: f64,
+    ) -> Result<PointId, DefinitionError> {
+        let pivot = self.find(name, pivot)?;
+        let radius = Self::length(name, "crank radius", radius)?;
+        let ratio = Self::finite(name, "crank ratio", ratio)?;
+        let phase = Self::finite(name, "crank phase", phase)?;
+        self.push(
+            name,
+            Placement::Crank {
+                pivot,
+                radius,
+                ratio,
+                phase,
+            },
+        )
+    }
+
+    pub fn dyad(
+        &mut self,
+        name: &str,
+        first: &str,
+        first_length: f64,
+        second: &str,
+        second_length: f64,
+        branch: Branch,
+    ) -> Result<PointId, DefinitionError> {
+        let first = self.find(name, first)?;
+        let second = self.find(name, second)?;
+        let first_length = Self::length(name, "first link length", first_length)?;
+        let second_length = Self::length(name, "second link length", second_length)?;
+        self.push(
+            name,
+            Placement::Dyad {
+                first,
+                first_length,
+                second,
+                second_length,
+                branch,
+            },
+        )
+    }
+
+    pub fn rigid(
+        &mut self,
+        name: &str,
+        origin: &str,
+        toward: &str,
+        along: f64,
+        across: f64,
+    ) -> Result<PointId, DefinitionError> {
+        let origin = self.find(name, origin)?;
+        let toward = self.find(name, toward)?;
+        let along = Self::finite(name, "along", along)?;
+        let across = Self::finite(name, "across", across)?;
+        self.push(
+            name,
+            Placement::Rigid {
+                origin,
+                toward,
+                along,
+                across,
+            },
+        )
+    }
+
+    /// Declare a rigid link carrying the named points (used for mobility and reports).
+    pub fn link(&mut self, name: &str, points: &[&str]) -> &mut Self {
+        self.links
+            .push((name.into(), points.iter().map(|p| p.to_string()).collect()));
+        self
+    }
+
+    pub fn build(self) -> Result<Mechanism, DefinitionError> {
+        let mut links = Vec::with_capacity(self.links.len());
+        for (name, points) in &self.links {
+            let ids = points
+                .iter()
+                .map(|p| self.find(name, p))
+                .collect::<Result<Vec<_>, _>>()?;
+            links.push(Link {
+                name: name.clone(),
+                points: ids,
+            });
+        }
+        Ok(Mechanism {
+            names: self.names,
+            placements: self.placements,
+            links,
+        })
+    }
+}
+
+impl fmt::Display for AssemblyError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "point #{} cannot be assembled ({:?})",
+            self.point.0, self.failure
+        )
+    }
+}
