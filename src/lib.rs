@@ -6,4 +6,8 @@
 //! [`report`] (Markdown, SVG, JSON). See ARCHITECTURE.md.
 
 pub mod analysis;
+pub mod constraints;
+pub mod evaluate;
 pub mod linkage;
+pub mod optimize;
+pub mod problem;

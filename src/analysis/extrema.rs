@@ -1,9 +1,18 @@
 //! Extremes of a smooth periodic signal of crank angle: located on samples, then refined to
-//! machine precision as roots of the signal's analytic rate (argmin's Brent root finder).
+//! machine precision as roots of the signal's rate by Newton steps on its analytic curvature
+//! (both come from the linkage's velocity and acceleration solution), safeguarded by
+//! bisection inside the bracket between neighbouring samples. A handful of kinematic solves
+//! per extreme: the optimisers call this hundreds of thousands of times.
 
-use argmin::core::{CostFunction, Error, Executor};
-use argmin::solver::brent::BrentRoot;
 use std::f64::consts::TAU;
+
+/// A signal's value and its first and second derivatives with respect to crank angle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Signal {
+    pub value: f64,
+    pub rate: f64,
+    pub curvature: f64,
+}
 
 /// A signal's extreme value and the crank angle (radians, in [0, 2 pi)) where it occurs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -19,58 +28,75 @@ pub struct Range {
     pub min: Extremum,
 }
 
-/// The signal's rate as a function of crank angle, for the root finder.
-struct Rate<'a, F: Fn(f64) -> Option<(f64, f64)>>(&'a F);
-
-impl<F: Fn(f64) -> Option<(f64, f64)>> CostFunction for Rate<'_, F> {
-    type Param = f64;
-    type Output = f64;
-    fn cost(&self, angle: &f64) -> Result<f64, Error> {
-        (self.0)(*angle)
-            .map(|(_, rate)| rate)
-            .ok_or_else(|| Error::msg("not assembled"))
-    }
-}
+/// Newton steps at most, per extreme.
+const MAX_STEPS: usize = 60;
+/// Bracket width, radians, at which the refinement stops.
+const ANGLE_TOLERANCE: f64 = 1e-13;
 
 /// Refine a local extreme near sample `k`: the root of the rate between the neighbouring
-/// samples, or the sample itself when the rate does not change sign there.
-fn refine<F>(angles: &[f64], samples: &[f64], k: usize, signal: &F) -> Extremum
+/// samples, or the sample itself when the rate does not change sign there. `None` if the
+/// signal cannot be evaluated at the sample.
+fn refine<F>(angles: &[f64], k: usize, signal: &F) -> Option<Extremum>
 where
-    F: Fn(f64) -> Option<(f64, f64)>,
+    F: Fn(f64) -> Option<Signal>,
 {
-    let n = angles.len();
-    let step = TAU / n as f64;
-    let (lo, hi) = (angles[k] - step, angles[k] + step);
+    let step = TAU / angles.len() as f64;
     let at_sample = Extremum {
         angle: angles[k],
-        value: samples[k],
+        value: signal(angles[k])?.value,
     };
-    let (Some((_, r_lo)), Some((_, r_hi))) = (signal(lo), signal(hi)) else {
-        return at_sample;
+    let (mut lo, mut hi) = (angles[k] - step, angles[k] + step);
+    let (Some(s_lo), Some(s_hi)) = (signal(lo), signal(hi)) else {
+        return Some(at_sample);
     };
-    if r_lo * r_hi > 0.0 {
-        return at_sample;
+    if s_lo.rate * s_hi.rate > 0.0 {
+        return Some(at_sample);
     }
-    let solver = BrentRoot::new(lo, hi, 1e-14);
-    let root = Executor::new(Rate(signal), solver)
-        .configure(|s| s.param(angles[k]).max_iters(100))
-        .run()
-        .ok()
-        .and_then(|r| r.state().best_param);
-    match root.and_then(|a| signal(a).map(|(v, _)| (a, v))) {
-        Some((angle, value)) => Extremum {
-            angle: angle.rem_euclid(TAU),
-            value,
-        },
-        None => at_sample,
+    // Orient the bracket so that rate(lo) <= 0 <= rate(hi).
+    let flip = s_lo.rate > 0.0;
+    let mut x = angles[k];
+    let mut best = at_sample;
+    for _ in 0..MAX_STEPS {
+        let Some(s) = signal(x) else {
+            return Some(best);
+        };
+        best = Extremum {
+            angle: x,
+            value: s.value,
+        };
+        let r = if flip { -s.rate } else { s.rate };
+        if r == 0.0 {
+            break;
+        }
+        if r < 0.0 {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        let newton = x - s.rate / s.curvature;
+        if (newton - x).abs() <= ANGLE_TOLERANCE {
+            break;
+        }
+        let inside = newton.is_finite() && newton > lo.min(hi) && newton < lo.max(hi);
+        let next = if inside { newton } else { 0.5 * (lo + hi) };
+        if (hi - lo).abs() <= ANGLE_TOLERANCE {
+            break;
+        }
+        x = next;
     }
+    Some(Extremum {
+        angle: best.angle.rem_euclid(TAU),
+        value: best.value,
+    })
 }
 
 /// Global maximum and minimum of a periodic signal sampled at `angles` (equally spaced over
-/// one turn), refined with `signal(angle) -> (value, rate)`.
+/// one turn), refined with `signal(angle)`. `samples` may be any increasing function of the
+/// signal's value (they only choose which samples to refine); the values returned come from
+/// `signal`.
 pub fn periodic_range<F>(angles: &[f64], samples: &[f64], signal: F) -> Range
 where
-    F: Fn(f64) -> Option<(f64, f64)>,
+    F: Fn(f64) -> Option<Signal>,
 {
     let n = samples.len();
     let mut max = Extremum {
@@ -92,14 +118,12 @@ where
     for k in 0..n {
         let (prev, here, next) = (samples[(k + n - 1) % n], samples[k], samples[(k + 1) % n]);
         if here >= prev && here >= next && here >= hi - near {
-            let e = refine(angles, samples, k, &signal);
-            if e.value > max.value {
+            if let Some(e) = refine(angles, k, &signal).filter(|e| e.value > max.value) {
                 max = e;
             }
         }
         if here <= prev && here <= next && here <= lo + near {
-            let e = refine(angles, samples, k, &signal);
-            if e.value < min.value {
+            if let Some(e) = refine(angles, k, &signal).filter(|e| e.value < min.value) {
                 min = e;
             }
         }
@@ -115,23 +139,24 @@ mod tests {
     fn refines_between_samples() {
         // sin(x - 0.3) + 0.2 sin 2x has its extremes off the 36-sample grid.
         let f = |x: f64| {
-            Some((
-                (x - 0.3).sin() + 0.2 * (2.0 * x).sin(),
-                (x - 0.3).cos() + 0.4 * (2.0 * x).cos(),
-            ))
+            Some(Signal {
+                value: (x - 0.3).sin() + 0.2 * (2.0 * x).sin(),
+                rate: (x - 0.3).cos() + 0.4 * (2.0 * x).cos(),
+                curvature: -(x - 0.3).sin() - 0.8 * (2.0 * x).sin(),
+            })
         };
         let angles: Vec<f64> = (0..36).map(|k| TAU * k as f64 / 36.0).collect();
-        let samples: Vec<f64> = angles.iter().map(|&a| f(a).unwrap().0).collect();
+        let samples: Vec<f64> = angles.iter().map(|&a| f(a).unwrap().value).collect();
         let r = periodic_range(&angles, &samples, f);
         // Dense reference search.
         let dense = (0..2_000_000)
             .map(|k| TAU * k as f64 / 2e6)
-            .map(|a| f(a).unwrap().0);
+            .map(|a| f(a).unwrap().value);
         let (dmin, dmax) = dense.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
             (a.min(v), b.max(v))
         });
         assert!((r.max.value - dmax).abs() < 1e-11);
         assert!((r.min.value - dmin).abs() < 1e-11);
-        assert!(f(r.max.angle).unwrap().1.abs() < 1e-12);
+        assert!(f(r.max.angle).unwrap().rate.abs() < 1e-12);
     }
 }

@@ -2,10 +2,11 @@
 //! the crank angles where they occur and the time ratio between strokes, and the extremes of
 //! the transmission angle over the cycle.
 
-use super::extrema::{periodic_range, Extremum, Range};
+use super::extrema::{periodic_range, Extremum, Range, Signal};
 use super::grashof::{GrashofClass, GrashofTerms};
 use crate::linkage::fourbar::{FourBar, FourBarLinkage};
-use crate::linkage::{CrankDrive, Pose, Vec2};
+use crate::linkage::{CrankDrive, Pose};
+use std::cell::RefCell;
 use std::f64::consts::TAU;
 
 /// Analysis of one four-bar over a full crank turn. Angles in radians.
@@ -23,6 +24,9 @@ pub struct FourBarAnalysis {
     pub downstroke_fraction: f64,
     /// Slower stroke over faster stroke (>= 1), for a steadily turning crank.
     pub time_ratio: f64,
+    /// Smallest x of the coupler-rocker joint B over the cycle, metres (how far the rocker
+    /// reaches toward a mirror plane on the -x side).
+    pub rocker_joint_min_x: Extremum,
 }
 
 /// Why a four-bar cannot be analysed.
@@ -41,47 +45,42 @@ pub fn analyze_four_bar(
     let mechanism = &linkage.mechanism;
     let terms = GrashofTerms::new(bar.crank, bar.coupler, bar.rocker, bar.ground);
     let grashof = terms.class();
-    let mut position = vec![Vec2::zeros(); mechanism.point_count()];
     let mut angles = Vec::with_capacity(steps);
     let mut flap = Vec::with_capacity(steps);
     let mut transmission = Vec::with_capacity(steps);
-    for k in 0..steps {
-        let angle = TAU * k as f64 / steps as f64;
-        mechanism
-            .solve_positions(angle, &mut position)
-            .map_err(|e| AnalysisError::NotAssembled(mechanism.describe(&e, angle)))?;
-        angles.push(angle);
-        flap.push(linkage.flap_angle(&position));
-        transmission.push(linkage.transmission_angle(&position));
-    }
+    let mut joint_x = Vec::with_capacity(steps);
+    let b = linkage.b.0;
+    mechanism
+        .sweep_positions(steps, |_, angle, position| {
+            angles.push(angle);
+            flap.push(linkage.flap_key(position));
+            transmission.push(linkage.transmission_key(position));
+            joint_x.push(position[b].x);
+        })
+        .map_err(|(angle, e)| AnalysisError::NotAssembled(mechanism.describe(&e, angle)))?;
     if !grashof.input_turns_fully() {
         // The samples all closed, yet the crank cannot turn fully: the gap lies between samples.
         return Err(AnalysisError::NotAssembled(format!(
             "the crank cannot turn fully: the lengths form a {grashof} linkage"
         )));
     }
-    let pose = std::cell::RefCell::new(Pose::default());
-    let solved = |angle: f64, read: &dyn Fn(&Pose) -> (f64, f64)| {
+    let pose = RefCell::new(Pose::default());
+    let solved = |angle: f64, read: &dyn Fn(&Pose) -> Signal| {
         let mut pose = pose.borrow_mut();
         mechanism
             .solve(CrankDrive::PER_RADIAN.at(angle), &mut pose)
             .ok()
             .map(|_| read(&pose))
     };
-    let flap_range = periodic_range(&angles, &flap, |a| {
-        solved(a, &|p| {
-            (
-                linkage.flap_angle(&p.position),
-                linkage.flap_rate(&p.position, &p.velocity),
-            )
-        })
-    });
+    let flap_range = periodic_range(&angles, &flap, |a| solved(a, &|p| linkage.flap_signal(p)));
     let transmission = periodic_range(&angles, &transmission, |a| {
-        solved(a, &|p| {
-            (
-                linkage.transmission_angle(&p.position),
-                linkage.transmission_rate(&p.position, &p.velocity),
-            )
+        solved(a, &|p| linkage.transmission_signal(p))
+    });
+    let joint_x = periodic_range(&angles, &joint_x, |a| {
+        solved(a, &|p| Signal {
+            value: p.position[b].x,
+            rate: p.velocity[b].x,
+            curvature: p.acceleration[b].x,
         })
     });
     let downstroke = (flap_range.min.angle - flap_range.max.angle).rem_euclid(TAU);
@@ -98,5 +97,6 @@ pub fn analyze_four_bar(
         transmission,
         downstroke_fraction: downstroke / TAU,
         time_ratio: downstroke.max(upstroke) / downstroke.min(upstroke),
+        rocker_joint_min_x: joint_x.min,
     })
 }

@@ -78,7 +78,7 @@ impl GrashofClass {
 
     /// The class named as in problem files (`crank_rocker`, ...) or reports (`crank-rocker`).
     pub fn parse(name: &str) -> Option<GrashofClass> {
-        let key = name.replace('-', "_").replace('/', "_");
+        let key = name.replace(['-', '/'], "_");
         GrashofClass::ALL.into_iter().find(|c| {
             let own = serde_json::to_value(c).ok();
             own.as_ref().and_then(|v| v.as_str()) == Some(key.as_str()) || c.name() == name

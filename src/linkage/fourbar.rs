@@ -2,8 +2,9 @@
 //! O4 (rocker), crank pin A, coupler-rocker joint B, and the wing-spar point T fixed to the
 //! rocker. The crank angle is measured counter-clockwise from the ground line O2 -> O4.
 
-use super::mechanism::{DefinitionError, Mechanism, MechanismBuilder, PointId};
-use super::{angle_of, cross, direction, line_rate, Branch, Vec2};
+use super::mechanism::{DefinitionError, Mechanism, MechanismBuilder, PointId, Pose};
+use super::{angle_of, cross, direction, line_acceleration, line_rate, pseudo_angle, Branch, Vec2};
+use crate::analysis::extrema::Signal;
 use serde::{Deserialize, Serialize};
 
 /// The two assembly circuits of a four-bar. On the open circuit B lies to the left of the
@@ -154,6 +155,8 @@ impl FourBar {
             b: joint,
             o4,
             tip,
+            coupler: self.coupler,
+            rocker: self.rocker,
         })
     }
 }
@@ -167,6 +170,8 @@ pub struct FourBarLinkage {
     pub b: PointId,
     pub o4: PointId,
     pub tip: PointId,
+    coupler: f64,
+    rocker: f64,
 }
 
 impl FourBarLinkage {
@@ -175,19 +180,32 @@ impl FourBarLinkage {
     #[inline]
     pub fn transmission_angle(&self, position: &[Vec2]) -> f64 {
         let b = position[self.b.0];
-        let to_a = position[self.a.0] - b;
-        let to_o4 = position[self.o4.0] - b;
-        cross(&to_a, &to_o4).abs().atan2(to_a.dot(&to_o4))
+        let cos =
+            (position[self.a.0] - b).dot(&(position[self.o4.0] - b)) / (self.coupler * self.rocker);
+        cos.clamp(-1.0, 1.0).acos()
     }
 
-    /// Rate of the transmission angle (per second, or per radian for a unit crank speed).
-    pub fn transmission_rate(&self, position: &[Vec2], velocity: &[Vec2]) -> f64 {
+    /// An increasing function of the transmission angle (-cos mu), for locating its extremes.
+    #[inline]
+    pub fn transmission_key(&self, position: &[Vec2]) -> f64 {
+        let b = position[self.b.0];
+        -(position[self.a.0] - b).dot(&(position[self.o4.0] - b))
+    }
+
+    /// Transmission angle with its first and second derivatives (from a solved pose).
+    pub fn transmission_signal(&self, pose: &Pose) -> Signal {
+        let (x, v, acc) = (&pose.position, &pose.velocity, &pose.acceleration);
         let (a, b, o4) = (self.a.0, self.b.0, self.o4.0);
-        let coupler = line_rate(&position[b], &position[a], &velocity[b], &velocity[a]);
-        let rocker = line_rate(&position[b], &position[o4], &velocity[b], &velocity[o4]);
-        // mu = |angle(B->O4) - angle(B->A)|; its sign follows the orientation of the pair.
-        let sign = cross(&(position[a] - position[b]), &(position[o4] - position[b])).signum();
-        sign * (rocker - coupler)
+        // mu = +-(angle(B->O4) - angle(B->A)), the sign fixed by the circuit's orientation.
+        let sign = cross(&(x[a] - x[b]), &(x[o4] - x[b])).signum();
+        let rate = line_rate(&x[b], &x[o4], &v[b], &v[o4]) - line_rate(&x[b], &x[a], &v[b], &v[a]);
+        let curvature = line_acceleration(&x[b], &x[o4], &v[b], &v[o4], &acc[b], &acc[o4])
+            - line_acceleration(&x[b], &x[a], &v[b], &v[a], &acc[b], &acc[a]);
+        Signal {
+            value: self.transmission_angle(x),
+            rate: sign * rate,
+            curvature: sign * curvature,
+        }
     }
 
     /// Flap angle: direction of the wing spar O4 -> T above horizontal, radians.
@@ -196,9 +214,20 @@ impl FourBarLinkage {
         angle_of(&(position[self.tip.0] - position[self.o4.0]))
     }
 
-    /// Rate of the flap angle.
-    pub fn flap_rate(&self, position: &[Vec2], velocity: &[Vec2]) -> f64 {
+    /// An increasing function of the flap angle, for locating its extremes.
+    #[inline]
+    pub fn flap_key(&self, position: &[Vec2]) -> f64 {
+        pseudo_angle(&(position[self.tip.0] - position[self.o4.0]))
+    }
+
+    /// Flap angle with its first and second derivatives (from a solved pose).
+    pub fn flap_signal(&self, pose: &Pose) -> Signal {
+        let (x, v, a) = (&pose.position, &pose.velocity, &pose.acceleration);
         let (o4, t) = (self.o4.0, self.tip.0);
-        line_rate(&position[o4], &position[t], &velocity[o4], &velocity[t])
+        Signal {
+            value: self.flap_angle(x),
+            rate: line_rate(&x[o4], &x[t], &v[o4], &v[t]),
+            curvature: line_acceleration(&x[o4], &x[t], &v[o4], &v[t], &a[o4], &a[t]),
+        }
     }
 }

@@ -4,6 +4,7 @@
 
 use super::dyad::{self, Branch, DyadFailure};
 use super::{cross, direction, perp, Vec2};
+use std::f64::consts::TAU;
 use std::fmt;
 
 /// Index of a point in its mechanism.
@@ -144,39 +145,13 @@ impl Mechanism {
         crank_angle: f64,
         position: &mut [Vec2],
     ) -> Result<(), AssemblyError> {
-        for (i, placement) in self.placements.iter().enumerate() {
-            position[i] = match *placement {
-                Placement::Fixed(at) => at,
-                Placement::Crank {
-                    pivot,
-                    radius,
-                    ratio,
-                    phase,
-                } => position[pivot.0] + direction(ratio * crank_angle + phase) * radius,
-                Placement::Dyad {
-                    first,
-                    first_length,
-                    second,
-                    second_length,
-                    branch,
-                } => dyad::position(
-                    &position[first.0],
-                    first_length,
-                    &position[second.0],
-                    second_length,
-                    branch,
-                )
+        for i in 0..self.placements.len() {
+            position[i] = self
+                .place(i, crank_angle, position)
                 .map_err(|f| AssemblyError {
                     point: PointId(i),
                     failure: AssemblyFailure::Unreachable(f),
-                })?,
-                Placement::Rigid {
-                    origin,
-                    toward,
-                    along,
-                    across,
-                } => rigid_point(&position[origin.0], &position[toward.0], along, across),
-            };
+                })?;
         }
         Ok(())
     }
@@ -228,11 +203,13 @@ impl Mechanism {
         Ok(())
     }
 
-    /// Smallest slack, in metres, by which every dyad closes at `crank_angle` given the
-    /// positions of its known points (negative: by how much it fails to close).
-    pub fn closure_slack(&self, position: &[Vec2]) -> f64 {
+    /// Smallest slack, metres, by which every dyad closes at `crank_angle`: the least of
+    /// `reach - distance` and `distance - |difference|` over the dyads. Negative where the
+    /// mechanism cannot be assembled: by how much the first failing dyad misses (points after
+    /// it are then undefined). `position` is working space of length `point_count`.
+    pub fn closure_slack(&self, crank_angle: f64, position: &mut [Vec2]) -> f64 {
         let mut slack = f64::INFINITY;
-        for placement in &self.placements {
+        for (i, placement) in self.placements.iter().enumerate() {
             if let Placement::Dyad {
                 first,
                 first_length,
@@ -245,11 +222,117 @@ impl Mechanism {
                 let s = (first_length + second_length - d)
                     .min(d - (first_length - second_length).abs());
                 slack = slack.min(s);
+                if s < 0.0 {
+                    return slack;
+                }
+            }
+            match self.place(i, crank_angle, position) {
+                Ok(p) => position[i] = p,
+                Err(_) => return slack.min(0.0),
             }
         }
         slack
     }
+
+    /// Where point `i` goes, all points before it being placed.
+    #[inline]
+    fn place(&self, i: usize, crank_angle: f64, position: &[Vec2]) -> Result<Vec2, DyadFailure> {
+        let crank_direction = |ratio: f64, phase: f64| direction(ratio * crank_angle + phase);
+        self.place_with(i, crank_direction, position)
+    }
+
+    /// Where point `i` goes, with crank pins along `crank_direction(ratio, phase)`.
+    #[inline(always)]
+    fn place_with(
+        &self,
+        i: usize,
+        crank_direction: impl Fn(f64, f64) -> Vec2,
+        position: &[Vec2],
+    ) -> Result<Vec2, DyadFailure> {
+        Ok(match self.placements[i] {
+            Placement::Fixed(at) => at,
+            Placement::Crank {
+                pivot,
+                radius,
+                ratio,
+                phase,
+            } => position[pivot.0] + crank_direction(ratio, phase) * radius,
+            Placement::Dyad {
+                first,
+                first_length,
+                second,
+                second_length,
+                branch,
+            } => dyad::position(
+                &position[first.0],
+                first_length,
+                &position[second.0],
+                second_length,
+                branch,
+            )?,
+            Placement::Rigid {
+                origin,
+                toward,
+                along,
+                across,
+            } => rigid_point(&position[origin.0], &position[toward.0], along, across),
+        })
+    }
+
+    /// Place every point at `steps` equally spaced crank angles over one turn, calling
+    /// `visit(step, crank_angle, positions)` at each. Crank directions advance by a fixed
+    /// rotation, re-anchored to exact values every [`REANCHOR`] steps, which saves a sine and
+    /// cosine per crank per step. Stops at the first angle that cannot be assembled.
+    pub fn sweep_positions(
+        &self,
+        steps: usize,
+        mut visit: impl FnMut(usize, f64, &[Vec2]),
+    ) -> Result<(), (f64, AssemblyError)> {
+        let n = self.point_count();
+        let mut position = vec![Vec2::zeros(); n];
+        let delta = TAU / steps as f64;
+        // Per point: current crank direction and its rotation per step (unused for non-cranks).
+        let rotation: Vec<(f64, f64)> = self
+            .placements
+            .iter()
+            .map(|p| match *p {
+                Placement::Crank { ratio, .. } => (ratio * delta).sin_cos(),
+                _ => (0.0, 1.0),
+            })
+            .collect();
+        let mut current = vec![Vec2::zeros(); n];
+        for k in 0..steps {
+            let angle = delta * k as f64;
+            for i in 0..n {
+                if let Placement::Crank { ratio, phase, .. } = self.placements[i] {
+                    current[i] = if k % REANCHOR == 0 {
+                        direction(ratio * angle + phase)
+                    } else {
+                        let (s, c) = rotation[i];
+                        let d = current[i];
+                        Vec2::new(c * d.x - s * d.y, s * d.x + c * d.y)
+                    };
+                }
+                let here = current[i];
+                position[i] = self.place_with(i, |_, _| here, &position).map_err(|f| {
+                    (
+                        angle,
+                        AssemblyError {
+                            point: PointId(i),
+                            failure: AssemblyFailure::Unreachable(f),
+                        },
+                    )
+                })?;
+            }
+            visit(k, angle, &position);
+        }
+        Ok(())
+    }
 }
+
+/// Steps between exact re-evaluations of crank directions in [`Mechanism::sweep_positions`]
+/// (the rotation recurrence drifts by about 1e-16 per step in between).
+pub const REANCHOR: usize = 64;
 
 /// The point at (`along`, `across`) in the frame of the line `origin -> toward`.
 #[inline]

@@ -1,0 +1,309 @@
+//! Constraints as named signed margins: each margin is >= 0 when satisfied and is measured in
+//! the constraint's own unit (degrees, millimetres, or a plain ratio), so that a report can
+//! say how far a design is from every limit and an optimiser can tell which ones are active.
+
+use crate::analysis::{FourBarAnalysis, GrashofClass};
+use crate::linkage::fourbar::{FourBar, FourBarLink};
+use serde::{Deserialize, Serialize};
+
+/// One requirement on a design, as written in a problem file (`kind = "..."`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Constraint {
+    /// The lengths must form this Grashof class (margin: smallest signed Grashof term, mm).
+    Grashof { class: GrashofClass },
+    /// The transmission angle stays within the window over the whole cycle (deg).
+    TransmissionAngle {
+        #[serde(default = "default_mu_min")]
+        min_deg: f64,
+        #[serde(default = "default_mu_max")]
+        max_deg: f64,
+    },
+    /// This link is the shortest (margin: next-shortest minus this, mm).
+    ShortestLink { link: FourBarLink },
+    /// This link is the longest (margin: this minus next-longest, mm).
+    LongestLink { link: FourBarLink },
+    /// Bounds on one link's length (mm).
+    Length {
+        link: FourBarLink,
+        min_mm: Option<f64>,
+        max_mm: Option<f64>,
+    },
+    /// Bounds on the ratio of two links' lengths.
+    LengthRatio {
+        numerator: FourBarLink,
+        denominator: FourBarLink,
+        min: Option<f64>,
+        max: Option<f64>,
+    },
+    /// Mirrored dual-crank layout: the rocker (O4 and B) must stay on its own side of the mirror
+    /// plane, which lies `mirror_offset_mm` on the -x side of the crank pivot O2 (mm).
+    Clash {
+        #[serde(default)]
+        mirror_offset_mm: f64,
+    },
+    /// Highest flap angle within `tolerance_deg` of the target (deg).
+    FlapUp { target_deg: f64, tolerance_deg: f64 },
+    /// Lowest flap angle (positive below horizontal) within `tolerance_deg` of the target (deg).
+    FlapDown { target_deg: f64, tolerance_deg: f64 },
+    /// At least this much flap range (deg).
+    MinFlapRange { min_deg: f64 },
+}
+
+fn default_mu_min() -> f64 {
+    40.0
+}
+
+fn default_mu_max() -> f64 {
+    140.0
+}
+
+/// The value of one constraint for one design.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Margin {
+    pub name: String,
+    /// >= 0 when satisfied, in `unit`.
+    pub margin: f64,
+    pub unit: &'static str,
+    pub satisfied: bool,
+}
+
+impl Margin {
+    fn new(name: impl Into<String>, margin: f64, unit: &'static str) -> Self {
+        Margin {
+            name: name.into(),
+            margin,
+            unit,
+            satisfied: margin >= 0.0,
+        }
+    }
+
+    /// Within `tolerance` (in the margin's unit) of its limit.
+    pub fn is_active(&self, tolerance: f64) -> bool {
+        self.margin.abs() <= tolerance
+    }
+}
+
+const MM: f64 = 1e3;
+
+impl Constraint {
+    /// A short label for tables.
+    pub fn label(&self) -> String {
+        match self {
+            Constraint::Grashof { class } => format!("Grashof class {class}"),
+            Constraint::TransmissionAngle { min_deg, max_deg } => {
+                format!("transmission angle in {min_deg}..{max_deg} deg")
+            }
+            Constraint::ShortestLink { link } => format!("{} is the shortest link", link.name()),
+            Constraint::LongestLink { link } => format!("{} is the longest link", link.name()),
+            Constraint::Length { link, .. } => format!("{} length bounds", link.name()),
+            Constraint::LengthRatio {
+                numerator,
+                denominator,
+                ..
+            } => {
+                format!("{}/{} ratio bounds", numerator.name(), denominator.name())
+            }
+            Constraint::Clash { mirror_offset_mm } => format!(
+                "no clash with the mirrored rocker (plane {mirror_offset_mm} mm inboard of O2)"
+            ),
+            Constraint::FlapUp {
+                target_deg,
+                tolerance_deg,
+            } => format!("flap up {target_deg} +- {tolerance_deg} deg"),
+            Constraint::FlapDown {
+                target_deg,
+                tolerance_deg,
+            } => format!("flap down {target_deg} +- {tolerance_deg} deg"),
+            Constraint::MinFlapRange { min_deg } => format!("flap range at least {min_deg} deg"),
+        }
+    }
+
+    /// Check the constraint's own numbers (a window with min above max, a negative tolerance).
+    pub fn validate(&self) -> Result<(), String> {
+        let finite = |v: f64, what: &str| {
+            if v.is_finite() {
+                Ok(())
+            } else {
+                Err(format!("{what} must be finite"))
+            }
+        };
+        let ordered = |lo: Option<f64>, hi: Option<f64>, what: &str| match (lo, hi) {
+            (Some(l), Some(h)) if l > h => Err(format!("{what}: min {l} is above max {h}")),
+            (None, None) => Err(format!("{what}: give min, max or both")),
+            _ => Ok(()),
+        };
+        match *self {
+            Constraint::TransmissionAngle { min_deg, max_deg } => {
+                finite(min_deg, "min_deg")?;
+                finite(max_deg, "max_deg")?;
+                if min_deg > max_deg {
+                    return Err(format!("min_deg {min_deg} is above max_deg {max_deg}"));
+                }
+                Ok(())
+            }
+            Constraint::Length { min_mm, max_mm, .. } => ordered(min_mm, max_mm, "length"),
+            Constraint::LengthRatio {
+                min,
+                max,
+                numerator,
+                denominator,
+            } => {
+                if numerator == denominator {
+                    return Err("numerator and denominator are the same link".into());
+                }
+                ordered(min, max, "ratio")
+            }
+            Constraint::Clash { mirror_offset_mm } => finite(mirror_offset_mm, "mirror_offset_mm"),
+            Constraint::FlapUp {
+                target_deg,
+                tolerance_deg,
+            }
+            | Constraint::FlapDown {
+                target_deg,
+                tolerance_deg,
+            } => {
+                finite(target_deg, "target_deg")?;
+                if !(tolerance_deg.is_finite() && tolerance_deg >= 0.0) {
+                    return Err(format!(
+                        "tolerance_deg must be a non-negative number, got {tolerance_deg}"
+                    ));
+                }
+                Ok(())
+            }
+            Constraint::MinFlapRange { min_deg } => finite(min_deg, "min_deg"),
+            Constraint::Grashof { .. }
+            | Constraint::ShortestLink { .. }
+            | Constraint::LongestLink { .. } => Ok(()),
+        }
+    }
+
+    /// The margins of this constraint (one or two) for a four-bar and its analysis.
+    pub fn four_bar_margins(&self, bar: &FourBar, analysis: &FourBarAnalysis) -> Vec<Margin> {
+        let others = |link: FourBarLink| {
+            FourBarLink::ALL
+                .into_iter()
+                .filter(move |&l| l != link)
+                .map(|l| bar.length(l))
+        };
+        let deg = f64::to_degrees;
+        match *self {
+            Constraint::Grashof { class } => {
+                vec![Margin::new(
+                    format!("grashof_{}", class_key(class)),
+                    analysis.grashof_terms.margin_to(class) * MM,
+                    "mm",
+                )]
+            }
+            Constraint::TransmissionAngle { min_deg, max_deg } => vec![
+                Margin::new(
+                    "transmission_angle_min",
+                    deg(analysis.transmission.min.value) - min_deg,
+                    "deg",
+                ),
+                Margin::new(
+                    "transmission_angle_max",
+                    max_deg - deg(analysis.transmission.max.value),
+                    "deg",
+                ),
+            ],
+            Constraint::ShortestLink { link } => {
+                let next = others(link).fold(f64::INFINITY, f64::min);
+                vec![Margin::new(
+                    format!("shortest_{}", link.name()),
+                    (next - bar.length(link)) * MM,
+                    "mm",
+                )]
+            }
+            Constraint::LongestLink { link } => {
+                let next = others(link).fold(f64::NEG_INFINITY, f64::max);
+                vec![Margin::new(
+                    format!("longest_{}", link.name()),
+                    (bar.length(link) - next) * MM,
+                    "mm",
+                )]
+            }
+            Constraint::Length {
+                link,
+                min_mm,
+                max_mm,
+            } => {
+                let l = bar.length(link) * MM;
+                let mut v = Vec::new();
+                if let Some(min) = min_mm {
+                    v.push(Margin::new(
+                        format!("{}_min_mm", link.name()),
+                        l - min,
+                        "mm",
+                    ));
+                }
+                if let Some(max) = max_mm {
+                    v.push(Margin::new(
+                        format!("{}_max_mm", link.name()),
+                        max - l,
+                        "mm",
+                    ));
+                }
+                v
+            }
+            Constraint::LengthRatio {
+                numerator,
+                denominator,
+                min,
+                max,
+            } => {
+                let r = bar.length(numerator) / bar.length(denominator);
+                let name = format!("{}_over_{}", numerator.name(), denominator.name());
+                let mut v = Vec::new();
+                if let Some(min) = min {
+                    v.push(Margin::new(format!("{name}_min"), r - min, "ratio"));
+                }
+                if let Some(max) = max {
+                    v.push(Margin::new(format!("{name}_max"), max - r, "ratio"));
+                }
+                v
+            }
+            Constraint::Clash { mirror_offset_mm } => {
+                // O2 sits at the origin; the plane is at x = -offset.
+                let plane = -mirror_offset_mm / MM;
+                let o4_x = bar.ground * bar.ground_angle.cos();
+                let nearest = o4_x.min(analysis.rocker_joint_min_x.value);
+                vec![Margin::new("clash", (nearest - plane) * MM, "mm")]
+            }
+            Constraint::FlapUp {
+                target_deg,
+                tolerance_deg,
+            } => {
+                vec![Margin::new(
+                    "flap_up",
+                    tolerance_deg - (deg(analysis.flap_up.value) - target_deg).abs(),
+                    "deg",
+                )]
+            }
+            Constraint::FlapDown {
+                target_deg,
+                tolerance_deg,
+            } => {
+                vec![Margin::new(
+                    "flap_down",
+                    tolerance_deg - (deg(analysis.flap_down.value) - target_deg).abs(),
+                    "deg",
+                )]
+            }
+            Constraint::MinFlapRange { min_deg } => {
+                vec![Margin::new(
+                    "flap_range_min",
+                    deg(analysis.flap_range) - min_deg,
+                    "deg",
+                )]
+            }
+        }
+    }
+}
+
+fn class_key(class: GrashofClass) -> String {
+    serde_json::to_value(class)
+        .ok()
+        .and_then(|v| v.as_str().map(String::from))
+        .unwrap_or_default()
+}

@@ -1,0 +1,189 @@
+//! The optimisers: a grid (the seed's own method), multi-start Nelder-Mead and particle swarm
+//! through argmin's Executor, and the Nelder-Mead polish that the grid and the swarm end with.
+
+use super::history::{HistoryObserver, HistoryPoint};
+use super::merit::{Merit, MeritProblem};
+use argmin::core::observers::ObserverMode;
+use argmin::core::{Executor, State};
+use argmin::solver::neldermead::NelderMead;
+use argmin::solver::particleswarm::ParticleSwarm;
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+use std::cell::RefCell;
+use std::rc::Rc;
+
+/// Shared state of one search: the merit function and the history all runs append to.
+pub struct Search<'a> {
+    pub merit: Merit<'a>,
+    pub history: Rc<RefCell<Vec<HistoryPoint>>>,
+    runs: usize,
+}
+
+/// Simplex edge, in unit-box coordinates, of a fresh Nelder-Mead start.
+const START_EDGE: f64 = 0.1;
+/// Nelder-Mead stops when the standard deviation of its vertices' merits falls below this.
+const MERIT_TOLERANCE: f64 = 1e-13;
+/// Restarts of Nelder-Mead from its own result (a fresh simplex escapes a collapsed one).
+const POLISH_RESTARTS: usize = 4;
+
+impl<'a> Search<'a> {
+    pub fn new(merit: Merit<'a>) -> Self {
+        Search {
+            merit,
+            history: Rc::new(RefCell::new(Vec::new())),
+            runs: 0,
+        }
+    }
+
+    pub fn runs(&self) -> usize {
+        self.runs
+    }
+
+    fn observer(&mut self) -> HistoryObserver {
+        self.runs += 1;
+        HistoryObserver {
+            run: self.runs,
+            evaluations: self.merit.evaluations.clone(),
+            history: self.history.clone(),
+        }
+    }
+
+    /// One Nelder-Mead run from `start` with simplex edge `edge`; returns the best point.
+    pub fn nelder_mead(&mut self, start: &[f64], edge: f64, max_iterations: u64) -> Vec<f64> {
+        let n = start.len();
+        let mut simplex = vec![start.to_vec()];
+        for i in 0..n {
+            let mut v = start.to_vec();
+            // Step inward so the first simplex lies in the box.
+            v[i] += if v[i] + edge <= 1.0 { edge } else { -edge };
+            simplex.push(v);
+        }
+        let solver = NelderMead::new(simplex)
+            .with_sd_tolerance(MERIT_TOLERANCE)
+            .expect("tolerance is positive");
+        let observer = self.observer();
+        let result = Executor::new(MeritProblem(&self.merit), solver)
+            .configure(|s| s.max_iters(max_iterations))
+            .add_observer(observer, ObserverMode::Always)
+            .run();
+        match result {
+            Ok(r) => r
+                .state()
+                .get_best_param()
+                .cloned()
+                .unwrap_or_else(|| start.to_vec()),
+            Err(_) => start.to_vec(),
+        }
+    }
+
+    /// Nelder-Mead from `start`, restarted from its own result with a shrinking simplex until
+    /// the merit stops improving.
+    pub fn polish(&mut self, start: &[f64], edge: f64, max_iterations: u64) -> Vec<f64> {
+        let mut best = start.to_vec();
+        let mut best_merit = self.merit.trial(&best).merit;
+        let mut edge = edge;
+        for _ in 0..POLISH_RESTARTS {
+            let x = self
+                .merit
+                .space
+                .clamp(&self.nelder_mead(&best, edge, max_iterations));
+            let m = self.merit.trial(&x).merit;
+            let improved = m < best_merit - 1e-12 * best_merit.abs().max(1.0);
+            if m < best_merit {
+                best = x;
+                best_merit = m;
+            }
+            if !improved {
+                break;
+            }
+            edge *= 0.1;
+        }
+        best
+    }
+
+    /// Nelder-Mead from `starts` points: the nominal design (when given) and seeded random ones.
+    pub fn multi_start(
+        &mut self,
+        nominal: Option<Vec<f64>>,
+        starts: usize,
+        max_iterations: u64,
+        seed: u64,
+    ) {
+        let mut rng = StdRng::seed_from_u64(seed);
+        let n = self.merit.space.dimension();
+        let mut points: Vec<Vec<f64>> = nominal.into_iter().collect();
+        while points.len() < starts {
+            points.push((0..n).map(|_| rng.random::<f64>()).collect());
+        }
+        for p in points.iter().take(starts) {
+            self.polish(p, START_EDGE, max_iterations);
+        }
+    }
+
+    /// Every point of a grid with `points` values per variable, then a polish of the best.
+    pub fn grid(&mut self, points: usize, polish: bool, max_iterations: u64) {
+        let n = self.merit.space.dimension();
+        let total = points.pow(n as u32);
+        let mut best: Option<(f64, Vec<f64>)> = None;
+        let mut unit = vec![0.0; n];
+        for index in 0..total {
+            let mut rest = index;
+            for u in unit.iter_mut() {
+                *u = (rest % points) as f64 / (points - 1) as f64;
+                rest /= points;
+            }
+            let m = self.merit.trial(&unit).merit;
+            if best.as_ref().is_none_or(|(b, _)| m < *b) {
+                best = Some((m, unit.clone()));
+            }
+        }
+        self.runs += 1;
+        let evaluations = self.merit.evaluations.get();
+        if let Some((m, x)) = best {
+            let run = self.runs;
+            self.history.borrow_mut().push(HistoryPoint {
+                run,
+                iteration: 0,
+                evaluations,
+                best_merit: m,
+            });
+            if polish {
+                self.polish(&x, 1.0 / (points - 1) as f64, max_iterations);
+            }
+        }
+    }
+
+    /// Particle swarm over the unit box, `starts` times with seeds `seed, seed + 1, ...`, each
+    /// best particle polished when `polish`.
+    pub fn particle_swarm(
+        &mut self,
+        particles: usize,
+        iterations: u64,
+        starts: usize,
+        polish: bool,
+        seed: u64,
+        max_iterations: u64,
+    ) {
+        let n = self.merit.space.dimension();
+        for start in 0..starts {
+            let bounds = (vec![0.0; n], vec![1.0; n]);
+            let solver = ParticleSwarm::new(bounds, particles)
+                .with_rng_generator(StdRng::seed_from_u64(seed + start as u64));
+            let observer = self.observer();
+            let result = Executor::new(MeritProblem(&self.merit), solver)
+                .configure(|s| s.max_iters(iterations))
+                .add_observer(observer, ObserverMode::Always)
+                .run();
+            let best = result
+                .ok()
+                .and_then(|r| r.state().get_best_param().map(|p| p.position.clone()));
+            if let (true, Some(x)) = (polish, best) {
+                self.polish(
+                    &self.merit.space.clamp(&x),
+                    START_EDGE * 0.1,
+                    max_iterations,
+                );
+            }
+        }
+    }
+}

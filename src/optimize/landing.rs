@@ -1,0 +1,132 @@
+//! The last step of every search: put the design exactly on the constraints and bounds it
+//! presses against. A penalty optimiser stops a hair inside or outside them; here the
+//! variables that are within a whisker of a bound are set onto it, the near-zero margins are
+//! driven to zero by Gauss-Newton steps on the remaining variables (minimum-norm, finite-
+//! difference Jacobian), and if a margin is left a rounding error below zero the design is
+//! pulled back along the segment from the best feasible design seen until it holds. The
+//! result is never less feasible than the best design the search saw.
+
+use super::merit::{Merit, Trial};
+use nalgebra::{DMatrix, DVector};
+
+/// Unit-box distance under which a variable is put onto its bound.
+const SNAP: f64 = 1e-4;
+/// Margins (deg, mm or ratio) this close to zero are driven to zero.
+const NEAR_ACTIVE: f64 = 1e-3;
+/// Gauss-Newton iterations at most, and the residual at which they stop.
+const NEWTON_ITERATIONS: usize = 12;
+const RESIDUAL: f64 = 1e-12;
+/// Finite-difference step in the unit box.
+const STEP: f64 = 1e-7;
+/// Bisections along the pull-back segment (resolution 2^-60).
+const BISECTIONS: usize = 60;
+
+/// The design to report, from everything `merit` has recorded.
+pub fn land(merit: &Merit) -> Trial {
+    let (best, feasible) = {
+        let r = merit.record.borrow();
+        (
+            r.best_merit
+                .clone()
+                .expect("the search evaluates at least one design"),
+            r.best_feasible.clone(),
+        )
+    };
+    let settled = settle(merit, &best);
+    let candidates = [Some(settled.clone()), Some(best.clone())];
+    let mut chosen = feasible.clone();
+    for c in candidates.into_iter().flatten() {
+        let c = if c.feasible {
+            c
+        } else if let Some(f) = &feasible {
+            pull_back(merit, f, &c)
+        } else {
+            continue;
+        };
+        if c.feasible && chosen.as_ref().is_none_or(|b| c.merit <= b.merit) {
+            chosen = Some(c);
+        }
+    }
+    chosen.unwrap_or(best)
+}
+
+/// Snap near-bound variables and drive the near-active margins of `start` to zero.
+fn settle(merit: &Merit, start: &Trial) -> Trial {
+    let mut x: Vec<f64> = start
+        .unit
+        .iter()
+        .map(|&u| {
+            if u < SNAP {
+                0.0
+            } else if u > 1.0 - SNAP {
+                1.0
+            } else {
+                u
+            }
+        })
+        .collect();
+    let free: Vec<usize> = (0..x.len()).filter(|&i| x[i] > 0.0 && x[i] < 1.0).collect();
+    let Ok(first) = merit.design(&x) else {
+        return start.clone();
+    };
+    let active: Vec<usize> = (0..first.margins.len())
+        .filter(|&i| first.margins[i].margin.abs() < NEAR_ACTIVE)
+        .collect();
+    let residual = |x: &[f64]| -> Option<DVector<f64>> {
+        let ev = merit.design(x).ok()?;
+        Some(DVector::from_iterator(
+            active.len(),
+            active.iter().map(|&i| ev.margins[i].margin),
+        ))
+    };
+    if !active.is_empty() && !free.is_empty() {
+        for _ in 0..NEWTON_ITERATIONS {
+            let Some(r) = residual(&x) else { break };
+            if r.amax() < RESIDUAL {
+                break;
+            }
+            let mut jacobian = DMatrix::zeros(active.len(), free.len());
+            for (col, &j) in free.iter().enumerate() {
+                let (mut up, mut down) = (x.clone(), x.clone());
+                up[j] += STEP;
+                down[j] -= STEP;
+                let (Some(ru), Some(rd)) = (residual(&up), residual(&down)) else {
+                    return merit.trial(&x);
+                };
+                jacobian.set_column(col, &((ru - rd) / (2.0 * STEP)));
+            }
+            let Ok(step) = jacobian.svd(true, true).solve(&(-r), 1e-12) else {
+                break;
+            };
+            for (col, &j) in free.iter().enumerate() {
+                x[j] = (x[j] + step[col]).clamp(0.0, 1.0);
+            }
+        }
+    }
+    merit.trial(&x)
+}
+
+/// The last feasible point on the segment from `feasible` toward `target`.
+fn pull_back(merit: &Merit, feasible: &Trial, target: &Trial) -> Trial {
+    let point = |t: f64| -> Vec<f64> {
+        feasible
+            .unit
+            .iter()
+            .zip(&target.unit)
+            .map(|(a, b)| a + t * (b - a))
+            .collect()
+    };
+    let (mut lo, mut hi) = (0.0, 1.0);
+    let mut landed = feasible.clone();
+    for _ in 0..BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        let trial = merit.trial(&point(mid));
+        if trial.feasible {
+            lo = mid;
+            landed = trial;
+        } else {
+            hi = mid;
+        }
+    }
+    landed
+}

@@ -1,0 +1,139 @@
+//! The function every optimiser minimises: the objective (negated when maximised) plus an
+//! exact penalty on constraint violation, evaluated on the unit box of the design space. It
+//! also records every evaluation, so the best feasible design seen by any optimiser is kept.
+
+use super::space::SearchSpace;
+use crate::evaluate::{assembly_slack_mm, evaluate, Evaluation};
+use crate::problem::{Objective, Problem};
+use argmin::core::{CostFunction, Error};
+use std::cell::{Cell, RefCell};
+use std::rc::Rc;
+
+/// Penalty weight per unit of violation (deg, mm or ratio). Larger than any Lagrange
+/// multiplier of these problems, so the penalised minimum is the constrained one.
+pub const PENALTY: f64 = 1e3;
+/// Added to the merit of a design that cannot be assembled over the whole turn.
+pub const UNASSEMBLED: f64 = 1e7;
+
+/// One evaluated point of the search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trial {
+    /// Position in the unit box.
+    pub unit: Vec<f64>,
+    pub merit: f64,
+    /// Objective value, `None` if the design could not be evaluated.
+    pub objective: Option<f64>,
+    pub feasible: bool,
+}
+
+/// Everything the search has seen.
+#[derive(Debug, Default)]
+pub struct Record {
+    pub best_merit: Option<Trial>,
+    pub best_feasible: Option<Trial>,
+    /// (evaluations so far, best feasible objective) at each improvement.
+    pub feasible_progress: Vec<(usize, f64)>,
+}
+
+/// The penalised objective over the unit box.
+pub struct Merit<'a> {
+    pub problem: &'a Problem,
+    pub space: &'a SearchSpace,
+    pub objective: Objective,
+    pub evaluations: Rc<Cell<usize>>,
+    pub record: RefCell<Record>,
+}
+
+impl<'a> Merit<'a> {
+    pub fn new(problem: &'a Problem, space: &'a SearchSpace, objective: Objective) -> Self {
+        Merit {
+            problem,
+            space,
+            objective,
+            evaluations: Rc::new(Cell::new(0)),
+            record: RefCell::new(Record::default()),
+        }
+    }
+
+    /// Evaluate the design at `unit` (clamped into the box) without recording it.
+    pub fn design(&self, unit: &[f64]) -> Result<Evaluation, crate::evaluate::EvaluationError> {
+        let spec = self
+            .space
+            .spec(&self.problem.mechanism, &self.space.clamp(unit));
+        evaluate(&spec, &self.problem.constraints, &self.problem.analysis)
+    }
+
+    /// Evaluate and record one point.
+    pub fn trial(&self, unit: &[f64]) -> Trial {
+        let n = self.evaluations.get() + 1;
+        self.evaluations.set(n);
+        let inside = self.space.clamp(unit);
+        let outside: f64 = unit.iter().zip(&inside).map(|(u, c)| (u - c).abs()).sum();
+        let spec = self.space.spec(&self.problem.mechanism, &inside);
+        let sense = if self.objective.maximizes() {
+            -1.0
+        } else {
+            1.0
+        };
+        let trial = match evaluate(&spec, &self.problem.constraints, &self.problem.analysis) {
+            Ok(ev) => {
+                let objective = ev.objective(self.objective);
+                let violation: f64 = ev.margins.iter().map(|m| (-m.margin).max(0.0)).sum();
+                Trial {
+                    unit: inside,
+                    merit: sense * objective + PENALTY * (violation + outside),
+                    objective: Some(objective),
+                    feasible: ev.feasible(),
+                }
+            }
+            Err(_) => {
+                let slack = assembly_slack_mm(&spec, self.problem.analysis.steps);
+                Trial {
+                    unit: inside,
+                    merit: UNASSEMBLED + PENALTY * ((-slack).max(0.0) + outside),
+                    objective: None,
+                    feasible: false,
+                }
+            }
+        };
+        self.remember(&trial, n);
+        trial
+    }
+
+    fn remember(&self, trial: &Trial, evaluations: usize) {
+        let mut record = self.record.borrow_mut();
+        if record
+            .best_merit
+            .as_ref()
+            .is_none_or(|b| trial.merit < b.merit)
+        {
+            record.best_merit = Some(trial.clone());
+        }
+        if let (true, Some(objective)) = (trial.feasible, trial.objective) {
+            let better = |b: &Trial| {
+                let best = b.objective.unwrap_or(f64::NAN);
+                if self.objective.maximizes() {
+                    objective > best
+                } else {
+                    objective < best
+                }
+            };
+            if record.best_feasible.as_ref().is_none_or(better) {
+                record.best_feasible = Some(trial.clone());
+                record.feasible_progress.push((evaluations, objective));
+            }
+        }
+    }
+}
+
+/// The merit as an argmin problem, borrowed for one solver run.
+pub struct MeritProblem<'m, 'a>(pub &'m Merit<'a>);
+
+impl CostFunction for MeritProblem<'_, '_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, unit: &Vec<f64>) -> Result<f64, Error> {
+        Ok(self.0.trial(unit).merit)
+    }
+}

@@ -1,0 +1,171 @@
+//! Design search: a problem's design variables are searched by the chosen optimiser over the
+//! penalised objective ([`merit`]); the best feasible design seen is then moved onto the
+//! boundary of any constraint it had to cross ([`Study::run`]), so active constraints hold
+//! exactly and an infeasible design is never reported as feasible.
+
+pub mod drivers;
+pub mod history;
+pub mod landing;
+pub mod merit;
+pub mod space;
+
+use crate::constraints::Margin;
+use crate::evaluate::{evaluate, Evaluation, EvaluationError};
+use crate::problem::{OptimizerSpec, Problem};
+use drivers::Search;
+use history::HistoryPoint;
+use merit::Merit;
+use serde::Serialize;
+use space::SearchSpace;
+use std::time::{Duration, Instant};
+
+/// Margins within this distance of zero (in their own unit: deg, mm or ratio) are reported
+/// as active.
+pub const ACTIVE_TOLERANCE: f64 = 1e-4;
+
+/// A problem analysed, and optimised when it asks for it.
+#[derive(Debug, Clone)]
+pub struct Study {
+    pub problem: Problem,
+    pub nominal: Evaluation,
+    pub search: Option<SearchResult>,
+}
+
+/// What the design search found.
+#[derive(Debug, Clone)]
+pub struct SearchResult {
+    pub best: Evaluation,
+    pub objective: f64,
+    pub feasible: bool,
+    pub variables: Vec<VariableValue>,
+    pub optimizer: String,
+    pub seed: u64,
+    pub runs: usize,
+    pub evaluations: usize,
+    pub wall_time: Duration,
+    pub history: Vec<HistoryPoint>,
+    /// (evaluations, best feasible objective) at each improvement.
+    pub feasible_progress: Vec<(usize, f64)>,
+}
+
+/// A design variable's value at the optimum, in file units.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VariableValue {
+    pub name: String,
+    pub value: f64,
+    pub min: f64,
+    pub max: f64,
+    /// "lower", "upper" or none.
+    pub at_bound: Option<&'static str>,
+}
+
+impl SearchResult {
+    /// Margins of the best design that are active (within [`ACTIVE_TOLERANCE`] of zero).
+    pub fn active_constraints(&self) -> Vec<&Margin> {
+        self.best
+            .margins
+            .iter()
+            .filter(|m| m.is_active(ACTIVE_TOLERANCE))
+            .collect()
+    }
+}
+
+/// Why a study cannot be run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StudyError {
+    #[error("nominal design: {0}")]
+    Nominal(EvaluationError),
+}
+
+impl Study {
+    /// Analyse the nominal design and, when the problem has an `optimize` section, search.
+    pub fn run(problem: &Problem) -> Result<Study, StudyError> {
+        let nominal = evaluate(&problem.mechanism, &problem.constraints, &problem.analysis)
+            .map_err(StudyError::Nominal)?;
+        let search = problem.optimize.as_ref().map(|_| search(problem, &nominal));
+        Ok(Study {
+            problem: problem.clone(),
+            nominal,
+            search,
+        })
+    }
+
+    /// Only the nominal design.
+    pub fn analyze(problem: &Problem) -> Result<Study, StudyError> {
+        let nominal = evaluate(&problem.mechanism, &problem.constraints, &problem.analysis)
+            .map_err(StudyError::Nominal)?;
+        Ok(Study {
+            problem: problem.clone(),
+            nominal,
+            search: None,
+        })
+    }
+}
+
+fn search(problem: &Problem, nominal: &Evaluation) -> SearchResult {
+    let spec = problem
+        .optimize
+        .as_ref()
+        .expect("search needs an optimize section");
+    let started = Instant::now();
+    let space = SearchSpace::new(&spec.variables);
+    let mut search = Search::new(Merit::new(problem, &space, spec.objective));
+    let nominal_unit = space.nominal_unit(&problem.mechanism);
+    match spec.optimizer {
+        OptimizerSpec::Grid {
+            points_per_variable,
+            polish,
+        } => search.grid(points_per_variable, polish, 2000),
+        OptimizerSpec::NelderMead {
+            starts,
+            max_iterations,
+        } => search.multi_start(nominal_unit, starts, max_iterations, spec.seed),
+        OptimizerSpec::ParticleSwarm {
+            particles,
+            iterations,
+            starts,
+            polish,
+        } => search.particle_swarm(particles, iterations, starts, polish, spec.seed, 2000),
+    }
+    let best = landing::land(&search.merit);
+    let merit = &search.merit;
+    let record = merit.record.borrow();
+    let evaluation = merit.design(&best.unit).unwrap_or_else(|_| nominal.clone());
+    let history = search.history.borrow().clone();
+    let values = space.values(&best.unit);
+    let variables = space
+        .variables
+        .iter()
+        .zip(values)
+        .map(|(v, value)| {
+            let span = (v.max - v.min).abs().max(1e-12);
+            let at_bound = if (value - v.min).abs() <= 1e-6 * span {
+                Some("lower")
+            } else if (v.max - value).abs() <= 1e-6 * span {
+                Some("upper")
+            } else {
+                None
+            };
+            VariableValue {
+                name: v.name.clone(),
+                value,
+                min: v.min,
+                max: v.max,
+                at_bound,
+            }
+        })
+        .collect();
+    SearchResult {
+        objective: evaluation.objective(spec.objective),
+        feasible: best.feasible && evaluation.feasible(),
+        best: evaluation,
+        variables,
+        optimizer: spec.optimizer.name().to_string(),
+        seed: spec.seed,
+        runs: search.runs(),
+        evaluations: merit.evaluations.get(),
+        wall_time: started.elapsed(),
+        history,
+        feasible_progress: record.feasible_progress.clone(),
+    }
+}

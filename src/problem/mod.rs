@@ -1,0 +1,604 @@
+//! Problem files: the TOML schema (serde, unknown keys rejected), validation with errors that
+//! name the field and its line, and the conversion from file units (mm, deg, Hz) to SI, done
+//! once, here.
+
+pub mod location;
+
+use crate::constraints::Constraint;
+use crate::linkage::fourbar::{AttachedPoint, Circuit, FourBar};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A validated problem.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    pub name: String,
+    pub description: String,
+    /// The file it came from, if any.
+    pub path: Option<PathBuf>,
+    pub mechanism: MechanismSpec,
+    pub analysis: AnalysisSettings,
+    pub constraints: Vec<Constraint>,
+    pub optimize: Option<OptimizeSpec>,
+}
+
+/// The file as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ProblemFile {
+    name: String,
+    #[serde(default)]
+    description: String,
+    mechanism: MechanismSpec,
+    #[serde(default)]
+    analysis: AnalysisSettings,
+    #[serde(default)]
+    constraints: Vec<Constraint>,
+    optimize: Option<OptimizeSpec>,
+}
+
+/// A mechanism's nominal dimensions in file units (`kind = "..."`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum MechanismSpec {
+    FourBar(FourBarSpec),
+}
+
+/// A four-bar flapping linkage, file units.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FourBarSpec {
+    pub crank_mm: f64,
+    pub coupler_mm: f64,
+    pub rocker_mm: f64,
+    pub ground_mm: f64,
+    /// Direction of the ground line O2 -> O4 from horizontal (toward the wing tip), deg.
+    #[serde(default)]
+    pub ground_angle_deg: f64,
+    #[serde(default = "default_circuit")]
+    pub circuit: Circuit,
+    /// Direction of the wing spar relative to the rocker line O4 -> B, deg.
+    #[serde(default)]
+    pub spar_offset_deg: f64,
+    /// Distance from O4 to the wing-spar point T (default: the rocker length), mm.
+    #[serde(default)]
+    pub wing_length_mm: Option<f64>,
+    #[serde(default)]
+    pub coupler_points: Vec<PointSpec>,
+    #[serde(default)]
+    pub rocker_points: Vec<PointSpec>,
+}
+
+fn default_circuit() -> Circuit {
+    Circuit::Open
+}
+
+/// A named point fixed to a link: `along_mm` on the link's line, `across_mm` to its left.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointSpec {
+    pub name: String,
+    pub along_mm: f64,
+    #[serde(default)]
+    pub across_mm: f64,
+}
+
+/// How the cycle is sampled.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnalysisSettings {
+    /// Crank-angle samples per turn (extremes are refined between samples).
+    #[serde(default = "default_steps")]
+    pub steps: usize,
+    /// Crank turns per second, for time axes and rates.
+    #[serde(default = "default_frequency")]
+    pub frequency_hz: f64,
+}
+
+fn default_steps() -> usize {
+    360
+}
+
+fn default_frequency() -> f64 {
+    1.0
+}
+
+impl Default for AnalysisSettings {
+    fn default() -> Self {
+        AnalysisSettings {
+            steps: default_steps(),
+            frequency_hz: default_frequency(),
+        }
+    }
+}
+
+/// The design search.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OptimizeSpec {
+    pub objective: Objective,
+    pub variables: Vec<Variable>,
+    pub optimizer: OptimizerSpec,
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// What the search maximises or minimises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Objective {
+    /// Flap range, deg (maximised).
+    MaximizeFlapRange,
+    /// Largest departure of the transmission angle from 90 deg over the cycle (minimised).
+    MinimizeTransmissionDeviation,
+}
+
+impl Objective {
+    pub fn maximizes(self) -> bool {
+        matches!(self, Objective::MaximizeFlapRange)
+    }
+
+    pub fn describe(self) -> &'static str {
+        match self {
+            Objective::MaximizeFlapRange => "maximise the flap range (deg)",
+            Objective::MinimizeTransmissionDeviation => {
+                "minimise the largest departure of the transmission angle from 90 deg (deg)"
+            }
+        }
+    }
+}
+
+/// A design variable: a mechanism key (`coupler_mm`, `ground_angle_deg`, ...) with bounds in
+/// that key's unit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Variable {
+    pub name: String,
+    pub min: f64,
+    pub max: f64,
+}
+
+/// The optimiser and its settings (`kind = "..."`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum OptimizerSpec {
+    /// Every point of an equally spaced grid (the seed's own method), best one polished by
+    /// Nelder-Mead when `polish`.
+    Grid {
+        #[serde(default = "default_grid_points")]
+        points_per_variable: usize,
+        #[serde(default = "default_true")]
+        polish: bool,
+    },
+    /// Nelder-Mead from `starts` seeded random points.
+    NelderMead {
+        #[serde(default = "default_starts")]
+        starts: usize,
+        #[serde(default = "default_nm_iterations")]
+        max_iterations: u64,
+    },
+    /// Particle swarm, best particle polished by Nelder-Mead when `polish`.
+    ParticleSwarm {
+        #[serde(default = "default_particles")]
+        particles: usize,
+        #[serde(default = "default_pso_iterations")]
+        iterations: u64,
+        #[serde(default = "default_one")]
+        starts: usize,
+        #[serde(default = "default_true")]
+        polish: bool,
+    },
+}
+
+fn default_grid_points() -> usize {
+    21
+}
+fn default_true() -> bool {
+    true
+}
+fn default_starts() -> usize {
+    12
+}
+fn default_one() -> usize {
+    1
+}
+fn default_nm_iterations() -> u64 {
+    2000
+}
+fn default_particles() -> usize {
+    40
+}
+fn default_pso_iterations() -> u64 {
+    150
+}
+
+impl OptimizerSpec {
+    pub fn name(&self) -> &'static str {
+        match self {
+            OptimizerSpec::Grid { .. } => "grid",
+            OptimizerSpec::NelderMead { .. } => "nelder_mead",
+            OptimizerSpec::ParticleSwarm { .. } => "particle_swarm",
+        }
+    }
+}
+
+/// A problem-file error: the file, the line where known, the field, and what is wrong.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub struct ProblemError {
+    pub file: String,
+    pub line: Option<usize>,
+    pub field: String,
+    pub message: String,
+}
+
+impl fmt::Display for ProblemError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(line) => write!(f, "{}:{}: ", self.file, line)?,
+            None => write!(f, "{}: ", self.file)?,
+        }
+        if self.field.is_empty() {
+            write!(f, "{}", self.message)
+        } else {
+            write!(f, "{}: {}", self.field, self.message)
+        }
+    }
+}
+
+/// A field-level complaint found during validation, before its line is looked up.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldError {
+    pub field: String,
+    pub message: String,
+}
+
+fn field(field: impl Into<String>, message: impl Into<String>) -> FieldError {
+    FieldError {
+        field: field.into(),
+        message: message.into(),
+    }
+}
+
+impl Problem {
+    /// Read and validate a problem file.
+    pub fn load(path: &Path) -> Result<Problem, ProblemError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| ProblemError {
+            file: file.clone(),
+            line: None,
+            field: String::new(),
+            message: format!("cannot read: {e}"),
+        })?;
+        let mut problem = Problem::parse(&text, &file)?;
+        problem.path = Some(path.to_path_buf());
+        Ok(problem)
+    }
+
+    /// Parse and validate problem-file text; `file` names it in errors.
+    pub fn parse(text: &str, file: &str) -> Result<Problem, ProblemError> {
+        let raw: ProblemFile = toml::from_str(text).map_err(|e| {
+            let line = e.span().map(|s| location::line_of(text, s.start));
+            ProblemError {
+                file: file.into(),
+                line,
+                field: String::new(),
+                message: one_line(e.message()),
+            }
+        })?;
+        let problem = Problem {
+            name: raw.name,
+            description: raw.description,
+            path: None,
+            mechanism: raw.mechanism,
+            analysis: raw.analysis,
+            constraints: raw.constraints,
+            optimize: raw.optimize,
+        };
+        problem.validate().map_err(|e| ProblemError {
+            file: file.into(),
+            line: location::line_of_path(text, &e.field),
+            field: e.field,
+            message: e.message,
+        })?;
+        Ok(problem)
+    }
+
+    fn validate(&self) -> Result<(), FieldError> {
+        if self.name.trim().is_empty()
+            || self.name.contains(['/', '\\'])
+            || self.name.starts_with('.')
+        {
+            return Err(field(
+                "name",
+                "must be a plain, non-empty name (it names the report folder)",
+            ));
+        }
+        self.mechanism.validate()?;
+        if !(3..=100_000).contains(&self.analysis.steps) {
+            return Err(field(
+                "analysis.steps",
+                format!("must be between 3 and 100000, got {}", self.analysis.steps),
+            ));
+        }
+        let f = self.analysis.frequency_hz;
+        if !(f.is_finite() && f > 0.0) {
+            return Err(field(
+                "analysis.frequency_hz",
+                format!("must be a positive frequency in Hz, got {f}"),
+            ));
+        }
+        for (i, c) in self.constraints.iter().enumerate() {
+            c.validate()
+                .map_err(|m| field(format!("constraints[{i}]"), m))?;
+        }
+        if let Some(opt) = &self.optimize {
+            opt.validate(&self.mechanism)?;
+        }
+        Ok(())
+    }
+}
+
+fn one_line(message: &str) -> String {
+    message.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+fn positive(name: &str, value: f64) -> Result<f64, FieldError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(field(
+            format!("mechanism.{name}"),
+            format!("must be a positive length in mm, got {value}"),
+        ))
+    }
+}
+
+fn finite(name: &str, value: f64) -> Result<f64, FieldError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(field(
+            format!("mechanism.{name}"),
+            format!("must be a finite number, got {value}"),
+        ))
+    }
+}
+
+impl MechanismSpec {
+    fn validate(&self) -> Result<(), FieldError> {
+        match self {
+            MechanismSpec::FourBar(spec) => spec.validate(),
+        }
+    }
+
+    /// Names of the keys a design variable may set.
+    pub fn parameter_names(&self) -> &'static [&'static str] {
+        match self {
+            MechanismSpec::FourBar(_) => &FourBarSpec::PARAMETERS,
+        }
+    }
+
+    /// A key's value in file units.
+    pub fn parameter(&self, name: &str) -> Option<f64> {
+        match self {
+            MechanismSpec::FourBar(spec) => spec.parameter(name),
+        }
+    }
+
+    /// The same mechanism with one key changed.
+    pub fn with_parameter(&self, name: &str, value: f64) -> Option<MechanismSpec> {
+        match self {
+            MechanismSpec::FourBar(spec) => {
+                let mut s = spec.clone();
+                *s.parameter_mut(name)? = value;
+                Some(MechanismSpec::FourBar(s))
+            }
+        }
+    }
+
+    pub fn kind(&self) -> &'static str {
+        match self {
+            MechanismSpec::FourBar(_) => "four_bar",
+        }
+    }
+}
+
+impl FourBarSpec {
+    pub const PARAMETERS: [&'static str; 7] = [
+        "crank_mm",
+        "coupler_mm",
+        "rocker_mm",
+        "ground_mm",
+        "ground_angle_deg",
+        "spar_offset_deg",
+        "wing_length_mm",
+    ];
+
+    pub fn parameter(&self, name: &str) -> Option<f64> {
+        Some(match name {
+            "crank_mm" => self.crank_mm,
+            "coupler_mm" => self.coupler_mm,
+            "rocker_mm" => self.rocker_mm,
+            "ground_mm" => self.ground_mm,
+            "ground_angle_deg" => self.ground_angle_deg,
+            "spar_offset_deg" => self.spar_offset_deg,
+            "wing_length_mm" => self.wing_length_mm.unwrap_or(self.rocker_mm),
+            _ => return None,
+        })
+    }
+
+    fn parameter_mut(&mut self, name: &str) -> Option<&mut f64> {
+        Some(match name {
+            "crank_mm" => &mut self.crank_mm,
+            "coupler_mm" => &mut self.coupler_mm,
+            "rocker_mm" => &mut self.rocker_mm,
+            "ground_mm" => &mut self.ground_mm,
+            "ground_angle_deg" => &mut self.ground_angle_deg,
+            "spar_offset_deg" => &mut self.spar_offset_deg,
+            "wing_length_mm" => {
+                let current = self.wing_length_mm.unwrap_or(self.rocker_mm);
+                self.wing_length_mm.insert(current)
+            }
+            _ => return None,
+        })
+    }
+
+    fn validate(&self) -> Result<(), FieldError> {
+        positive("crank_mm", self.crank_mm)?;
+        positive("coupler_mm", self.coupler_mm)?;
+        positive("rocker_mm", self.rocker_mm)?;
+        positive("ground_mm", self.ground_mm)?;
+        finite("ground_angle_deg", self.ground_angle_deg)?;
+        finite("spar_offset_deg", self.spar_offset_deg)?;
+        if let Some(w) = self.wing_length_mm {
+            positive("wing_length_mm", w)?;
+        }
+        let mut names = vec!["O2", "O4", "A", "B", "T"]
+            .into_iter()
+            .map(String::from)
+            .collect::<Vec<_>>();
+        for (list, points) in [
+            ("coupler_points", &self.coupler_points),
+            ("rocker_points", &self.rocker_points),
+        ] {
+            for (i, p) in points.iter().enumerate() {
+                let at = |k: &str| format!("mechanism.{list}[{i}].{k}");
+                if names.contains(&p.name) {
+                    return Err(field(
+                        at("name"),
+                        format!("duplicate point name '{}'", p.name),
+                    ));
+                }
+                names.push(p.name.clone());
+                if !p.along_mm.is_finite() {
+                    return Err(field(at("along_mm"), "must be finite"));
+                }
+                if !p.across_mm.is_finite() {
+                    return Err(field(at("across_mm"), "must be finite"));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// SI dimensions.
+    pub fn to_four_bar(&self) -> FourBar {
+        let mm = 1e-3;
+        let points = |v: &[PointSpec]| {
+            v.iter()
+                .map(|p| AttachedPoint {
+                    name: p.name.clone(),
+                    along: p.along_mm * mm,
+                    across: p.across_mm * mm,
+                })
+                .collect()
+        };
+        FourBar {
+            crank: self.crank_mm * mm,
+            coupler: self.coupler_mm * mm,
+            rocker: self.rocker_mm * mm,
+            ground: self.ground_mm * mm,
+            ground_angle: self.ground_angle_deg.to_radians(),
+            circuit: self.circuit,
+            spar_offset: self.spar_offset_deg.to_radians(),
+            wing_length: self.wing_length_mm.unwrap_or(self.rocker_mm) * mm,
+            coupler_points: points(&self.coupler_points),
+            rocker_points: points(&self.rocker_points),
+        }
+    }
+}
+
+impl OptimizeSpec {
+    fn validate(&self, mechanism: &MechanismSpec) -> Result<(), FieldError> {
+        if self.variables.is_empty() {
+            return Err(field(
+                "optimize.variables",
+                "name at least one design variable",
+            ));
+        }
+        for (i, v) in self.variables.iter().enumerate() {
+            let at = |k: &str| format!("optimize.variables[{i}].{k}");
+            if mechanism.parameter(&v.name).is_none() {
+                return Err(field(
+                    at("name"),
+                    format!(
+                        "unknown design variable '{}' (one of: {})",
+                        v.name,
+                        mechanism.parameter_names().join(", ")
+                    ),
+                ));
+            }
+            if self.variables[..i].iter().any(|w| w.name == v.name) {
+                return Err(field(at("name"), format!("'{}' is listed twice", v.name)));
+            }
+            if !v.min.is_finite() {
+                return Err(field(at("min"), format!("must be finite, got {}", v.min)));
+            }
+            if !v.max.is_finite() {
+                return Err(field(at("max"), format!("must be finite, got {}", v.max)));
+            }
+            if v.min > v.max {
+                return Err(field(
+                    at("min"),
+                    format!("lower bound {} is above upper bound {}", v.min, v.max),
+                ));
+            }
+            if v.name.ends_with("_mm") && v.min <= 0.0 {
+                return Err(field(
+                    at("min"),
+                    format!("a length bound must be positive, got {}", v.min),
+                ));
+            }
+        }
+        let bad = |k: &str, m: String| Err(field(format!("optimize.optimizer.{k}"), m));
+        match self.optimizer {
+            OptimizerSpec::Grid {
+                points_per_variable,
+                ..
+            } => {
+                let total = (points_per_variable as f64).powi(self.variables.len() as i32);
+                if points_per_variable < 2 {
+                    return bad(
+                        "points_per_variable",
+                        format!("must be at least 2, got {points_per_variable}"),
+                    );
+                }
+                if total > 5e7 {
+                    return bad(
+                        "points_per_variable",
+                        format!("{total:.0} grid points is more than 50 million"),
+                    );
+                }
+            }
+            OptimizerSpec::NelderMead {
+                starts,
+                max_iterations,
+            } => {
+                if starts == 0 {
+                    return bad("starts", "must be at least 1".into());
+                }
+                if max_iterations == 0 {
+                    return bad("max_iterations", "must be at least 1".into());
+                }
+            }
+            OptimizerSpec::ParticleSwarm {
+                particles,
+                iterations,
+                starts,
+                ..
+            } => {
+                if particles < 2 {
+                    return bad("particles", format!("must be at least 2, got {particles}"));
+                }
+                if iterations == 0 {
+                    return bad("iterations", "must be at least 1".into());
+                }
+                if starts == 0 {
+                    return bad("starts", "must be at least 1".into());
+                }
+            }
+        }
+        Ok(())
+    }
+}
