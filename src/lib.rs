@@ -11,3 +11,4 @@ pub mod evaluate;
 pub mod linkage;
 pub mod optimize;
 pub mod problem;
+pub mod report;
