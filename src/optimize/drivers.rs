@@ -77,7 +77,7 @@ impl<'a> Search<'a> {
     }
 
     /// Nelder-Mead from `start`, restarted from its own result with a shrinking simplex until
-    /// the merit stops improving.
+    /// the merit stops improving, then the constrained SQP refinement from the result.
     pub fn polish(&mut self, start: &[f64], edge: f64, max_iterations: u64) -> Vec<f64> {
         let mut best = start.to_vec();
         let mut best_merit = self.merit.trial(&best).merit;
@@ -98,7 +98,7 @@ impl<'a> Search<'a> {
             }
             edge *= 0.1;
         }
-        best
+        super::sqp::refine(&self.merit, &best)
     }
 
     /// Nelder-Mead from `starts` points: the nominal design (when given) and seeded random ones.

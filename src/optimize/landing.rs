@@ -1,7 +1,7 @@
 //! The last step of every search: put the design exactly on the constraints and bounds it
 //! presses against. A penalty optimiser stops a hair inside or outside them; here the
 //! variables that are within a whisker of a bound are set onto it, the near-zero margins are
-//! driven to zero by Gauss-Newton steps on the remaining variables (minimum-norm, finite-
+//! driven to 1e-10 by Gauss-Newton steps on the remaining variables (minimum-norm, finite-
 //! difference Jacobian), and if a margin is left a rounding error below zero the design is
 //! pulled back along the segment from the best feasible design seen until it holds. The
 //! result is never less feasible than the best design the search saw.
@@ -11,8 +11,11 @@ use nalgebra::{DMatrix, DVector};
 
 /// Unit-box distance under which a variable is put onto its bound.
 const SNAP: f64 = 1e-4;
-/// Margins (deg, mm or ratio) this close to zero are driven to zero.
+/// Margins (deg, mm or ratio) this close to zero are taken as active.
 const NEAR_ACTIVE: f64 = 1e-3;
+/// Near-active margins are driven to this value rather than to zero, so that rounding in the
+/// last step cannot leave one a hair below zero.
+const LANDING_MARGIN: f64 = 1e-10;
 /// Gauss-Newton iterations at most, and the residual at which they stop.
 const NEWTON_ITERATIONS: usize = 12;
 const RESIDUAL: f64 = 1e-12;
@@ -33,24 +36,28 @@ pub fn land(merit: &Merit) -> Trial {
         )
     };
     let settled = settle(merit, &best);
-    let candidates = [Some(settled.clone()), Some(best.clone())];
+    if std::env::var_os("FS_DEBUG").is_some() { let ev = merit.design(&settled.unit); eprintln!("settled {:?} {} {} best {:?} {}", settled.unit, settled.merit, settled.feasible, best.unit, best.merit); if let Ok(ev) = ev { for m in ev.margins { eprintln!("   {} {:e}", m.name, m.margin); } } }
     let mut chosen = feasible.clone();
-    for c in candidates.into_iter().flatten() {
-        let c = if c.feasible {
-            c
+    // The settled design comes first and keeps its place against a merit better only by the
+    // landing margin's rounding: it sits exactly on its bounds.
+    let tie = 1e-9 * (1.0 + best.merit.abs());
+    for (candidate, slack) in [(settled, tie), (best.clone(), 0.0)] {
+        let c = if candidate.feasible {
+            candidate
         } else if let Some(f) = &feasible {
-            pull_back(merit, f, &c)
+            pull_back(merit, f, &candidate)
         } else {
             continue;
         };
-        if c.feasible && chosen.as_ref().is_none_or(|b| c.merit <= b.merit) {
+        if c.feasible && chosen.as_ref().is_none_or(|b| c.merit <= b.merit + slack) {
             chosen = Some(c);
         }
     }
     chosen.unwrap_or(best)
 }
 
-/// Snap near-bound variables and drive the near-active margins of `start` to zero.
+/// Snap near-bound variables and drive the near-active margins of `start` to
+/// [`LANDING_MARGIN`].
 fn settle(merit: &Merit, start: &Trial) -> Trial {
     let mut x: Vec<f64> = start
         .unit
@@ -76,7 +83,7 @@ fn settle(merit: &Merit, start: &Trial) -> Trial {
         let ev = merit.design(x).ok()?;
         Some(DVector::from_iterator(
             active.len(),
-            active.iter().map(|&i| ev.margins[i].margin),
+            active.iter().map(|&i| ev.margins[i].margin - LANDING_MARGIN),
         ))
     };
     if !active.is_empty() && !free.is_empty() {

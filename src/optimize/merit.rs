@@ -65,39 +65,51 @@ impl<'a> Merit<'a> {
 
     /// Evaluate and record one point.
     pub fn trial(&self, unit: &[f64]) -> Trial {
+        self.assess(unit).0
+    }
+
+    /// Evaluate and record one point, keeping the evaluation (`None` when the design cannot be
+    /// assembled over the whole turn).
+    pub fn assess(&self, unit: &[f64]) -> (Trial, Option<Evaluation>) {
         let n = self.evaluations.get() + 1;
         self.evaluations.set(n);
         let inside = self.space.clamp(unit);
         let outside: f64 = unit.iter().zip(&inside).map(|(u, c)| (u - c).abs()).sum();
         let spec = self.space.spec(&self.problem.mechanism, &inside);
-        let sense = if self.objective.maximizes() {
-            -1.0
-        } else {
-            1.0
-        };
-        let trial = match evaluate(&spec, &self.problem.constraints, &self.problem.analysis) {
+        let (trial, evaluation) = match evaluate(&spec, &self.problem.constraints, &self.problem.analysis) {
             Ok(ev) => {
                 let objective = ev.objective(self.objective);
                 let violation: f64 = ev.margins.iter().map(|m| (-m.margin).max(0.0)).sum();
-                Trial {
+                let trial = Trial {
                     unit: inside,
-                    merit: sense * objective + PENALTY * (violation + outside),
+                    merit: self.sense() * objective + PENALTY * (violation + outside),
                     objective: Some(objective),
                     feasible: ev.feasible(),
-                }
+                };
+                (trial, Some(ev))
             }
             Err(_) => {
                 let slack = assembly_slack_mm(&spec, self.problem.analysis.steps);
-                Trial {
+                let trial = Trial {
                     unit: inside,
                     merit: UNASSEMBLED + PENALTY * ((-slack).max(0.0) + outside),
                     objective: None,
                     feasible: false,
-                }
+                };
+                (trial, None)
             }
         };
         self.remember(&trial, n);
-        trial
+        (trial, evaluation)
+    }
+
+    /// +1 for a minimised objective, -1 for a maximised one: merit = sense * objective + ...
+    pub fn sense(&self) -> f64 {
+        if self.objective.maximizes() {
+            -1.0
+        } else {
+            1.0
+        }
     }
 
     fn remember(&self, trial: &Trial, evaluations: usize) {

@@ -8,6 +8,7 @@ pub mod history;
 pub mod landing;
 pub mod merit;
 pub mod space;
+pub mod sqp;
 
 use crate::constraints::Margin;
 use crate::evaluate::{evaluate, Evaluation, EvaluationError};
