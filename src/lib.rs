@@ -6,6 +6,7 @@
 //! [`report`] (Markdown, SVG, JSON). See ARCHITECTURE.md.
 
 pub mod analysis;
+pub mod cli;
 pub mod constraints;
 pub mod evaluate;
 pub mod linkage;

@@ -1,21 +1,95 @@
-fn main() {
-    let p =
-        flapsynth::problem::Problem::load(std::path::Path::new(&std::env::args().nth(1).unwrap()))
-            .unwrap_or_else(|e| {
-                eprintln!("{e}");
-                std::process::exit(2)
-            });
-    let s = flapsynth::optimize::Study::run(&p).unwrap();
-    let r = s.search.unwrap();
-    println!(
-        "{:?} obj {} feas {} evals {} t {:?}",
-        r.variables.iter().map(|v| v.value).collect::<Vec<_>>(),
-        r.objective,
-        r.feasible,
-        r.evaluations,
-        r.wall_time
-    );
-    for m in &r.best.margins {
-        println!("{} {:.3e}", m.name, m.margin);
+//! `flapsynth`: analyse and optimise flapping-wing mechanisms from TOML problem files.
+//!
+//! Thin: argument parsing and printing; the work is in [`flapsynth::cli`]. Every failure is
+//! one `error: ` line on standard error and exit code 2.
+
+use clap::error::ErrorKind;
+use clap::{Parser, Subcommand};
+use flapsynth::cli::{self, CliError, Mode};
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Synthesis and optimisation of flapping-wing robot mechanisms.
+#[derive(Debug, Parser)]
+#[command(name = "flapsynth", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Analyse a problem's nominal design and print its figures and constraint margins.
+    Analyze {
+        /// Problem file (TOML).
+        file: PathBuf,
+        /// Print the figures as one JSON object instead of a summary.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Analyse a problem, optimise it when it has an [optimize] section, and write its report.
+    Run {
+        /// Problem file (TOML).
+        file: PathBuf,
+        /// Folder under which the report folder `<problem name>/` is written.
+        #[arg(long, value_name = "DIR", default_value = "reports")]
+        out: PathBuf,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    cli::install_panic_hook();
+    let args = match Cli::try_parse() {
+        Ok(args) => args,
+        Err(e) if !e.use_stderr() => {
+            // --help and --version: printed on standard output, exit 0.
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            eprintln!(
+                "error: {}",
+                cli::usage_error_line("error: no command given: use analyze or run")
+            );
+            return ExitCode::from(2);
+        }
+        Err(e) => {
+            eprintln!("error: {}", cli::usage_error_line(&e.to_string()));
+            return ExitCode::from(2);
+        }
+    };
+    match execute(args.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", e.one_line());
+            ExitCode::from(2)
+        }
     }
+}
+
+fn execute(command: Command) -> Result<(), CliError> {
+    let mut stdout = std::io::stdout().lock();
+    match command {
+        Command::Analyze { file, json } => {
+            let study = cli::study(&file, Mode::Analyze)?;
+            if json {
+                writeln!(stdout, "{}", cli::figures_json(&study))?;
+            } else {
+                write!(stdout, "{}", cli::summary(&study))?;
+            }
+        }
+        Command::Run { file, out, quiet } => {
+            let study = cli::study(&file, Mode::Run)?;
+            let folder = cli::write_report(&study, &out)?;
+            if !quiet {
+                writeln!(stdout, "{}", cli::run_line(&study, &folder))?;
+            }
+        }
+    }
+    stdout.flush()?;
+    Ok(())
 }

@@ -1,13 +1,15 @@
 //! Where a field sits in a problem file: a dotted path (`constraints[2].min_deg`) resolved to
-//! a 1-based line number through toml_edit's spans.
+//! a 1-based line number through toml_edit's spans, and back: the field a byte range of the
+//! file (a deserialisation error's span) is about.
 
-use toml_edit::{ImDocument, Item};
+use std::ops::Range;
+use toml_edit::{ImDocument, Item, TableLike, Value};
 
 /// 1-based line of byte `offset` in `text`.
 pub fn line_of(text: &str, offset: usize) -> usize {
-    text[..offset.min(text.len())]
-        .bytes()
-        .filter(|&b| b == b'\n')
+    text.as_bytes()[..offset.min(text.len())]
+        .iter()
+        .filter(|&&b| b == b'\n')
         .count()
         + 1
 }
@@ -107,6 +109,212 @@ fn descend_table(
     best.map(|o| line_of(text, o))
 }
 
+/// One key or array element of a document, found by [`entries`].
+struct Entry<'a> {
+    /// Dotted path, `constraints[1].kind`.
+    path: String,
+    /// The last key of the path (empty for an array element).
+    key: String,
+    key_span: Option<Range<usize>>,
+    /// The span of the value or table (a table's covers its header and its own keys).
+    span: Option<Range<usize>>,
+    value: Option<&'a Value>,
+    /// A table, an array of tables or an array.
+    is_container: bool,
+}
+
+/// Every key and array element of `table`, depth first.
+fn entries<'a>(table: &'a dyn TableLike, prefix: &str, out: &mut Vec<Entry<'a>>) {
+    for (name, _) in table.iter() {
+        let Some((key, item)) = table.get_key_value(name) else {
+            continue;
+        };
+        let path = if prefix.is_empty() {
+            name.to_string()
+        } else {
+            format!("{prefix}.{name}")
+        };
+        match item {
+            Item::Table(t) => {
+                out.push(Entry {
+                    path: path.clone(),
+                    key: name.to_string(),
+                    key_span: key.span(),
+                    span: t.span(),
+                    value: None,
+                    is_container: true,
+                });
+                entries(t, &path, out);
+            }
+            Item::ArrayOfTables(tables) => {
+                out.push(Entry {
+                    path: path.clone(),
+                    key: name.to_string(),
+                    key_span: key.span(),
+                    span: tables.span(),
+                    value: None,
+                    is_container: true,
+                });
+                for (i, t) in tables.iter().enumerate() {
+                    let path = format!("{path}[{i}]");
+                    out.push(Entry {
+                        path: path.clone(),
+                        key: String::new(),
+                        key_span: None,
+                        span: t.span(),
+                        value: None,
+                        is_container: true,
+                    });
+                    entries(t, &path, out);
+                }
+            }
+            Item::Value(v) => {
+                out.push(Entry {
+                    path: path.clone(),
+                    key: name.to_string(),
+                    key_span: key.span(),
+                    span: v.span(),
+                    value: Some(v),
+                    is_container: v.is_inline_table() || v.is_array(),
+                });
+                value_entries(v, &path, out);
+            }
+            Item::None => {}
+        }
+    }
+}
+
+fn value_entries<'a>(value: &'a Value, path: &str, out: &mut Vec<Entry<'a>>) {
+    match value {
+        Value::InlineTable(t) => entries(t, path, out),
+        Value::Array(a) => {
+            for (i, v) in a.iter().enumerate() {
+                let path = format!("{path}[{i}]");
+                out.push(Entry {
+                    path: path.clone(),
+                    key: String::new(),
+                    key_span: None,
+                    span: v.span(),
+                    value: Some(v),
+                    is_container: v.is_inline_table() || v.is_array(),
+                });
+                value_entries(v, &path, out);
+            }
+        }
+        _ => {}
+    }
+}
+
+fn contains(outer: &Option<Range<usize>>, inner: &Range<usize>) -> bool {
+    outer
+        .as_ref()
+        .is_some_and(|o| o.start <= inner.start && inner.end <= o.end)
+}
+
+/// The dotted path (`constraints[1].kind`) of the deepest key, value or table that holds the
+/// byte range `span` whole; none for the document root (or an empty range, which is how the
+/// root is reported).
+pub fn path_at(text: &str, span: Range<usize>) -> Option<String> {
+    if span.is_empty() {
+        return None;
+    }
+    let doc = ImDocument::parse(text).ok()?;
+    let mut all = Vec::new();
+    entries(doc.as_table(), "", &mut all);
+    deepest(&all, &span).map(|e| e.path.clone())
+}
+
+fn deepest<'e, 'a>(all: &'e [Entry<'a>], span: &Range<usize>) -> Option<&'e Entry<'a>> {
+    // Entries come parents first, so the last one that holds the range is the deepest.
+    all.iter()
+        .rev()
+        .find(|e| contains(&e.key_span, span) || contains(&e.span, span))
+}
+
+/// What a deserialisation message complains about, to look for inside the table it was
+/// reported on (tagged tables are read as a whole, so their errors carry the table's span).
+#[derive(Debug, PartialEq)]
+enum Culprit {
+    /// `unknown field `x``: a key.
+    Key(String),
+    /// `unknown variant `x``: a string value.
+    Variant(String),
+    /// `invalid type: string "x", ...` / `invalid value: integer `3`, ...`: a value.
+    Value(String),
+}
+
+fn culprit(message: &str) -> Option<Culprit> {
+    let quoted = |rest: &str| rest.split_once('`').map(|(x, _)| x.to_string());
+    if let Some(rest) = message.strip_prefix("unknown field `") {
+        return quoted(rest).map(Culprit::Key);
+    }
+    if let Some(rest) = message.strip_prefix("unknown variant `") {
+        return quoted(rest).map(Culprit::Variant);
+    }
+    let rest = message
+        .strip_prefix("invalid type: ")
+        .or_else(|| message.strip_prefix("invalid value: "))?;
+    let (unexpected, _) = rest.rsplit_once(", expected")?;
+    Some(Culprit::Value(unexpected.to_string()))
+}
+
+/// `value` as serde names an unexpected value in its messages.
+fn unexpected(value: &Value) -> Option<String> {
+    Some(match value {
+        Value::String(s) => format!("string {:?}", s.value()),
+        Value::Integer(i) => format!("integer `{}`", i.value()),
+        Value::Float(f) => format!("floating point `{}`", f.value()),
+        Value::Boolean(b) => format!("boolean `{}`", b.value()),
+        Value::Array(_) => "sequence".to_string(),
+        Value::InlineTable(_) => "map".to_string(),
+        Value::Datetime(_) => return None,
+    })
+}
+
+fn matches(entry: &Entry, culprit: &Culprit) -> bool {
+    match culprit {
+        Culprit::Key(k) => !entry.key.is_empty() && entry.key == *k,
+        Culprit::Variant(v) => entry.value.and_then(Value::as_str).is_some_and(|s| s == v),
+        Culprit::Value(u) => entry.value.and_then(unexpected).is_some_and(|s| s == *u),
+    }
+}
+
+/// The field a deserialisation error with byte range `span` is about, and its line. An error
+/// reported on a whole table or array of tables ("unknown field `x`", "unknown variant `x`",
+/// "invalid type: string "x"") is moved onto the one key or value inside it that the
+/// message names, when there is exactly one.
+pub fn error_field(text: &str, span: Range<usize>, message: &str) -> (String, usize) {
+    let line = line_of(text, span.start);
+    let Ok(doc) = ImDocument::parse(text) else {
+        return (String::new(), line);
+    };
+    let mut all = Vec::new();
+    entries(doc.as_table(), "", &mut all);
+    let at = if span.is_empty() {
+        None
+    } else {
+        deepest(&all, &span)
+    };
+    let on_table = at.is_none_or(|e| e.is_container && !contains(&e.key_span, &span));
+    if on_table {
+        if let Some(c) = culprit(message) {
+            let prefix = at.map(|e| e.path.as_str()).unwrap_or("");
+            let inside = |e: &&Entry| {
+                prefix.is_empty()
+                    || e.path
+                        .strip_prefix(prefix)
+                        .is_some_and(|rest| rest.starts_with(['.', '[']))
+            };
+            let mut found = all.iter().filter(inside).filter(|e| matches(e, &c));
+            if let (Some(e), None) = (found.next(), found.next()) {
+                let start = e.key_span.as_ref().or(e.span.as_ref()).map(|s| s.start);
+                return (e.path.clone(), start.map_or(line, |s| line_of(text, s)));
+            }
+        }
+    }
+    (at.map(|e| e.path.clone()).unwrap_or_default(), line)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -119,5 +327,76 @@ mod tests {
         assert_eq!(line_of_path(text, "constraints[1].min_deg"), Some(12));
         assert_eq!(line_of_path(text, "constraints[1]"), Some(10));
         assert_eq!(line_of_path(text, "nothing.here"), None);
+    }
+
+    #[test]
+    fn finds_the_field_at_an_offset() {
+        let text = "name = \"x\"\n\n[mechanism]\nkind = \"four_bar\"\ncrank_mm = -1\n\n[[constraints]]\nkind = \"a\"\n\n[[constraints]]\nkind = \"b\"\nlimits = { min_deg = 3 }\n";
+        let at = |needle: &str| {
+            let start = text.find(needle).unwrap();
+            path_at(text, start..start + needle.len())
+        };
+        assert_eq!(at("name").as_deref(), Some("name"));
+        assert_eq!(at("[mechanism]").as_deref(), Some("mechanism"));
+        assert_eq!(at("-1").as_deref(), Some("mechanism.crank_mm"));
+        assert_eq!(at("\"b\"").as_deref(), Some("constraints[1].kind"));
+        assert_eq!(at("3").as_deref(), Some("constraints[1].limits.min_deg"));
+        assert_eq!(path_at(text, 0..0), None);
+    }
+
+    #[test]
+    fn moves_unknown_fields_onto_their_key() {
+        let text = "name = \"x\"\n\n[mechanism]\nkind = \"four_bar\"\ncolour = 3\ncircuit = \"wide\"\npoints = [{ along_mm = true }]\n";
+        let table = text.find("[mechanism]").unwrap()..text.len() - 1;
+        let field = |message: &str| error_field(text, table.clone(), message);
+        assert_eq!(
+            field("unknown field `colour`, expected one of `a`"),
+            ("mechanism.colour".to_string(), 5)
+        );
+        assert_eq!(
+            field("unknown variant `wide`, expected `open`"),
+            ("mechanism.circuit".to_string(), 6)
+        );
+        assert_eq!(
+            field("invalid type: boolean `true`, expected f64"),
+            ("mechanism.points[0].along_mm".to_string(), 7)
+        );
+        assert_eq!(
+            field("invalid type: integer `3`, expected a string"),
+            ("mechanism.colour".to_string(), 5)
+        );
+        // Nothing inside names it: the table.
+        assert_eq!(
+            field("missing field `crank_mm`"),
+            ("mechanism".to_string(), 3)
+        );
+        assert_eq!(
+            field("invalid type: string \"abc\", expected f64"),
+            ("mechanism".to_string(), 3)
+        );
+        // The root.
+        assert_eq!(
+            error_field(text, 0..0, "missing field `name`"),
+            (String::new(), 1)
+        );
+    }
+
+    #[test]
+    fn finds_unknown_fields_in_an_array_of_tables() {
+        // Tagged tables in an array are reported with the span of the whole array.
+        let text = "[[constraints]]\nkind = \"a\"\n\n[[constraints]]\nkind = \"b\"\nmean_deg = 3\n";
+        let span = 0..text.len() - 1;
+        assert_eq!(
+            error_field(
+                text,
+                span.clone(),
+                "unknown field `mean_deg`, expected `min_deg`"
+            ),
+            ("constraints[1].mean_deg".to_string(), 6)
+        );
+        assert_eq!(
+            error_field(text, span, "missing field `class`"),
+            ("constraints".to_string(), 1)
+        );
     }
 }

@@ -260,9 +260,35 @@ fn field(field: impl Into<String>, message: impl Into<String>) -> FieldError {
     }
 }
 
+impl ProblemError {
+    /// An error about `field` (a dotted path such as `mechanism` or
+    /// `optimize.variables[0].min`) of the problem file `file` whose text is `text`, with the
+    /// field's line when the text has it.
+    pub fn at_field(
+        file: impl Into<String>,
+        text: &str,
+        field: impl Into<String>,
+        message: impl Into<String>,
+    ) -> ProblemError {
+        let field = field.into();
+        ProblemError {
+            file: file.into(),
+            line: location::line_of_path(text, &field),
+            field,
+            message: message.into(),
+        }
+    }
+}
+
 impl Problem {
     /// Read and validate a problem file.
     pub fn load(path: &Path) -> Result<Problem, ProblemError> {
+        Problem::load_with_source(path).map(|(problem, _)| problem)
+    }
+
+    /// Read and validate a problem file, and also return its text, so that later errors
+    /// about the problem can name the line of a field ([`ProblemError::at_field`]).
+    pub fn load_with_source(path: &Path) -> Result<(Problem, String), ProblemError> {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| ProblemError {
             file: file.clone(),
@@ -272,17 +298,23 @@ impl Problem {
         })?;
         let mut problem = Problem::parse(&text, &file)?;
         problem.path = Some(path.to_path_buf());
-        Ok(problem)
+        Ok((problem, text))
     }
 
     /// Parse and validate problem-file text; `file` names it in errors.
     pub fn parse(text: &str, file: &str) -> Result<Problem, ProblemError> {
         let raw: ProblemFile = toml::from_str(text).map_err(|e| {
-            let line = e.span().map(|s| location::line_of(text, s.start));
+            let (field, line) = match e.span() {
+                Some(s) => {
+                    let (field, line) = location::error_field(text, s, e.message());
+                    (field, Some(line))
+                }
+                None => (String::new(), None),
+            };
             ProblemError {
                 file: file.into(),
                 line,
-                field: String::new(),
+                field,
                 message: one_line(e.message()),
             }
         })?;
@@ -295,12 +327,9 @@ impl Problem {
             constraints: raw.constraints,
             optimize: raw.optimize,
         };
-        problem.validate().map_err(|e| ProblemError {
-            file: file.into(),
-            line: location::line_of_path(text, &e.field),
-            field: e.field,
-            message: e.message,
-        })?;
+        problem
+            .validate()
+            .map_err(|e| ProblemError::at_field(file, text, e.field, e.message))?;
         Ok(problem)
     }
 

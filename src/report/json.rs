@@ -1,0 +1,94 @@
+//! `design.json`: the best design's figures ([`crate::evaluate::Figures`]) flattened at top
+//! level, with the design itself, the search's numbers and the nominal design's figures. The
+//! key names are a stable contract read by users' scripts; a non-finite number is written as
+//! `null`.
+
+use crate::evaluate::Evaluation;
+use crate::optimize::{Study, ACTIVE_TOLERANCE};
+use serde_json::{json, Map, Value};
+
+/// The JSON object written to `design.json`.
+///
+/// Keys: every field of [`crate::evaluate::Figures`] of the best design (the nominal one when
+/// there is no search), and `design` (variable name -> value in file units: the search's
+/// variables, or every mechanism key without a search), `objective` (number or null),
+/// `feasible`, `evaluations` (1 without a search), `seed`, `optimizer` and `wall_time_s`
+/// (null without a search), `active_constraints` (names of margins within
+/// [`ACTIVE_TOLERANCE`] of zero) and `nominal` (the nominal design's figures).
+pub fn design_json(study: &Study) -> Value {
+    let best = study
+        .search
+        .as_ref()
+        .map(|s| &s.best)
+        .unwrap_or(&study.nominal);
+    let mut object = figures(best);
+    let design: Map<String, Value> = match &study.search {
+        Some(search) => search
+            .variables
+            .iter()
+            .map(|v| (v.name.clone(), number(v.value)))
+            .collect(),
+        None => {
+            let spec = &study.nominal.spec;
+            spec.parameter_names()
+                .iter()
+                .filter_map(|&name| Some((name.to_string(), number(spec.parameter(name)?))))
+                .collect()
+        }
+    };
+    let active: Vec<Value> = match &study.search {
+        Some(search) => search
+            .active_constraints()
+            .into_iter()
+            .map(|m| Value::from(m.name.clone()))
+            .collect(),
+        None => study
+            .nominal
+            .margins
+            .iter()
+            .filter(|m| m.is_active(ACTIVE_TOLERANCE))
+            .map(|m| Value::from(m.name.clone()))
+            .collect(),
+    };
+    let search = study.search.as_ref();
+    let extra = [
+        ("design", Value::Object(design)),
+        (
+            "objective",
+            search.map_or(Value::Null, |s| number(s.objective)),
+        ),
+        (
+            "feasible",
+            Value::Bool(search.map_or_else(|| study.nominal.feasible(), |s| s.feasible)),
+        ),
+        ("evaluations", json!(search.map_or(1, |s| s.evaluations))),
+        ("seed", search.map_or(Value::Null, |s| json!(s.seed))),
+        (
+            "optimizer",
+            search.map_or(Value::Null, |s| Value::from(s.optimizer.clone())),
+        ),
+        (
+            "wall_time_s",
+            search.map_or(Value::Null, |s| number(s.wall_time.as_secs_f64())),
+        ),
+        ("active_constraints", Value::Array(active)),
+        ("nominal", Value::Object(figures(&study.nominal))),
+    ];
+    for (key, value) in extra {
+        object.insert(key.to_string(), value);
+    }
+    Value::Object(object)
+}
+
+/// A design's figures as a JSON object.
+fn figures(eval: &Evaluation) -> Map<String, Value> {
+    match serde_json::to_value(eval.figures()) {
+        Ok(Value::Object(map)) => map,
+        _ => Map::new(),
+    }
+}
+
+/// A number, or null when it is not finite.
+fn number(value: f64) -> Value {
+    serde_json::Number::from_f64(value).map_or(Value::Null, Value::Number)
+}

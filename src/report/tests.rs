@@ -1,0 +1,553 @@
+//! Tests of the report writer on a small single-crank flapping problem, with and without a
+//! design search.
+
+use super::*;
+use crate::problem::Problem;
+use serde_json::Value;
+use std::sync::OnceLock;
+
+const SEARCH: &str = r#"
+name = "report_test"
+description = "Single-crank flapping linkage, flap range maximised under Table 3.2 conditions."
+
+[mechanism]
+kind = "four_bar"
+crank_mm = 13
+coupler_mm = 64
+rocker_mm = 31
+ground_mm = 58
+ground_angle_deg = 90
+circuit = "crossed"
+wing_length_mm = 120
+
+[analysis]
+steps = 180
+frequency_hz = 4
+
+[[constraints]]
+kind = "longest_link"
+link = "coupler"
+
+[[constraints]]
+kind = "shortest_link"
+link = "crank"
+
+[[constraints]]
+kind = "grashof"
+class = "crank_rocker"
+
+[[constraints]]
+kind = "transmission_angle"
+min_deg = 40
+max_deg = 140
+
+[optimize]
+objective = "maximize_flap_range"
+seed = 3
+
+[optimize.optimizer]
+kind = "nelder_mead"
+starts = 2
+
+[[optimize.variables]]
+name = "coupler_mm"
+min = 13
+max = 130
+
+[[optimize.variables]]
+name = "rocker_mm"
+min = 13
+max = 130
+
+[[optimize.variables]]
+name = "ground_mm"
+min = 13
+max = 130
+"#;
+
+fn search_study() -> &'static Study {
+    static STUDY: OnceLock<Study> = OnceLock::new();
+    STUDY.get_or_init(|| Study::run(&Problem::parse(SEARCH, "test.toml").unwrap()).unwrap())
+}
+
+fn analysis_study() -> &'static Study {
+    static STUDY: OnceLock<Study> = OnceLock::new();
+    STUDY.get_or_init(|| {
+        let text = SEARCH
+            .split("[optimize]")
+            .next()
+            .unwrap()
+            .replace("report_test", "report_analysis");
+        Study::run(&Problem::parse(&text, "test.toml").unwrap()).unwrap()
+    })
+}
+
+fn read(folder: &Path, file: &str) -> String {
+    fs::read_to_string(folder.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"))
+}
+
+fn assert_svg(text: &str, file: &str) {
+    assert!(
+        text.trim_start().starts_with("<svg"),
+        "{file} is not an SVG"
+    );
+    assert!(
+        text.contains("<path") || text.contains("<polyline"),
+        "{file} draws no line"
+    );
+    assert!(text.trim_end().ends_with("</svg>"), "{file} is not closed");
+    assert_clean(text, file);
+}
+
+/// No non-finite number anywhere.
+fn assert_clean(text: &str, file: &str) {
+    for bad in ["NaN", "nan", "inf"] {
+        let found = text.match_indices(bad).any(|(i, _)| {
+            // "inf" may start an ordinary word ("information"); a number would follow a
+            // digit, sign, space, quote or '='.
+            let before = text[..i].chars().last().unwrap_or(' ');
+            let after = text[i + bad.len()..].chars().next().unwrap_or(' ');
+            !before.is_alphabetic() && !after.is_alphabetic()
+        });
+        assert!(!found, "{file} contains {bad}");
+    }
+}
+
+/// The contents of every `<text>` element.
+fn texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let start = t.find('>')? + 1;
+            let end = t.find("</text>")?;
+            Some(t[start..end].trim().to_string())
+        })
+        .collect()
+}
+
+fn no_partial(root: &Path) {
+    if let Ok(entries) = fs::read_dir(root) {
+        for e in entries.flatten() {
+            let n = e.file_name().to_string_lossy().into_owned();
+            assert!(!n.contains(".partial"), "left behind: {n}");
+            assert!(!n.contains(".old-"), "left behind: {n}");
+        }
+    }
+}
+
+const CONTRACT_NUMBERS: [&str; 11] = [
+    "flap_up_deg",
+    "flap_down_deg",
+    "flap_range_deg",
+    "flap_up_crank_angle_deg",
+    "flap_down_crank_angle_deg",
+    "transmission_angle_min_deg",
+    "transmission_angle_max_deg",
+    "transmission_angle_min_crank_angle_deg",
+    "transmission_angle_max_crank_angle_deg",
+    "time_ratio",
+    "downstroke_fraction",
+];
+
+#[test]
+fn search_report_has_every_file_and_well_formed_svgs() {
+    let study = search_study();
+    let dir = tempfile::tempdir().unwrap();
+    let folder = write_report(study, dir.path()).unwrap();
+    assert_eq!(folder, dir.path().join("report_test"));
+    for file in [
+        "mechanism.svg",
+        "mechanism_nominal.svg",
+        "flap_angle.svg",
+        "transmission_angle.svg",
+        "convergence.svg",
+        "design.json",
+        "report.md",
+    ] {
+        assert!(folder.join(file).is_file(), "missing {file}");
+        assert_clean(&read(&folder, file), file);
+    }
+    for file in [
+        "mechanism.svg",
+        "mechanism_nominal.svg",
+        "flap_angle.svg",
+        "transmission_angle.svg",
+        "convergence.svg",
+    ] {
+        assert_svg(&read(&folder, file), file);
+    }
+    for file in ["mechanism.svg", "mechanism_nominal.svg"] {
+        let svg = read(&folder, file);
+        let labels: Vec<String> = texts(&svg)
+            .iter()
+            .flat_map(|t| t.split(", ").map(String::from).collect::<Vec<_>>())
+            .collect();
+        for joint in ["O2", "O4", "A", "B", "T"] {
+            assert!(
+                labels.iter().any(|l| l == joint),
+                "{file} does not label {joint}"
+            );
+        }
+        assert!(
+            svg.contains("x (mm)") && svg.contains("y (mm)"),
+            "{file}: axes in mm"
+        );
+    }
+    no_partial(dir.path());
+}
+
+/// Equal scaling in the mechanism plot: the paths of the moving joints (light grey
+/// polylines, drawn in point order: A, then B) have the same pixel-per-mm scale across as up
+/// and down, and the crank circle is drawn round.
+#[test]
+fn mechanism_is_drawn_to_equal_scale() {
+    let study = search_study();
+    let eval = &study.search.as_ref().unwrap().best;
+    let c = curves::sample(eval);
+    let span = |pts: &mut dyn Iterator<Item = (f64, f64)>| {
+        let pts: Vec<_> = pts.collect();
+        let x = curves::bounds(pts.iter().map(|p| p.0)).unwrap();
+        let y = curves::bounds(pts.iter().map(|p| p.1)).unwrap();
+        (x.1 - x.0, y.1 - y.0)
+    };
+    let svg = svg::mechanism("m.svg", eval, &c, "t", false).unwrap();
+    let drawn: Vec<(f64, f64)> = svg
+        .lines()
+        .filter(|l| l.contains("<polyline") && l.contains("#C8C8C8"))
+        .filter_map(|line| {
+            let rest = &line[line.find("points=\"")? + 8..];
+            let mut pts = rest[..rest.find('"')?].split_whitespace().filter_map(|p| {
+                let (x, y) = p.split_once(',')?;
+                Some((x.parse().ok()?, y.parse().ok()?))
+            });
+            Some(span(&mut pts))
+        })
+        .collect();
+    let joints = [eval.linkage.a, eval.linkage.b];
+    assert_eq!(drawn.len(), joints.len(), "one path per moving joint");
+    for (joint, (w_px, h_px)) in joints.iter().zip(drawn) {
+        let (w_mm, h_mm) = span(&mut c.path(*joint).iter().flatten().copied());
+        assert!(w_mm > 5.0 && h_mm > 5.0);
+        let (sx, sy) = (w_px / w_mm, h_px / h_mm);
+        // Pixel coordinates are whole numbers: allow a pixel either way.
+        assert!(
+            (sx - sy).abs() <= 2.0 / w_mm.min(h_mm),
+            "{sx} vs {sy} px/mm"
+        );
+    }
+    let (w, h) = span(&mut c.path(eval.linkage.a).iter().flatten().copied());
+    assert!((w - h).abs() < 1e-3 * w, "crank circle {w} x {h} mm");
+}
+
+#[test]
+fn design_json_follows_the_contract() {
+    let study = search_study();
+    let s = study.search.as_ref().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let folder = write_report(study, dir.path()).unwrap();
+    let parsed: Value = serde_json::from_str(&read(&folder, "design.json")).unwrap();
+    let built = design_json(study);
+    let figures = serde_json::to_value(s.best.figures()).unwrap();
+    for v in [&parsed, &built] {
+        for key in CONTRACT_NUMBERS {
+            assert!(v[key].is_f64(), "{key} is not a number");
+        }
+        assert!(v["grashof"].is_string());
+        assert!(v["mechanism"].is_string());
+        assert!(v["mobility"].is_i64());
+        assert!(v["objective"].is_f64());
+        assert!(v["feasible"].is_boolean());
+        assert!(v["evaluations"].is_u64());
+        assert!(v["seed"].is_u64());
+        assert!(v["optimizer"].is_string());
+        assert!(v["wall_time_s"].is_f64());
+        assert!(v["active_constraints"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(Value::is_string));
+        let design = v["design"].as_object().unwrap();
+        assert_eq!(design.len(), s.variables.len());
+        for var in &s.variables {
+            assert!(design[&var.name].is_f64(), "design.{}", var.name);
+        }
+        for c in v["constraints"].as_array().unwrap() {
+            assert!(c["name"].is_string() && c["margin"].is_f64());
+            assert!(c["unit"].is_string() && c["satisfied"].is_boolean());
+        }
+        let nominal = v["nominal"].as_object().unwrap();
+        for key in CONTRACT_NUMBERS {
+            assert!(nominal[key].is_f64(), "nominal.{key}");
+        }
+    }
+    // The built object carries the figures exactly; the file to the last digit printed.
+    for (key, value) in figures.as_object().unwrap() {
+        assert_eq!(&built[key], value, "{key}");
+        match value.as_f64() {
+            Some(x) => {
+                let y = parsed[key].as_f64().unwrap();
+                assert!(
+                    (x - y).abs() <= 1e-12 * x.abs().max(1.0),
+                    "{key}: {x} vs {y}"
+                );
+            }
+            None if value.is_array() => {
+                assert_eq!(
+                    parsed[key].as_array().unwrap().len(),
+                    value.as_array().unwrap().len()
+                )
+            }
+            None => assert_eq!(&parsed[key], value, "{key}"),
+        }
+    }
+    assert_eq!(
+        built["nominal"],
+        serde_json::to_value(study.nominal.figures()).unwrap()
+    );
+    assert_eq!(built["objective"].as_f64(), Some(s.objective));
+    assert_eq!(built["feasible"].as_bool(), Some(s.feasible));
+    assert_eq!(built["evaluations"].as_u64(), Some(s.evaluations as u64));
+    assert_eq!(built["seed"].as_u64(), Some(s.seed));
+    assert_eq!(built["optimizer"].as_str(), Some(s.optimizer.as_str()));
+    for var in &s.variables {
+        assert_eq!(built["design"][&var.name].as_f64(), Some(var.value));
+    }
+    let active: Vec<&str> = s
+        .active_constraints()
+        .iter()
+        .map(|m| m.name.as_str())
+        .collect();
+    let listed: Vec<&str> = built["active_constraints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(Value::as_str)
+        .collect();
+    assert_eq!(listed, active);
+}
+
+#[test]
+fn markdown_reviews_the_design() {
+    let study = search_study();
+    let s = study.search.as_ref().unwrap();
+    let md = markdown::render(study);
+    assert!(md.starts_with("# Design review: report_test"));
+    assert!(md.contains("Table 3.2 conditions"), "problem description");
+    assert!(md.contains("maximise the flap range"), "objective");
+    assert!(md.contains("| variable | unit | nominal | optimum | min | max | on a bound |"));
+    for v in &s.variables {
+        let row = md
+            .lines()
+            .find(|l| l.starts_with(&format!("| `{}` |", v.name)))
+            .unwrap_or_else(|| panic!("no row for {}", v.name));
+        assert!(row.contains(&format!("{:.3}", v.value)), "{row}");
+        assert!(row.contains(&format!("{:.3}", v.min)) && row.contains(&format!("{:.3}", v.max)));
+        match v.at_bound {
+            Some(b) => assert!(row.contains(b), "{row}"),
+            None => assert!(row.ends_with("| no |"), "{row}"),
+        }
+    }
+    let active = s.active_constraints();
+    assert!(
+        !active.is_empty(),
+        "the flap range is limited by some constraint"
+    );
+    for m in active {
+        let row = md
+            .lines()
+            .find(|l| l.contains(&format!("| `{}` |", m.name)))
+            .unwrap_or_else(|| panic!("no row for {}", m.name));
+        assert!(row.trim_end().ends_with("| **active** |"), "{row}");
+    }
+    for m in s.best.margins.iter().filter(|m| !m.satisfied) {
+        assert!(
+            md.contains("VIOLATED"),
+            "{} unsatisfied but not marked",
+            m.name
+        );
+    }
+    for heading in [
+        "## Problem",
+        "## Analysis figures",
+        "## Constraints",
+        "## Search",
+        "## Plots",
+    ] {
+        assert!(md.contains(heading), "{heading}");
+    }
+    for figure in [
+        "flap up",
+        "flap down",
+        "flap range",
+        "transmission angle min",
+        "time ratio",
+        "downstroke fraction",
+        "Grashof class",
+        "mobility",
+    ] {
+        assert!(md.contains(figure), "{figure}");
+    }
+    assert!(md.contains("![Flap angle](flap_angle.svg)"));
+    assert!(md.contains("![Convergence](convergence.svg)"));
+    assert!(md.contains(&format!("| seed | {} |", s.seed)));
+    assert!(md.contains(&format!("| evaluations | {} |", s.evaluations)));
+    assert_clean(&md, "report.md");
+}
+
+#[test]
+fn analysis_only_report() {
+    let study = analysis_study();
+    assert!(study.search.is_none());
+    let dir = tempfile::tempdir().unwrap();
+    let folder = write_report(study, dir.path()).unwrap();
+    for file in ["mechanism.svg", "flap_angle.svg", "transmission_angle.svg"] {
+        assert_svg(&read(&folder, file), file);
+    }
+    assert!(!folder.join("convergence.svg").exists());
+    assert!(!folder.join("mechanism_nominal.svg").exists());
+    let v: Value = serde_json::from_str(&read(&folder, "design.json")).unwrap();
+    assert!(v["objective"].is_null() && v["seed"].is_null() && v["optimizer"].is_null());
+    assert_eq!(v["evaluations"].as_u64(), Some(1));
+    assert_eq!(v["feasible"].as_bool(), Some(study.nominal.feasible()));
+    let spec = &study.nominal.spec;
+    for &key in spec.parameter_names() {
+        assert_eq!(v["design"][key].as_f64(), spec.parameter(key), "{key}");
+    }
+    let figures = serde_json::to_value(study.nominal.figures()).unwrap();
+    assert_eq!(
+        v["flap_range_deg"].as_f64(),
+        figures["flap_range_deg"].as_f64()
+    );
+    let md = read(&folder, "report.md");
+    assert!(md.contains("no design search"));
+    assert!(!md.contains("## Search") && !md.contains("optimum"));
+    assert!(md.contains("| `crank_mm` | mm | 13.000 |"));
+}
+
+#[test]
+fn second_write_replaces_the_first_whole() {
+    let study = search_study();
+    let dir = tempfile::tempdir().unwrap();
+    let folder = write_report(study, dir.path()).unwrap();
+    fs::write(folder.join("planted.txt"), "old").unwrap();
+    let again = write_report(study, dir.path()).unwrap();
+    assert_eq!(folder, again);
+    assert!(!folder.join("planted.txt").exists(), "old folder survived");
+    assert!(folder.join("report.md").is_file());
+    no_partial(dir.path());
+}
+
+#[test]
+fn unwritable_location_is_an_error_and_leaves_nothing() {
+    let study = search_study();
+    let dir = tempfile::tempdir().unwrap();
+    // A regular file where a folder should be: no permission trick needed.
+    let blocker = dir.path().join("blocker");
+    fs::write(&blocker, "").unwrap();
+    let err = write_report(study, &blocker.join("out")).unwrap_err();
+    assert!(matches!(err, ReportError::Io { .. }), "{err}");
+    let err = write_report(study, &blocker).unwrap_err();
+    assert!(matches!(err, ReportError::Io { .. }), "{err}");
+    no_partial(dir.path());
+    assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
+}
+
+#[test]
+fn a_name_that_is_not_a_folder_name_is_refused() {
+    let mut study = analysis_study().clone();
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["", "..", "a/b", ".hidden"] {
+        study.problem.name = name.into();
+        assert!(write_report(&study, dir.path()).is_err(), "{name:?}");
+    }
+    assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn clipping_keeps_the_inside_pieces() {
+    let run = [(0.0, 0.0), (1.0, 2.0), (2.0, 0.0), (3.0, 0.5)];
+    let pieces = svg::clip(&run, (0.0, 3.0), (0.0, 1.0));
+    assert_eq!(pieces.len(), 2);
+    assert_eq!(pieces[0], vec![(0.0, 0.0), (0.5, 1.0)]);
+    assert_eq!(pieces[1], vec![(1.5, 1.0), (2.0, 0.0), (3.0, 0.5)]);
+    assert!(svg::clip(&[(0.0, 5.0), (1.0, 6.0)], (0.0, 1.0), (0.0, 1.0)).is_empty());
+}
+
+#[test]
+fn steps_only_keeps_the_corners() {
+    let run = [
+        (0.0, 1.0),
+        (1.0, 1.0),
+        (2.0, 1.0),
+        (3.0, 2.0),
+        (4.0, 2.0),
+        (5.0, 2.0),
+    ];
+    assert_eq!(
+        curves::steps_only(&run),
+        vec![(0.0, 1.0), (2.0, 1.0), (3.0, 2.0), (5.0, 2.0)]
+    );
+    assert!(curves::steps_only(&[]).is_empty());
+}
+
+/// A search that cannot satisfy its constraints still gets a whole report that says so.
+#[test]
+fn infeasible_search_is_reported_as_such() {
+    let text = SEARCH
+        .replace("report_test", "report_infeasible")
+        .replace("starts = 2", "starts = 1\nmax_iterations = 60")
+        .replace(
+            "[optimize]",
+            "[[constraints]]\nkind = \"min_flap_range\"\nmin_deg = 179\n\n[optimize]",
+        );
+    let study = Study::run(&Problem::parse(&text, "test.toml").unwrap()).unwrap();
+    let s = study.search.as_ref().unwrap();
+    assert!(!s.feasible);
+    let dir = tempfile::tempdir().unwrap();
+    let folder = write_report(&study, dir.path()).unwrap();
+    for file in [
+        "mechanism.svg",
+        "flap_angle.svg",
+        "transmission_angle.svg",
+        "convergence.svg",
+    ] {
+        assert_svg(&read(&folder, file), file);
+    }
+    let v: Value = serde_json::from_str(&read(&folder, "design.json")).unwrap();
+    assert_eq!(v["feasible"].as_bool(), Some(false));
+    let md = read(&folder, "report.md");
+    assert!(md.contains("No feasible design was found"));
+    let row = md.lines().find(|l| l.contains("`flap_range_min`")).unwrap();
+    assert!(row.trim_end().ends_with("| **VIOLATED** |"), "{row}");
+    assert_clean(&md, "report.md");
+}
+
+/// Writes the seed report under target/ to look at: `cargo test --lib report -- --ignored`.
+#[test]
+#[ignore]
+fn write_sample_reports() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/report-sample");
+    let text = fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed003_single_crank.toml"),
+    )
+    .unwrap();
+    let study = Study::run(&Problem::parse(&text, "seed003_single_crank.toml").unwrap()).unwrap();
+    println!("{}", write_report(&study, &root).unwrap().display());
+    println!(
+        "{}",
+        write_report(analysis_study(), &root).unwrap().display()
+    );
+    // Extra points: a coupler point C, a spar off the rocker line; and T on B.
+    let base = SEARCH.split("[optimize]").next().unwrap();
+    let extra = base.replace("report_test", "report_extra_points").replace(
+        "wing_length_mm = 120",
+        "spar_offset_deg = 25\ncoupler_points = [{ name = \"C\", along_mm = 30, across_mm = 12 }]",
+    );
+    let on_b = base
+        .replace("report_test", "report_tip_on_b")
+        .replace("wing_length_mm = 120", "");
+    for text in [extra, on_b] {
+        let study = Study::run(&Problem::parse(&text, "test.toml").unwrap()).unwrap();
+        println!("{}", write_report(&study, &root).unwrap().display());
+    }
+}

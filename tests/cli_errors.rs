@@ -1,0 +1,606 @@
+//! The `flapsynth` binary on bad input: every failure is one `error: ` line on standard
+//! error naming the field (and its file line where the file gives one), exit code 2, no
+//! panic, and nothing written under `--out`. Also the happy paths of `analyze --json`,
+//! `run`, `--help` and `--version`.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use tempfile::TempDir;
+
+/// A valid problem, small enough to optimise in a moment; each bad case changes one thing.
+const GOOD: &str = r#"name = "bad_problem"
+description = "A problem file with one thing wrong."
+
+[mechanism]
+kind = "four_bar"
+crank_mm = 13
+coupler_mm = 64
+rocker_mm = 31
+ground_mm = 58
+ground_angle_deg = 90
+circuit = "crossed"
+
+[analysis]
+steps = 90
+
+[[constraints]]
+kind = "grashof"
+class = "crank_rocker"
+
+[[constraints]]
+kind = "transmission_angle"
+min_deg = 40
+max_deg = 140
+
+[optimize]
+objective = "maximize_flap_range"
+seed = 1
+
+[optimize.optimizer]
+kind = "nelder_mead"
+starts = 1
+max_iterations = 200
+
+[[optimize.variables]]
+name = "coupler_mm"
+min = 20
+max = 100
+
+[[optimize.variables]]
+name = "rocker_mm"
+min = 20
+max = 100
+"#;
+
+/// The problem's name, which would name its report folder.
+const NAME: &str = "bad_problem";
+
+fn flapsynth(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_flapsynth"))
+        .args(args)
+        .output()
+        .expect("the flapsynth binary runs")
+}
+
+/// `GOOD` with each `(from, to)` replaced once; `from` must occur.
+fn edit(edits: &[(&str, &str)]) -> String {
+    let mut text = GOOD.to_string();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{from:?} is not in the problem text");
+        text = text.replacen(from, to, 1);
+    }
+    text
+}
+
+/// 1-based line of the first line of `text` that contains `needle`.
+fn line_containing(text: &str, needle: &str) -> usize {
+    text.lines()
+        .position(|l| l.contains(needle))
+        .unwrap_or_else(|| panic!("no line contains {needle:?}"))
+        + 1
+}
+
+/// A problem file in a fresh temporary folder, with an empty `out/` beside it.
+struct Case {
+    dir: TempDir,
+    file: PathBuf,
+}
+
+impl Case {
+    fn new(text: &str) -> Case {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("bad.toml");
+        fs::write(&file, text).unwrap();
+        fs::create_dir(dir.path().join("out")).unwrap();
+        Case { dir, file }
+    }
+
+    fn path(&self) -> &str {
+        self.file.to_str().unwrap()
+    }
+
+    fn out(&self, name: &str) -> PathBuf {
+        self.dir.path().join(name)
+    }
+}
+
+/// The one line of standard error of a failed run, checked for everything every failure
+/// shares: exit code 2, exactly one non-empty `error: ` line, no panic, nothing on stdout.
+fn failure_line(output: &Output, what: &str) -> String {
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert_eq!(
+        output.status.code(),
+        Some(2),
+        "{what}: exit code, stderr: {stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{what}: panic: {stderr}");
+    assert!(
+        !stderr.contains("internal error"),
+        "{what}: internal error: {stderr}"
+    );
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "{what}: not one line: {stderr:?}");
+    assert!(
+        stderr.ends_with('\n'),
+        "{what}: unterminated line {stderr:?}"
+    );
+    let line = lines[0];
+    assert!(
+        line.starts_with("error: ") && line.len() > "error: ".len(),
+        "{what}: {line:?}"
+    );
+    assert!(stdout.is_empty(), "{what}: wrote to stdout: {stdout:?}");
+    line.to_string()
+}
+
+/// No report for the problem under `out`: the folder holds nothing at all (or does not
+/// exist when it did not before).
+fn assert_no_output(out: &Path, existed: bool, what: &str) {
+    if existed {
+        let entries: Vec<_> = fs::read_dir(out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert!(entries.is_empty(), "{what}: left {entries:?} in {out:?}");
+    } else {
+        assert!(!out.exists(), "{what}: created {out:?}");
+    }
+    assert!(
+        !out.join(NAME).exists(),
+        "{what}: wrote {:?}",
+        out.join(NAME)
+    );
+}
+
+/// `text` fails under `run` (into an existing empty folder and into a new one) and under
+/// `analyze`, naming every one of `names` and, when given, the line: the message then starts
+/// `FILE:LINE: `.
+fn assert_rejected(text: &str, names: &[&str], line: Option<usize>) {
+    let case = Case::new(text);
+    let out = case.out("out");
+    let new_out = case.out("new_out");
+    let runs: [(&str, Vec<&str>); 4] = [
+        (
+            "run",
+            vec!["run", case.path(), "--out", out.to_str().unwrap()],
+        ),
+        (
+            "run (new --out)",
+            vec!["run", case.path(), "--out", new_out.to_str().unwrap()],
+        ),
+        (
+            "run --quiet",
+            vec![
+                "run",
+                case.path(),
+                "--out",
+                out.to_str().unwrap(),
+                "--quiet",
+            ],
+        ),
+        ("analyze", vec!["analyze", case.path()]),
+    ];
+    for (what, args) in runs {
+        let message = failure_line(&flapsynth(&args), what);
+        for name in names {
+            assert!(message.contains(name), "{what}: {message:?} lacks {name:?}");
+        }
+        match line {
+            Some(line) => {
+                let prefix = format!("error: {}:{line}: ", case.path());
+                assert!(
+                    message.starts_with(&prefix),
+                    "{what}: {message:?} does not start with {prefix:?}"
+                );
+            }
+            None => assert!(message.contains(case.path()), "{what}: {message:?}"),
+        }
+        assert_no_output(&out, true, what);
+        assert_no_output(&new_out, false, what);
+    }
+    // The JSON form fails the same way, with nothing on stdout.
+    failure_line(
+        &flapsynth(&["analyze", case.path(), "--json"]),
+        "analyze --json",
+    );
+}
+
+/// A one-key change to the problem, rejected with `names` at the line of `at`.
+fn assert_edit_rejected(edits: &[(&str, &str)], names: &[&str], at: &str) {
+    let text = edit(edits);
+    let line = line_containing(&text, at);
+    assert_rejected(&text, names, Some(line));
+}
+
+#[test]
+fn the_good_problem_is_good() {
+    // The bad cases differ from this one by one thing only.
+    let case = Case::new(GOOD);
+    let out = case.out("out");
+    let output = flapsynth(&["run", case.path(), "--out", out.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(0), "{output:?}");
+    assert!(out.join(NAME).is_dir());
+}
+
+#[test]
+fn negative_link_length() {
+    assert_edit_rejected(
+        &[("crank_mm = 13", "crank_mm = -13")],
+        &["mechanism.crank_mm", "-13"],
+        "crank_mm",
+    );
+    assert_edit_rejected(
+        &[("rocker_mm = 31", "rocker_mm = -31")],
+        &["mechanism.rocker_mm"],
+        "rocker_mm",
+    );
+}
+
+#[test]
+fn zero_link_length() {
+    assert_edit_rejected(
+        &[("crank_mm = 13", "crank_mm = 0")],
+        &["mechanism.crank_mm"],
+        "crank_mm",
+    );
+    assert_edit_rejected(
+        &[("ground_mm = 58", "ground_mm = 0.0")],
+        &["mechanism.ground_mm"],
+        "ground_mm",
+    );
+}
+
+#[test]
+fn nan_link_length() {
+    assert_edit_rejected(
+        &[("crank_mm = 13", "crank_mm = nan")],
+        &["mechanism.crank_mm", "NaN"],
+        "crank_mm",
+    );
+    assert_edit_rejected(
+        &[("coupler_mm = 64", "coupler_mm = inf")],
+        &["mechanism.coupler_mm"],
+        "coupler_mm",
+    );
+}
+
+#[test]
+fn missing_link_length() {
+    // Reported on the table that lacks it.
+    let text = edit(&[("crank_mm = 13\n", "")]);
+    let line = line_containing(&text, "[mechanism]");
+    assert_rejected(&text, &["mechanism", "missing", "crank_mm"], Some(line));
+}
+
+#[test]
+fn link_length_of_the_wrong_type() {
+    assert_edit_rejected(
+        &[("coupler_mm = 64", "coupler_mm = \"long\"")],
+        &["mechanism.coupler_mm", "invalid type"],
+        "coupler_mm",
+    );
+}
+
+#[test]
+fn variable_with_min_above_max() {
+    assert_edit_rejected(
+        &[("min = 20\nmax = 100", "min = 120\nmax = 100")],
+        &["optimize.variables[0].min", "120"],
+        "min = 120",
+    );
+}
+
+#[test]
+fn variable_naming_an_unknown_mechanism_key() {
+    assert_edit_rejected(
+        &[("name = \"rocker_mm\"", "name = \"wing_span_mm\"")],
+        &["optimize.variables[1].name", "wing_span_mm"],
+        "wing_span_mm",
+    );
+}
+
+#[test]
+fn unknown_mechanism_kind() {
+    assert_edit_rejected(
+        &[("kind = \"four_bar\"", "kind = \"five_bar\"")],
+        &["mechanism.kind", "five_bar"],
+        "five_bar",
+    );
+}
+
+#[test]
+fn unknown_constraint_kind() {
+    assert_edit_rejected(
+        &[("kind = \"grashof\"", "kind = \"wobble\"")],
+        &["constraints[0].kind", "wobble"],
+        "wobble",
+    );
+    assert_edit_rejected(
+        &[("kind = \"transmission_angle\"", "kind = \"wobble\"")],
+        &["constraints[1].kind", "wobble"],
+        "wobble",
+    );
+}
+
+#[test]
+fn unknown_optimizer_kind() {
+    assert_edit_rejected(
+        &[("kind = \"nelder_mead\"", "kind = \"simplex\"")],
+        &["optimize.optimizer.kind", "simplex"],
+        "simplex",
+    );
+}
+
+#[test]
+fn unknown_key_at_top_level() {
+    assert_edit_rejected(
+        &[("[mechanism]", "colour = \"red\"\n\n[mechanism]")],
+        &["colour", "unknown field"],
+        "colour",
+    );
+}
+
+#[test]
+fn unknown_key_in_mechanism() {
+    assert_edit_rejected(
+        &[(
+            "circuit = \"crossed\"",
+            "circuit = \"crossed\"\ncolour = \"red\"",
+        )],
+        &["mechanism.colour", "unknown field"],
+        "colour",
+    );
+}
+
+#[test]
+fn unknown_key_in_other_tables() {
+    assert_edit_rejected(
+        &[("steps = 90", "steps = 90\nspeed = 3")],
+        &["analysis.speed"],
+        "speed",
+    );
+    assert_edit_rejected(
+        &[("min_deg = 40", "min_deg = 40\nmean_deg = 90")],
+        &["constraints[1].mean_deg"],
+        "mean_deg",
+    );
+    assert_edit_rejected(
+        &[("starts = 1", "starts = 1\nrestarts = 2")],
+        &["optimize.optimizer.restarts"],
+        "restarts",
+    );
+}
+
+#[test]
+fn nominal_design_that_cannot_be_assembled() {
+    // 40 + 20 + 20 + 50 mm: the crank outreaches the rest; the search bounds are fine.
+    let text = edit(&[
+        ("crank_mm = 13", "crank_mm = 40"),
+        ("coupler_mm = 64", "coupler_mm = 20"),
+        ("rocker_mm = 31", "rocker_mm = 20"),
+        ("ground_mm = 58", "ground_mm = 50"),
+    ]);
+    let line = line_containing(&text, "[mechanism]");
+    assert_rejected(&text, &[": mechanism: ", "assembled"], Some(line));
+}
+
+#[test]
+fn file_that_does_not_exist() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("no_such_problem.toml");
+    let out = dir.path().join("out");
+    for args in [
+        vec![
+            "run",
+            missing.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        vec!["analyze", missing.to_str().unwrap()],
+    ] {
+        let message = failure_line(&flapsynth(&args), args[0]);
+        assert!(message.contains(missing.to_str().unwrap()), "{message}");
+        assert!(message.contains("cannot read"), "{message}");
+        assert!(!out.exists());
+    }
+}
+
+#[test]
+fn malformed_toml() {
+    let text = edit(&[("[analysis]", "[analysis")]);
+    let line = line_containing(&text, "[analysis");
+    assert_rejected(&text, &["table header"], Some(line));
+    let text = edit(&[("steps = 90", "steps = = 90")]);
+    let line = line_containing(&text, "steps");
+    assert_rejected(&text, &[], Some(line));
+}
+
+#[test]
+fn report_folder_that_cannot_be_made() {
+    // `--out` below a plain file: the report cannot be written, and nothing is left.
+    let case = Case::new(GOOD);
+    let blocker = case.out("blocker");
+    fs::write(&blocker, "not a folder").unwrap();
+    let out = blocker.join("reports");
+    let message = failure_line(
+        &flapsynth(&["run", case.path(), "--out", out.to_str().unwrap()]),
+        "run",
+    );
+    assert!(message.contains("blocker"), "{message}");
+    assert_eq!(fs::read_to_string(&blocker).unwrap(), "not a folder");
+    let entries: Vec<_> = fs::read_dir(case.dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    let mut entries = entries;
+    entries.sort();
+    assert_eq!(entries, ["bad.toml", "blocker", "out"]);
+}
+
+#[test]
+fn usage_errors_are_one_line_and_exit_2() {
+    for args in [
+        vec![],
+        vec!["analyze"],
+        vec!["run"],
+        vec!["frobnicate"],
+        vec!["analyze", "x.toml", "--bogus"],
+        vec!["run", "x.toml", "--out"],
+    ] {
+        failure_line(&flapsynth(&args), &format!("{args:?}"));
+    }
+}
+
+#[test]
+fn analyze_json_gives_the_seed_figures() {
+    let seed = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/problems/seed003_single_crank.toml"
+    );
+    let output = flapsynth(&["analyze", seed, "--json"]);
+    assert_eq!(output.status.code(), Some(0), "{output:?}");
+    assert!(output.stderr.is_empty());
+    let stdout = String::from_utf8(output.stdout).unwrap();
+    // Exactly one JSON object.
+    let json: serde_json::Value = serde_json::from_str(&stdout).expect("one JSON object");
+    assert!(json.is_object());
+    let number = |key: &str| {
+        json[key]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{key} is not a number"))
+    };
+    for (key, published) in [
+        ("flap_up_deg", 26.49),
+        ("flap_down_deg", 28.65),
+        ("flap_range_deg", 55.14),
+    ] {
+        let value = number(key);
+        assert!((value - published).abs() < 0.01, "{key} {value}");
+    }
+    for key in [
+        "transmission_angle_min_deg",
+        "transmission_angle_max_deg",
+        "time_ratio",
+    ] {
+        assert!(number(key).is_finite(), "{key}");
+    }
+    assert_eq!(json["grashof"], "crank-rocker");
+    let constraints = json["constraints"].as_array().expect("constraints list");
+    assert!(!constraints.is_empty());
+    for c in constraints {
+        assert!(c["name"].is_string(), "{c}");
+        assert!(c["margin"].is_number(), "{c}");
+        assert!(c["satisfied"].is_boolean(), "{c}");
+    }
+}
+
+#[test]
+fn analyze_prints_a_summary() {
+    let seed = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/problems/seed003_single_crank.toml"
+    );
+    let output = flapsynth(&["analyze", seed]);
+    assert_eq!(output.status.code(), Some(0), "{output:?}");
+    let stdout = String::from_utf8(output.stdout).unwrap();
+    for needle in [
+        "flap up",
+        "26.49",
+        "flap down",
+        "28.65",
+        "flap range",
+        "55.14",
+        "transmission min",
+        "transmission max",
+        "time ratio",
+        "crank-rocker",
+        "mobility",
+        "grashof_crank_rocker",
+        "OK",
+    ] {
+        assert!(stdout.contains(needle), "{needle:?} not in {stdout}");
+    }
+    assert!(!stdout.contains("VIOLATED"));
+}
+
+#[test]
+fn run_without_a_search_writes_the_report_folder() {
+    let text = GOOD
+        .split("[optimize]")
+        .next()
+        .unwrap()
+        .replace("bad_problem", "plain");
+    let case = Case::new(&text);
+    let out = case.out("reports");
+    let output = flapsynth(&["run", case.path(), "--out", out.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(0), "{output:?}");
+    let stdout = String::from_utf8(output.stdout).unwrap();
+    assert_eq!(stdout.lines().count(), 1, "{stdout}");
+    assert!(
+        stdout.contains(out.join("plain").to_str().unwrap()),
+        "{stdout}"
+    );
+    assert!(out.join("plain").is_dir());
+    // Nothing else beside it (no partial folder left).
+    assert_eq!(fs::read_dir(&out).unwrap().count(), 1);
+}
+
+#[test]
+fn run_with_a_search_reports_the_best_design() {
+    let case = Case::new(GOOD);
+    let out = case.out("reports");
+    let output = flapsynth(&["run", case.path(), "--out", out.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(0), "{output:?}");
+    let stdout = String::from_utf8(output.stdout).unwrap();
+    assert_eq!(stdout.lines().count(), 1, "{stdout}");
+    for needle in [
+        out.join(NAME).to_str().unwrap(),
+        "best objective",
+        "feasible",
+        "evaluations",
+    ] {
+        assert!(stdout.contains(needle), "{needle:?} not in {stdout}");
+    }
+    assert!(out.join(NAME).is_dir());
+    // --quiet: nothing but errors, and an earlier report is replaced.
+    let output = flapsynth(&[
+        "run",
+        case.path(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{output:?}");
+    assert!(output.stdout.is_empty() && output.stderr.is_empty());
+    assert!(out.join(NAME).is_dir());
+    assert_eq!(fs::read_dir(&out).unwrap().count(), 1);
+}
+
+#[test]
+fn help_and_version() {
+    for (args, needles) in [
+        (vec!["--help"], vec!["Usage", "analyze", "run"]),
+        (vec!["analyze", "--help"], vec!["Usage", "--json", "FILE"]),
+        (vec!["run", "--help"], vec!["Usage", "--out", "--quiet"]),
+        (vec!["help", "run"], vec!["Usage", "--out"]),
+    ] {
+        let output = flapsynth(&args);
+        assert_eq!(output.status.code(), Some(0), "{args:?}: {output:?}");
+        let stdout = String::from_utf8(output.stdout).unwrap();
+        for needle in needles {
+            assert!(
+                stdout.contains(needle),
+                "{args:?}: {needle:?} not in {stdout}"
+            );
+        }
+    }
+    let output = flapsynth(&["--version"]);
+    assert_eq!(output.status.code(), Some(0));
+    let stdout = String::from_utf8(output.stdout).unwrap();
+    assert_eq!(
+        stdout.trim(),
+        format!("flapsynth {}", env!("CARGO_PKG_VERSION"))
+    );
+}
