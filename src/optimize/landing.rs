@@ -36,24 +36,29 @@ pub fn land(merit: &Merit) -> Trial {
         )
     };
     let settled = settle(merit, &best);
-    if std::env::var_os("FS_DEBUG").is_some() { let ev = merit.design(&settled.unit); eprintln!("settled {:?} {} {} best {:?} {}", settled.unit, settled.merit, settled.feasible, best.unit, best.merit); if let Ok(ev) = ev { for m in ev.margins { eprintln!("   {} {:e}", m.name, m.margin); } } }
-    let mut chosen = feasible.clone();
-    // The settled design comes first and keeps its place against a merit better only by the
-    // landing margin's rounding: it sits exactly on its bounds.
-    let tie = 1e-9 * (1.0 + best.merit.abs());
-    for (candidate, slack) in [(settled, tie), (best.clone(), 0.0)] {
-        let c = if candidate.feasible {
-            candidate
-        } else if let Some(f) = &feasible {
-            pull_back(merit, f, &candidate)
+    let feasible_version = |c: Trial| -> Option<Trial> {
+        if c.feasible {
+            Some(c)
         } else {
-            continue;
-        };
-        if c.feasible && chosen.as_ref().is_none_or(|b| c.merit <= b.merit + slack) {
-            chosen = Some(c);
+            feasible
+                .as_ref()
+                .map(|f| pull_back(merit, f, &c))
+                .filter(|t| t.feasible)
         }
+    };
+    let others = [feasible_version(best.clone()), feasible.clone()]
+        .into_iter()
+        .flatten()
+        .min_by(|a, b| a.merit.total_cmp(&b.merit));
+    // The settled design sits exactly on its bounds; it is kept unless another is better by
+    // more than the landing margin's rounding.
+    let tie = 1e-9 * (1.0 + best.merit.abs());
+    match (feasible_version(settled), others) {
+        (Some(s), Some(o)) if s.merit <= o.merit + tie => s,
+        (Some(s), None) => s,
+        (_, Some(o)) => o,
+        (None, None) => best,
     }
-    chosen.unwrap_or(best)
 }
 
 /// Snap near-bound variables and drive the near-active margins of `start` to
@@ -83,7 +88,9 @@ fn settle(merit: &Merit, start: &Trial) -> Trial {
         let ev = merit.design(x).ok()?;
         Some(DVector::from_iterator(
             active.len(),
-            active.iter().map(|&i| ev.margins[i].margin - LANDING_MARGIN),
+            active
+                .iter()
+                .map(|&i| ev.margins[i].margin - LANDING_MARGIN),
         ))
     };
     if !active.is_empty() && !free.is_empty() {

@@ -76,29 +76,30 @@ impl<'a> Merit<'a> {
         let inside = self.space.clamp(unit);
         let outside: f64 = unit.iter().zip(&inside).map(|(u, c)| (u - c).abs()).sum();
         let spec = self.space.spec(&self.problem.mechanism, &inside);
-        let (trial, evaluation) = match evaluate(&spec, &self.problem.constraints, &self.problem.analysis) {
-            Ok(ev) => {
-                let objective = ev.objective(self.objective);
-                let violation: f64 = ev.margins.iter().map(|m| (-m.margin).max(0.0)).sum();
-                let trial = Trial {
-                    unit: inside,
-                    merit: self.sense() * objective + PENALTY * (violation + outside),
-                    objective: Some(objective),
-                    feasible: ev.feasible(),
-                };
-                (trial, Some(ev))
-            }
-            Err(_) => {
-                let slack = assembly_slack_mm(&spec, self.problem.analysis.steps);
-                let trial = Trial {
-                    unit: inside,
-                    merit: UNASSEMBLED + PENALTY * ((-slack).max(0.0) + outside),
-                    objective: None,
-                    feasible: false,
-                };
-                (trial, None)
-            }
-        };
+        let (trial, evaluation) =
+            match evaluate(&spec, &self.problem.constraints, &self.problem.analysis) {
+                Ok(ev) => {
+                    let objective = ev.objective(self.objective);
+                    let violation: f64 = ev.margins.iter().map(|m| (-m.margin).max(0.0)).sum();
+                    let trial = Trial {
+                        unit: inside,
+                        merit: self.sense() * objective + PENALTY * (violation + outside),
+                        objective: Some(objective),
+                        feasible: ev.feasible(),
+                    };
+                    (trial, Some(ev))
+                }
+                Err(_) => {
+                    let slack = assembly_slack_mm(&spec, self.problem.analysis.steps);
+                    let trial = Trial {
+                        unit: inside,
+                        merit: UNASSEMBLED + PENALTY * ((-slack).max(0.0) + outside),
+                        objective: None,
+                        feasible: false,
+                    };
+                    (trial, None)
+                }
+            };
         self.remember(&trial, n);
         (trial, evaluation)
     }

@@ -13,7 +13,9 @@
 
 use super::merit::{Merit, PENALTY};
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
+};
 use nalgebra::{DMatrix, DVector};
 
 /// Finite-difference step in the unit box.
@@ -64,7 +66,13 @@ fn linearise(merit: &Merit, x: &[f64]) -> Option<Linearisation> {
         gradient[j] = (hi.1 .0 - lo.1 .0) / width;
         jacobian.set_column(j, &((&hi.1 .1 - &lo.1 .1) / width));
     }
-    Some(Linearisation { x: x.to_vec(), phi, margins, gradient, jacobian })
+    Some(Linearisation {
+        x: x.to_vec(),
+        phi,
+        margins,
+        gradient,
+        jacobian,
+    })
 }
 
 /// The l1 merit: phi plus the penalty on violated margins.
@@ -73,7 +81,11 @@ fn l1(phi: f64, margins: &DVector<f64>) -> f64 {
 }
 
 /// Solve the subproblem; returns the step and the multipliers of the linearised margins.
-fn subproblem(lin: &Linearisation, hessian: &DMatrix<f64>, radius: f64) -> Option<(DVector<f64>, DVector<f64>)> {
+fn subproblem(
+    lin: &Linearisation,
+    hessian: &DMatrix<f64>,
+    radius: f64,
+) -> Option<(DVector<f64>, DVector<f64>)> {
     let n = lin.x.len();
     let m = lin.margins.len();
     let vars = n + m;
@@ -135,10 +147,16 @@ fn subproblem(lin: &Linearisation, hessian: &DMatrix<f64>, radius: f64) -> Optio
     }
     let a = CscMatrix::new_from_triplets(row, vars, ai, aj, av);
     let cones = [NonnegativeConeT(row)];
-    let settings = DefaultSettingsBuilder::default().verbose(false).build().ok()?;
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .build()
+        .ok()?;
     let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).ok()?;
     solver.solve();
-    if !matches!(solver.solution.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+    if !matches!(
+        solver.solution.status,
+        SolverStatus::Solved | SolverStatus::AlmostSolved
+    ) {
         return None;
     }
     let d = DVector::from_column_slice(&solver.solution.x[..n]);
@@ -154,7 +172,11 @@ fn update(hessian: &mut DMatrix<f64>, s: &DVector<f64>, y: &DVector<f64>) {
         return;
     }
     let sy = s.dot(y);
-    let theta = if sy >= 0.2 * sbs { 1.0 } else { 0.8 * sbs / (sbs - sy) };
+    let theta = if sy >= 0.2 * sbs {
+        1.0
+    } else {
+        0.8 * sbs / (sbs - sy)
+    };
     let r = y * theta + &bs * (1.0 - theta);
     let sr = s.dot(&r);
     if sr <= 1e-300 {
@@ -165,19 +187,30 @@ fn update(hessian: &mut DMatrix<f64>, s: &DVector<f64>, y: &DVector<f64>) {
 
 /// `x + d`, kept in the unit box.
 fn shift(x: &[f64], d: &DVector<f64>) -> Vec<f64> {
-    x.iter().zip(d.iter()).map(|(x, d)| (x + d).clamp(0.0, 1.0)).collect()
+    x.iter()
+        .zip(d.iter())
+        .map(|(x, d)| (x + d).clamp(0.0, 1.0))
+        .collect()
 }
 
 /// Minimum-norm step `c` with `J_A c = -m_A(x + d)` over the margins active in the
 /// subproblem (positive multiplier or linearised margin at zero).
-fn correction(lin: &Linearisation, d: &DVector<f64>, lambda: &DVector<f64>, margins_new: &DVector<f64>) -> Option<DVector<f64>> {
+fn correction(
+    lin: &Linearisation,
+    d: &DVector<f64>,
+    lambda: &DVector<f64>,
+    margins_new: &DVector<f64>,
+) -> Option<DVector<f64>> {
     let predicted = &lin.margins + &lin.jacobian * d;
-    let active: Vec<usize> =
-        (0..lambda.len()).filter(|&i| lambda[i] > 1e-9 || predicted[i].abs() < 1e-9).collect();
+    let active: Vec<usize> = (0..lambda.len())
+        .filter(|&i| lambda[i] > 1e-9 || predicted[i].abs() < 1e-9)
+        .collect();
     if active.is_empty() {
         return None;
     }
-    let rows = DMatrix::from_fn(active.len(), lin.x.len(), |r, c| lin.jacobian[(active[r], c)]);
+    let rows = DMatrix::from_fn(active.len(), lin.x.len(), |r, c| {
+        lin.jacobian[(active[r], c)]
+    });
     let rhs = DVector::from_iterator(active.len(), active.iter().map(|&i| -margins_new[i]));
     rows.svd(true, true).solve(&rhs, 1e-12).ok()
 }
@@ -185,7 +218,9 @@ fn correction(lin: &Linearisation, d: &DVector<f64>, lambda: &DVector<f64>, marg
 /// Refine from `start` (unit box); every point tried is recorded by `merit`. Returns the last
 /// accepted point.
 pub fn refine(merit: &Merit, start: &[f64]) -> Vec<f64> {
-    let Some(mut lin) = linearise(merit, start) else { return start.to_vec() };
+    let Some(mut lin) = linearise(merit, start) else {
+        return start.to_vec();
+    };
     let n = start.len();
     let scale = lin.gradient.amax().max(1.0);
     let mut hessian = DMatrix::identity(n, n) * scale;
@@ -194,15 +229,25 @@ pub fn refine(merit: &Merit, start: &[f64]) -> Vec<f64> {
         if radius < MIN_RADIUS {
             break;
         }
-        let Some((d, lambda)) = subproblem(&lin, &hessian, radius) else { break };
-        let model_violation: f64 = (&lin.margins + &lin.jacobian * &d).iter().map(|m| (-m).max(0.0)).sum();
+        let Some((d, lambda)) = subproblem(&lin, &hessian, radius) else {
+            break;
+        };
+        let model_violation: f64 = (&lin.margins + &lin.jacobian * &d)
+            .iter()
+            .map(|m| (-m).max(0.0))
+            .sum();
         let predicted = l1(lin.phi, &lin.margins)
-            - (lin.phi + lin.gradient.dot(&d) + 0.5 * d.dot(&(&hessian * &d)) + PENALTY * model_violation);
+            - (lin.phi
+                + lin.gradient.dot(&d)
+                + 0.5 * d.dot(&(&hessian * &d))
+                + PENALTY * model_violation);
         if predicted <= 1e-15 * (1.0 + lin.phi.abs()) || d.amax() < MIN_RADIUS {
             break;
         }
         let base = l1(lin.phi, &lin.margins);
-        let ratio_at = |x: &[f64]| values(merit, x).map(|(phi, margins)| ((base - l1(phi, &margins)) / predicted, margins));
+        let ratio_at = |x: &[f64]| {
+            values(merit, x).map(|(phi, margins)| ((base - l1(phi, &margins)) / predicted, margins))
+        };
         let x_new = shift(&lin.x, &d);
         let mut best = ratio_at(&x_new).map(|(r, m)| (r, x_new.clone(), m));
         // Second-order correction: the linearised active margins hold at x + d, the real ones
@@ -219,12 +264,19 @@ pub fn refine(merit: &Merit, start: &[f64]) -> Vec<f64> {
                 }
             }
         }
-        let accepted = best.filter(|(r, _, _)| *r >= 0.1).map(|(r, x, _)| (r * predicted, x));
+        let accepted = best
+            .filter(|(r, _, _)| *r >= 0.1)
+            .map(|(r, x, _)| (r * predicted, x));
         match accepted.and_then(|(actual, x)| linearise(merit, &x).map(|l| (actual, l))) {
             Some((actual, next)) => {
-                let grad_lagrangian = |l: &Linearisation| &l.gradient - l.jacobian.transpose() * &lambda;
+                let grad_lagrangian =
+                    |l: &Linearisation| &l.gradient - l.jacobian.transpose() * &lambda;
                 let s = DVector::from_iterator(n, next.x.iter().zip(&lin.x).map(|(a, b)| a - b));
-                update(&mut hessian, &s, &(grad_lagrangian(&next) - grad_lagrangian(&lin)));
+                update(
+                    &mut hessian,
+                    &s,
+                    &(grad_lagrangian(&next) - grad_lagrangian(&lin)),
+                );
                 if actual >= 0.75 * predicted && d.amax() >= 0.9 * radius {
                     radius *= 2.0;
                 }
