@@ -24,7 +24,7 @@ const START_EDGE: f64 = 0.1;
 /// Nelder-Mead stops when the standard deviation of its vertices' merits falls below this.
 const MERIT_TOLERANCE: f64 = 1e-13;
 /// Restarts of Nelder-Mead from its own result (a fresh simplex escapes a collapsed one).
-const POLISH_RESTARTS: usize = 4;
+const POLISH_RESTARTS: usize = 2;
 
 impl<'a> Search<'a> {
     pub fn new(merit: Merit<'a>) -> Self {
