@@ -88,15 +88,31 @@ impl Evaluation {
         self.margins.iter().all(|m| m.satisfied)
     }
 
-    /// The objective's value, in its unit (deg).
+    /// The objective's value, in its unit (deg): the largest of its terms for a minimised
+    /// objective, the smallest for a maximised one.
     pub fn objective(&self, objective: Objective) -> f64 {
+        let terms = self.objective_terms(objective);
+        let fold = if objective.maximizes() {
+            f64::min
+        } else {
+            f64::max
+        };
+        terms.iter().copied().reduce(fold).unwrap_or(f64::NAN)
+    }
+
+    /// The smooth pieces of the objective (deg). A minimax objective such as the largest
+    /// departure of the transmission angle from 90 deg has several; a refinement step can then
+    /// treat it in epigraph form instead of differentiating across its kink.
+    pub fn objective_terms(&self, objective: Objective) -> Vec<f64> {
         match objective {
-            Objective::MaximizeFlapRange => self.analysis.flap_range.to_degrees(),
+            Objective::MaximizeFlapRange => vec![self.analysis.flap_range.to_degrees()],
             Objective::MinimizeTransmissionDeviation => {
                 let t = &self.analysis.transmission;
-                (90f64.to_radians() - t.min.value)
-                    .max(t.max.value - 90f64.to_radians())
-                    .to_degrees()
+                let right = 90f64.to_radians();
+                vec![
+                    (right - t.min.value).to_degrees(),
+                    (t.max.value - right).to_degrees(),
+                ]
             }
         }
     }

@@ -13,6 +13,8 @@ use nalgebra::{DMatrix, DVector};
 const SNAP: f64 = 1e-4;
 /// Margins (deg, mm or ratio) this close to zero are taken as active.
 const NEAR_ACTIVE: f64 = 1e-3;
+/// Objective terms this close to the extreme one count as tied (a minimax optimum).
+const TIE: f64 = 1e-5;
 /// Near-active margins are driven to this value rather than to zero, so that rounding in the
 /// last step cannot leave one a hair below zero.
 const LANDING_MARGIN: f64 = 1e-10;
@@ -84,22 +86,36 @@ fn settle(merit: &Merit, start: &Trial) -> Trial {
     let active: Vec<usize> = (0..first.margins.len())
         .filter(|&i| first.margins[i].margin.abs() < NEAR_ACTIVE)
         .collect();
+    // A minimax objective at its optimum has tied terms; keep them tied while landing.
+    let terms = first.objective_terms(merit.objective);
+    let top = terms.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let bottom = terms.iter().copied().fold(f64::INFINITY, f64::min);
+    let extreme = if merit.objective.maximizes() {
+        bottom
+    } else {
+        top
+    };
+    let tied: Vec<usize> = (0..terms.len())
+        .filter(|&j| (terms[j] - extreme).abs() < TIE)
+        .collect();
     let residual = |x: &[f64]| -> Option<DVector<f64>> {
         let ev = merit.design(x).ok()?;
-        Some(DVector::from_iterator(
-            active.len(),
-            active
-                .iter()
-                .map(|&i| ev.margins[i].margin - LANDING_MARGIN),
-        ))
+        let terms = ev.objective_terms(merit.objective);
+        let margins = active
+            .iter()
+            .map(|&i| ev.margins[i].margin - LANDING_MARGIN);
+        let ties = tied.windows(2).map(|w| terms[w[1]] - terms[w[0]]);
+        let values: Vec<f64> = margins.chain(ties).collect();
+        Some(DVector::from_vec(values))
     };
-    if !active.is_empty() && !free.is_empty() {
+    let equations = active.len() + tied.len().saturating_sub(1);
+    if equations > 0 && !free.is_empty() {
         for _ in 0..NEWTON_ITERATIONS {
             let Some(r) = residual(&x) else { break };
             if r.amax() < RESIDUAL {
                 break;
             }
-            let mut jacobian = DMatrix::zeros(active.len(), free.len());
+            let mut jacobian = DMatrix::zeros(equations, free.len());
             for (col, &j) in free.iter().enumerate() {
                 let (mut up, mut down) = (x.clone(), x.clone());
                 up[j] += STEP;

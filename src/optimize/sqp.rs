@@ -1,10 +1,12 @@
 //! Constrained local refinement: a trust-region SQP (sequential quadratic programming) step
 //! on the design's objective and margins, with finite-difference derivatives and a damped
-//! BFGS model of the Lagrangian. Each step solves, with clarabel,
+//! BFGS model of the Lagrangian. The objective enters in epigraph form, as the largest of its
+//! smooth terms (one term for a plain objective, several for a minimax one). Each step solves,
+//! with clarabel,
 //!
 //! ```text
-//! minimise   g'd + d'Bd/2 + rho * sum(e)
-//! subject to m + J d + e >= 0,  e >= 0,  0 <= x + d <= 1,  |d_i| <= radius
+//! minimise   t + d'Bd/2 + rho * sum(e)
+//! subject to f_j + G_j d <= t,  m + J d + e >= 0,  e >= 0,  0 <= x + d <= 1,  |d_i| <= radius
 //! ```
 //!
 //! (the elastic `e` keeps the subproblem feasible far from the feasible set). Penalty
@@ -25,133 +27,161 @@ const MAX_ITERATIONS: usize = 80;
 const START_RADIUS: f64 = 0.05;
 const MIN_RADIUS: f64 = 1e-11;
 
-/// Objective (times its sense) and margins at one point, with their derivatives.
+/// Objective terms (times the objective's sense) and margins at one point.
+#[derive(Clone)]
+struct Values {
+    terms: DVector<f64>,
+    margins: DVector<f64>,
+}
+
+impl Values {
+    /// The objective times its sense: the largest term.
+    fn phi(&self) -> f64 {
+        self.terms.max()
+    }
+
+    /// The l1 merit: phi plus the penalty on violated margins.
+    fn l1(&self) -> f64 {
+        self.phi() + PENALTY * violation(&self.margins)
+    }
+}
+
+fn violation(margins: &DVector<f64>) -> f64 {
+    margins.iter().map(|m| (-m).max(0.0)).sum()
+}
+
+/// Values at a point with their derivatives.
 struct Linearisation {
     x: Vec<f64>,
-    phi: f64,
-    margins: DVector<f64>,
-    gradient: DVector<f64>,
+    at: Values,
+    /// d terms / dx, one row per term.
+    term_jacobian: DMatrix<f64>,
+    /// d margins / dx.
     jacobian: DMatrix<f64>,
 }
 
-/// phi (objective times sense) and margins at `x`, `None` where the design cannot be built.
-fn values(merit: &Merit, x: &[f64]) -> Option<(f64, DVector<f64>)> {
-    let (trial, evaluation) = merit.assess(x);
+/// Values at `x`, `None` where the design cannot be built.
+fn values(merit: &Merit, x: &[f64]) -> Option<Values> {
+    let (_, evaluation) = merit.assess(x);
     let ev = evaluation?;
-    let margins = DVector::from_iterator(ev.margins.len(), ev.margins.iter().map(|m| m.margin));
-    Some((merit.sense() * trial.objective?, margins))
+    let sense = merit.sense();
+    let terms = ev.objective_terms(merit.objective);
+    Some(Values {
+        terms: DVector::from_iterator(terms.len(), terms.iter().map(|t| sense * t)),
+        margins: DVector::from_iterator(ev.margins.len(), ev.margins.iter().map(|m| m.margin)),
+    })
 }
 
 fn linearise(merit: &Merit, x: &[f64]) -> Option<Linearisation> {
-    let (phi, margins) = values(merit, x)?;
+    let at = values(merit, x)?;
     let n = x.len();
-    let mut gradient = DVector::zeros(n);
-    let mut jacobian = DMatrix::zeros(margins.len(), n);
+    let mut term_jacobian = DMatrix::zeros(at.terms.len(), n);
+    let mut jacobian = DMatrix::zeros(at.margins.len(), n);
     for j in 0..n {
         // Central differences inside the box, one-sided at its faces.
         let up = (x[j] + STEP).min(1.0);
         let down = (x[j] - STEP).max(0.0);
-        let at = |v: f64| {
+        let probe = |v: f64| {
             let mut p = x.to_vec();
             p[j] = v;
             values(merit, &p)
         };
-        let (hi, lo) = match (at(up), at(down)) {
+        let ((x_hi, hi), (x_lo, lo)) = match (probe(up), probe(down)) {
             (Some(h), Some(l)) => ((up, h), (down, l)),
-            (Some(h), None) => ((up, h), (x[j], (phi, margins.clone()))),
-            (None, Some(l)) => ((x[j], (phi, margins.clone())), (down, l)),
+            (Some(h), None) => ((up, h), (x[j], at.clone())),
+            (None, Some(l)) => ((x[j], at.clone()), (down, l)),
             (None, None) => return None,
         };
-        let width = hi.0 - lo.0;
-        gradient[j] = (hi.1 .0 - lo.1 .0) / width;
-        jacobian.set_column(j, &((&hi.1 .1 - &lo.1 .1) / width));
+        let width = x_hi - x_lo;
+        term_jacobian.set_column(j, &((&hi.terms - &lo.terms) / width));
+        jacobian.set_column(j, &((&hi.margins - &lo.margins) / width));
     }
     Some(Linearisation {
         x: x.to_vec(),
-        phi,
-        margins,
-        gradient,
+        at,
+        term_jacobian,
         jacobian,
     })
 }
 
-/// The l1 merit: phi plus the penalty on violated margins.
-fn l1(phi: f64, margins: &DVector<f64>) -> f64 {
-    phi + PENALTY * margins.iter().map(|m| (-m).max(0.0)).sum::<f64>()
+/// A solved subproblem: the step, the model's objective at it, and the multipliers of the
+/// objective terms and of the margins.
+struct Step {
+    d: DVector<f64>,
+    model_phi: f64,
+    term_multipliers: DVector<f64>,
+    margin_multipliers: DVector<f64>,
 }
 
-/// Solve the subproblem; returns the step and the multipliers of the linearised margins.
-fn subproblem(
-    lin: &Linearisation,
-    hessian: &DMatrix<f64>,
-    radius: f64,
-) -> Option<(DVector<f64>, DVector<f64>)> {
-    let n = lin.x.len();
-    let m = lin.margins.len();
-    let vars = n + m;
-    // P: upper triangle of the model Hessian over d; nothing on the elastics.
+/// Sparse matrix rows of `A z <= b`, built row by row.
+#[derive(Default)]
+struct Rows {
+    i: Vec<usize>,
+    j: Vec<usize>,
+    v: Vec<f64>,
+    b: Vec<f64>,
+}
+
+impl Rows {
+    fn push(&mut self, entries: impl IntoIterator<Item = (usize, f64)>, bound: f64) {
+        let row = self.b.len();
+        for (col, value) in entries {
+            if value != 0.0 {
+                self.i.push(row);
+                self.j.push(col);
+                self.v.push(value);
+            }
+        }
+        self.b.push(bound);
+    }
+}
+
+/// Solve the subproblem over z = (d, t, e).
+fn subproblem(lin: &Linearisation, hessian: &DMatrix<f64>, radius: f64) -> Option<Step> {
+    let (n, k, m) = (lin.x.len(), lin.at.terms.len(), lin.at.margins.len());
+    let (t, e0) = (n, n + 1);
+    let vars = n + 1 + m;
+    // P: upper triangle of the model Hessian over d; nothing on t and the elastics.
     let (mut pi, mut pj, mut pv) = (Vec::new(), Vec::new(), Vec::new());
     for c in 0..n {
         for r in 0..=c {
-            let v = hessian[(r, c)];
-            if v != 0.0 {
+            if hessian[(r, c)] != 0.0 {
                 pi.push(r);
                 pj.push(c);
-                pv.push(v);
+                pv.push(hessian[(r, c)]);
             }
         }
     }
     let p = CscMatrix::new_from_triplets(vars, vars, pi, pj, pv);
     let mut q = vec![0.0; vars];
-    q[..n].copy_from_slice(lin.gradient.as_slice());
-    q[n..].iter_mut().for_each(|e| *e = PENALTY);
-    // Rows of A x <= b.
-    let (mut ai, mut aj, mut av, mut b) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let mut row = 0;
-    for i in 0..m {
-        // -(J d) - e <= m
-        for j in 0..n {
-            let v = lin.jacobian[(i, j)];
-            if v != 0.0 {
-                ai.push(row);
-                aj.push(j);
-                av.push(-v);
-            }
-        }
-        ai.push(row);
-        aj.push(n + i);
-        av.push(-1.0);
-        b.push(lin.margins[i]);
-        row += 1;
+    q[t] = 1.0;
+    q[e0..].iter_mut().for_each(|e| *e = PENALTY);
+    let mut rows = Rows::default();
+    for j in 0..k {
+        // G_j d - t <= -f_j
+        let g = (0..n).map(|c| (c, lin.term_jacobian[(j, c)]));
+        rows.push(g.chain([(t, -1.0)]), -lin.at.terms[j]);
     }
     for i in 0..m {
-        // -e <= 0
-        ai.push(row);
-        aj.push(n + i);
-        av.push(-1.0);
-        b.push(0.0);
-        row += 1;
+        // -J_i d - e_i <= m_i
+        let g = (0..n).map(|c| (c, -lin.jacobian[(i, c)]));
+        rows.push(g.chain([(e0 + i, -1.0)]), lin.at.margins[i]);
     }
-    for j in 0..n {
-        // d <= min(radius, 1 - x), -d <= min(radius, x)
-        ai.push(row);
-        aj.push(j);
-        av.push(1.0);
-        b.push(radius.min(1.0 - lin.x[j]).max(0.0));
-        row += 1;
-        ai.push(row);
-        aj.push(j);
-        av.push(-1.0);
-        b.push(radius.min(lin.x[j]).max(0.0));
-        row += 1;
+    for i in 0..m {
+        rows.push([(e0 + i, -1.0)], 0.0);
     }
-    let a = CscMatrix::new_from_triplets(row, vars, ai, aj, av);
-    let cones = [NonnegativeConeT(row)];
+    for c in 0..n {
+        rows.push([(c, 1.0)], radius.min(1.0 - lin.x[c]).max(0.0));
+        rows.push([(c, -1.0)], radius.min(lin.x[c]).max(0.0));
+    }
+    let count = rows.b.len();
+    let a = CscMatrix::new_from_triplets(count, vars, rows.i, rows.j, rows.v);
+    let cones = [NonnegativeConeT(count)];
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .build()
         .ok()?;
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).ok()?;
+    let mut solver = DefaultSolver::new(&p, &q, &a, &rows.b, &cones, settings).ok()?;
     solver.solve();
     if !matches!(
         solver.solution.status,
@@ -159,9 +189,15 @@ fn subproblem(
     ) {
         return None;
     }
+    let z = &solver.solution.z;
     let d = DVector::from_column_slice(&solver.solution.x[..n]);
-    let multipliers = DVector::from_column_slice(&solver.solution.z[..m]);
-    Some((d, multipliers))
+    let model_phi = (&lin.at.terms + &lin.term_jacobian * &d).max();
+    Some(Step {
+        d,
+        model_phi,
+        term_multipliers: DVector::from_column_slice(&z[..k]),
+        margin_multipliers: DVector::from_column_slice(&z[k..k + m]),
+    })
 }
 
 /// Powell-damped BFGS update of the Lagrangian model.
@@ -197,11 +233,11 @@ fn shift(x: &[f64], d: &DVector<f64>) -> Vec<f64> {
 /// subproblem (positive multiplier or linearised margin at zero).
 fn correction(
     lin: &Linearisation,
-    d: &DVector<f64>,
-    lambda: &DVector<f64>,
+    step: &Step,
     margins_new: &DVector<f64>,
 ) -> Option<DVector<f64>> {
-    let predicted = &lin.margins + &lin.jacobian * d;
+    let predicted = &lin.at.margins + &lin.jacobian * &step.d;
+    let lambda = &step.margin_multipliers;
     let active: Vec<usize> = (0..lambda.len())
         .filter(|&i| lambda[i] > 1e-9 || predicted[i].abs() < 1e-9)
         .collect();
@@ -222,44 +258,35 @@ pub fn refine(merit: &Merit, start: &[f64]) -> Vec<f64> {
         return start.to_vec();
     };
     let n = start.len();
-    let scale = lin.gradient.amax().max(1.0);
+    let scale = lin.term_jacobian.amax().max(1.0);
     let mut hessian = DMatrix::identity(n, n) * scale;
     let mut radius = START_RADIUS;
     for _ in 0..MAX_ITERATIONS {
         if radius < MIN_RADIUS {
             break;
         }
-        let Some((d, lambda)) = subproblem(&lin, &hessian, radius) else {
+        let Some(step) = subproblem(&lin, &hessian, radius) else {
             break;
         };
-        let model_violation: f64 = (&lin.margins + &lin.jacobian * &d)
-            .iter()
-            .map(|m| (-m).max(0.0))
-            .sum();
-        let predicted = l1(lin.phi, &lin.margins)
-            - (lin.phi
-                + lin.gradient.dot(&d)
-                + 0.5 * d.dot(&(&hessian * &d))
-                + PENALTY * model_violation);
-        if predicted <= 1e-15 * (1.0 + lin.phi.abs()) || d.amax() < MIN_RADIUS {
+        let d = &step.d;
+        let model_violation = violation(&(&lin.at.margins + &lin.jacobian * d));
+        let base = lin.at.l1();
+        let predicted =
+            base - (step.model_phi + 0.5 * d.dot(&(&hessian * d)) + PENALTY * model_violation);
+        if predicted <= 1e-15 * (1.0 + base.abs()) || d.amax() < MIN_RADIUS {
             break;
         }
-        let base = l1(lin.phi, &lin.margins);
-        let ratio_at = |x: &[f64]| {
-            values(merit, x).map(|(phi, margins)| ((base - l1(phi, &margins)) / predicted, margins))
-        };
-        let x_new = shift(&lin.x, &d);
-        let mut best = ratio_at(&x_new).map(|(r, m)| (r, x_new.clone(), m));
+        let ratio_at = |x: &[f64]| values(merit, x).map(|v| ((base - v.l1()) / predicted, v));
+        let x_new = shift(&lin.x, d);
+        let mut best = ratio_at(&x_new).map(|(r, v)| (r, x_new.clone(), v));
         // Second-order correction: the linearised active margins hold at x + d, the real ones
         // are off by their curvature; a minimum-norm step back onto them keeps the step long.
-        if let Some((ratio, _, margins_new)) = &best {
+        if let Some((ratio, _, v)) = &best {
             if *ratio < 0.75 {
-                if let Some(c) = correction(&lin, &d, &lambda, margins_new) {
+                if let Some(c) = correction(&lin, &step, &v.margins) {
                     let x_c = shift(&x_new, &c);
-                    if let Some((r, m)) = ratio_at(&x_c) {
-                        if r > *ratio {
-                            best = Some((r, x_c, m));
-                        }
+                    if let Some((r, v)) = ratio_at(&x_c).filter(|(r, _)| r > ratio) {
+                        best = Some((r, x_c, v));
                     }
                 }
             }
@@ -269,8 +296,10 @@ pub fn refine(merit: &Merit, start: &[f64]) -> Vec<f64> {
             .map(|(r, x, _)| (r * predicted, x));
         match accepted.and_then(|(actual, x)| linearise(merit, &x).map(|l| (actual, l))) {
             Some((actual, next)) => {
-                let grad_lagrangian =
-                    |l: &Linearisation| &l.gradient - l.jacobian.transpose() * &lambda;
+                let grad_lagrangian = |l: &Linearisation| {
+                    l.term_jacobian.transpose() * &step.term_multipliers
+                        - l.jacobian.transpose() * &step.margin_multipliers
+                };
                 let s = DVector::from_iterator(n, next.x.iter().zip(&lin.x).map(|(a, b)| a - b));
                 update(
                     &mut hessian,
