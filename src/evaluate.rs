@@ -18,13 +18,14 @@ pub struct Evaluation {
     pub margins: Vec<Margin>,
 }
 
-/// Why a design could not be evaluated (it cannot be built or assembled over the full turn).
+/// Why a design could not be evaluated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EvaluationError {
     #[error("{0}")]
     Definition(String),
+    /// It cannot be assembled over the whole turn, or has no flap limits.
     #[error("{0}")]
-    NotAssembled(String),
+    Analysis(String),
 }
 
 /// Evaluate one mechanism under the given constraints.
@@ -39,7 +40,7 @@ pub fn evaluate(
         .linkage()
         .map_err(|e| EvaluationError::Definition(e.to_string()))?;
     let analysis = analyze_four_bar(&bar, &linkage, settings.steps)
-        .map_err(|e| EvaluationError::NotAssembled(e.to_string()))?;
+        .map_err(|e| EvaluationError::Analysis(e.to_string()))?;
     let margins = constraints
         .iter()
         .flat_map(|c| c.four_bar_margins(&bar, &analysis))

@@ -34,6 +34,9 @@ pub struct FourBarAnalysis {
 pub enum AnalysisError {
     #[error("{0}")]
     NotAssembled(String),
+    /// The wing link turns fully (a crank-crank): it has no flap limits.
+    #[error("the rocker turns fully (a {0} linkage): the wing spar has no flap limits")]
+    NoFlapLimits(GrashofClass),
 }
 
 /// Evaluate the flap and transmission figures on `steps` samples, refined between samples.
@@ -63,6 +66,9 @@ pub fn analyze_four_bar(
         return Err(AnalysisError::NotAssembled(format!(
             "the crank cannot turn fully: the lengths form a {grashof} linkage"
         )));
+    }
+    if grashof == GrashofClass::CrankCrank {
+        return Err(AnalysisError::NoFlapLimits(grashof));
     }
     let pose = RefCell::new(Pose::default());
     let solved = |angle: f64, read: &dyn Fn(&Pose) -> Signal| {

@@ -148,8 +148,16 @@ impl FourBar {
         b.link("crank", &["O2", "A"]);
         b.link("coupler", &names(&coupler));
         b.link("rocker", &names(&rocker));
+        let mechanism = b.build()?;
+        // The flap angle's branch cut sits opposite the spar's direction at crank angle 0, so a
+        // swing (always less than a half turn for a rocker) never crosses it.
+        let mut position = vec![Vec2::zeros(); mechanism.point_count()];
+        let spar_reference = match mechanism.solve_positions(0.0, &mut position) {
+            Ok(()) => angle_of(&(position[tip.0] - position[o4.0])),
+            Err(_) => 0.0,
+        };
         Ok(FourBarLinkage {
-            mechanism: b.build()?,
+            mechanism,
             o2,
             a,
             b: joint,
@@ -157,6 +165,7 @@ impl FourBar {
             tip,
             coupler: self.coupler,
             rocker: self.rocker,
+            spar_reference: direction(spar_reference),
         })
     }
 }
@@ -172,6 +181,8 @@ pub struct FourBarLinkage {
     pub tip: PointId,
     coupler: f64,
     rocker: f64,
+    /// Unit vector opposite the flap angle's branch cut.
+    spar_reference: Vec2,
 }
 
 impl FourBarLinkage {
@@ -208,16 +219,25 @@ impl FourBarLinkage {
         }
     }
 
-    /// Flap angle: direction of the wing spar O4 -> T above horizontal, radians.
+    /// The spar O4 -> T in the frame of the reference direction.
+    #[inline]
+    fn spar_from_reference(&self, position: &[Vec2]) -> Vec2 {
+        let spar = position[self.tip.0] - position[self.o4.0];
+        let r = self.spar_reference;
+        Vec2::new(r.x * spar.x + r.y * spar.y, r.x * spar.y - r.y * spar.x)
+    }
+
+    /// Flap angle: direction of the wing spar O4 -> T above horizontal, radians, continuous
+    /// over the swing (within half a turn of the spar's direction at crank angle 0).
     #[inline]
     pub fn flap_angle(&self, position: &[Vec2]) -> f64 {
-        angle_of(&(position[self.tip.0] - position[self.o4.0]))
+        angle_of(&self.spar_reference) + angle_of(&self.spar_from_reference(position))
     }
 
     /// An increasing function of the flap angle, for locating its extremes.
     #[inline]
     pub fn flap_key(&self, position: &[Vec2]) -> f64 {
-        pseudo_angle(&(position[self.tip.0] - position[self.o4.0]))
+        pseudo_angle(&self.spar_from_reference(position))
     }
 
     /// Flap angle with its first and second derivatives (from a solved pose).
