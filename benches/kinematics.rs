@@ -1,1 +1,111 @@
-fn main() {}
+//! Benchmarks of the seed-003 single-crank four-bar (13 / 64 / 31 / 58 mm, base vertical,
+//! crossed circuit): one 360-step crank cycle of positions and transmission angle (the inner
+//! loop of every evaluation), the same with velocities and accelerations, one evaluation of
+//! the seed problem (analysis with refined extremes, and constraint margins), and the
+//! problem's whole optimisation study.
+//!
+//! The cycle benchmarks report crank steps per second (360 elements per cycle).
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use flapsynth::evaluate::evaluate;
+use flapsynth::linkage::fourbar::{Circuit, FourBar, FourBarLinkage};
+use flapsynth::linkage::{CrankDrive, Pose};
+use flapsynth::optimize::Study;
+use flapsynth::problem::Problem;
+use std::f64::consts::TAU;
+use std::hint::black_box;
+use std::path::Path;
+use std::time::Duration;
+
+const STEPS: usize = 360;
+const MM: f64 = 1e-3;
+
+/// The seed single-crank design, as in `problems/seed003_single_crank.toml`.
+fn seed_linkage() -> FourBarLinkage {
+    let mut bar = FourBar::new(
+        13.0 * MM,
+        64.0 * MM,
+        31.0 * MM,
+        58.0 * MM,
+        90f64.to_radians(),
+        Circuit::Crossed,
+    );
+    bar.wing_length = 120.0 * MM;
+    bar.linkage().expect("the seed design is well defined")
+}
+
+fn seed_problem() -> Problem {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed003_single_crank.toml");
+    Problem::load(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn cycle(c: &mut Criterion) {
+    let linkage = seed_linkage();
+    let mechanism = &linkage.mechanism;
+    let mut group = c.benchmark_group("kinematics");
+    // Crank steps per second; a longer measurement than the default, against the noise of a
+    // shared machine.
+    group
+        .throughput(Throughput::Elements(STEPS as u64))
+        .measurement_time(Duration::from_secs(10));
+
+    group.bench_function("four_bar_cycle_360", |b| {
+        b.iter(|| {
+            mechanism
+                .sweep_positions(STEPS, |_, _, position| {
+                    black_box(position);
+                    black_box(linkage.transmission_angle(position));
+                })
+                .expect("the seed design turns fully")
+        })
+    });
+
+    // At the problem's 4 Hz crank.
+    let drive = CrankDrive::steady(4.0);
+    let mut pose = Pose::default();
+    group.bench_function("four_bar_cycle_360_full_kinematics", |b| {
+        b.iter(|| {
+            for k in 0..STEPS {
+                let angle = TAU * k as f64 / STEPS as f64;
+                mechanism
+                    .solve(drive.at(angle), &mut pose)
+                    .expect("the seed design turns fully");
+                black_box(&pose);
+                black_box(linkage.transmission_angle(&pose.position));
+            }
+        })
+    });
+    group.finish();
+}
+
+fn evaluation(c: &mut Criterion) {
+    let problem = seed_problem();
+    c.bench_function("evaluate_four_bar", |b| {
+        b.iter(|| {
+            black_box(
+                evaluate(
+                    black_box(&problem.mechanism),
+                    &problem.constraints,
+                    &problem.analysis,
+                )
+                .expect("the seed design evaluates"),
+            )
+        })
+    });
+}
+
+fn study(c: &mut Criterion) {
+    let problem = seed_problem();
+    let mut group = c.benchmark_group("optimize");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(20));
+    group.bench_function("study_seed003_single_crank", |b| {
+        b.iter(|| black_box(Study::run(black_box(&problem)).expect("the seed problem runs")))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, cycle, evaluation, study);
+criterion_main!(benches);
