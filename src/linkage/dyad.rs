@@ -51,27 +51,31 @@ const STRETCH_TOLERANCE: f64 = 1e-12;
 pub fn position(p: &Vec2, lp: f64, q: &Vec2, lq: f64, branch: Branch) -> Result<Vec2, DyadFailure> {
     let d = q - p;
     let dist2 = d.norm_squared();
-    let dist = dist2.sqrt();
-    // Distance from p, along p->q, of the foot of the intersection chord.
-    let along = (lp * lp - lq * lq + dist2) / (2.0 * dist);
-    let h2 = lp * lp - along * along;
-    let h = if h2 >= 0.0 {
+    let inv2 = 1.0 / dist2;
+    // The foot of the intersection chord lies at `along * d` from p, the point at `height`
+    // times the perpendicular of d from there (both as fractions of |d|, so no square root of
+    // the distance is needed).
+    let along = 0.5 * (lp * lp - lq * lq) * inv2 + 0.5;
+    let h2 = lp * lp * inv2 - along * along;
+    let height = if h2 >= 0.0 {
         h2.sqrt()
-    } else if h2 >= -STRETCH_TOLERANCE * lp * lp {
+    } else if h2 >= -STRETCH_TOLERANCE * lp * lp * inv2 {
         0.0
-    } else if dist > lp + lq || !dist.is_finite() {
-        return Err(DyadFailure::TooFar {
-            distance: dist,
-            reach: lp + lq,
-        });
     } else {
-        return Err(DyadFailure::TooClose {
-            distance: dist,
-            minimum: (lp - lq).abs(),
+        let distance = dist2.sqrt();
+        return Err(if distance > lp + lq || !distance.is_finite() {
+            DyadFailure::TooFar {
+                distance,
+                reach: lp + lq,
+            }
+        } else {
+            DyadFailure::TooClose {
+                distance,
+                minimum: (lp - lq).abs(),
+            }
         });
     };
-    let inv = 1.0 / dist;
-    Ok(p + d * (along * inv) + perp(&d) * (branch.sign() * h * inv))
+    Ok(p + d * along + perp(&d) * (branch.sign() * height))
 }
 
 /// Solve `[ (x-p)^T ; (x-q)^T ] u = [rp ; rq]` for `u`. `None` at a toggle (singular).

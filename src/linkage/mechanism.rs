@@ -88,6 +88,9 @@ pub struct Mechanism {
     names: Vec<String>,
     placements: Vec<Placement>,
     links: Vec<Link>,
+    /// For a rigid point whose base length |toward - origin| follows from the placements:
+    /// its `along` and `across` divided by that length.
+    rigid_frames: Vec<Option<(f64, f64)>>,
 }
 
 impl Mechanism {
@@ -275,7 +278,17 @@ impl Mechanism {
                 toward,
                 along,
                 across,
-            } => rigid_point(&position[origin.0], &position[toward.0], along, across),
+            } => {
+                let (o, t) = (&position[origin.0], &position[toward.0]);
+                match self.rigid_frames[i] {
+                    // The base length is known: no square root.
+                    Some((a, c)) => {
+                        let d = t - o;
+                        o + d * a + perp(&d) * c
+                    }
+                    None => rigid_point(o, t, along, across),
+                }
+            }
         })
     }
 
@@ -515,12 +528,48 @@ impl MechanismBuilder {
                 points: ids,
             });
         }
+        let rigid_frames = (0..self.placements.len())
+            .map(|i| match self.placements[i] {
+                Placement::Rigid {
+                    origin,
+                    toward,
+                    along,
+                    across,
+                } => base_length(&self.placements, origin, toward).map(|l| (along / l, across / l)),
+                _ => None,
+            })
+            .collect();
         Ok(Mechanism {
             names: self.names,
             placements: self.placements,
             links,
+            rigid_frames,
         })
     }
+}
+
+/// The fixed distance between two points when the placements alone fix it: one is a crank
+/// pin or dyad point tied to the other by a link, or both are ground points.
+fn base_length(placements: &[Placement], origin: PointId, toward: PointId) -> Option<f64> {
+    let tied = |point: PointId, other: PointId| match placements[point.0] {
+        Placement::Crank { pivot, radius, .. } if pivot == other => Some(radius),
+        Placement::Dyad {
+            first,
+            first_length,
+            ..
+        } if first == other => Some(first_length),
+        Placement::Dyad {
+            second,
+            second_length,
+            ..
+        } if second == other => Some(second_length),
+        _ => None,
+    };
+    match (&placements[origin.0], &placements[toward.0]) {
+        (Placement::Fixed(a), Placement::Fixed(b)) => Some((b - a).norm()),
+        _ => tied(toward, origin).or_else(|| tied(origin, toward)),
+    }
+    .filter(|l| *l > 0.0)
 }
 
 impl fmt::Display for AssemblyError {
