@@ -1,0 +1,95 @@
+//! The committed problem files, read as a user would: through the binary's `analyze --json`
+//! for the seed's published figures (seed 003, sections 3.3 and 3.5), and through a search for
+//! the flap-range synthesis targets.
+
+use flapsynth::optimize::Study;
+use flapsynth::problem::Problem;
+use std::path::Path;
+use std::process::Command;
+
+fn analyze_json(file: &str) -> serde_json::Value {
+    let path = format!("{}/{file}", env!("CARGO_MANIFEST_DIR"));
+    let output = Command::new(env!("CARGO_BIN_EXE_flapsynth"))
+        .args(["analyze", &path, "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(0), "{output:?}");
+    serde_json::from_slice(&output.stdout).expect("one JSON object")
+}
+
+fn assert_published(file: &str, up: f64, down: f64, range: f64) {
+    let json = analyze_json(file);
+    for (key, published) in [
+        ("flap_up_deg", up),
+        ("flap_down_deg", down),
+        ("flap_range_deg", range),
+    ] {
+        let value = json[key].as_f64().unwrap();
+        assert!(
+            (value - published).abs() < 0.01,
+            "{file}: {key} = {value}, published {published}"
+        );
+    }
+    assert_eq!(json["grashof"], "crank-rocker");
+    assert_eq!(json["mobility"], 1);
+}
+
+#[test]
+fn single_crank_file_gives_the_published_figures() {
+    assert_published("problems/seed003_single_crank.toml", 26.49, 28.65, 55.14);
+}
+
+#[test]
+fn dual_crank_file_gives_the_published_figures() {
+    assert_published("problems/seed003_dual_crank.toml", 55.34, 6.21, 61.55);
+    // The seed's dual-crank design breaks two rows of its own Table 3.4 (see the file).
+    let json = analyze_json("problems/seed003_dual_crank.toml");
+    let margin = |name: &str| {
+        json["constraints"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["name"] == name)
+            .unwrap()["margin"]
+            .as_f64()
+            .unwrap()
+    };
+    // 140 deg minus the largest transmission angle, acos((29^2 + 30^2 - 57^2) / (2 29 30)).
+    let mu_max = ((29f64.powi(2) + 30f64.powi(2) - 57f64.powi(2)) / (2.0 * 29.0 * 30.0))
+        .acos()
+        .to_degrees();
+    assert!((margin("transmission_angle_max") - (140.0 - mu_max)).abs() < 1e-9);
+    // The rocker lever reaches 30 mm inboard of O4, which is 42 cos 67 deg from the mirror plane.
+    let clash = 42.0 * 67f64.to_radians().cos() - 30.0;
+    assert!(
+        (margin("clash") - clash).abs() < 1e-9,
+        "clash {}",
+        margin("clash")
+    );
+}
+
+#[test]
+fn target_flap_search_meets_its_targets() {
+    let problem = Problem::load(Path::new("problems/target_flap.toml")).unwrap();
+    let search = Study::run(&problem).unwrap().search.unwrap();
+    assert!(search.feasible);
+    let f = search.best.figures();
+    assert!(
+        (f.flap_up_deg - 40.0).abs() <= 0.1,
+        "flap up {}",
+        f.flap_up_deg
+    );
+    assert!(
+        (f.flap_down_deg - 20.0).abs() <= 0.1,
+        "flap down {}",
+        f.flap_down_deg
+    );
+    assert!(f.transmission_angle_min_deg >= 40.0 && f.transmission_angle_max_deg <= 140.0);
+    assert_eq!(f.grashof, "crank-rocker");
+    // The minimax optimum balances the two departures from 90 deg.
+    let (low, high) = (
+        90.0 - f.transmission_angle_min_deg,
+        f.transmission_angle_max_deg - 90.0,
+    );
+    assert!((low - high).abs() < 1e-6, "departures {low} and {high}");
+}
