@@ -23,6 +23,8 @@ pub struct Search<'a> {
 const START_EDGE: f64 = 0.1;
 /// Nelder-Mead stops when the standard deviation of its vertices' merits falls below this.
 const MERIT_TOLERANCE: f64 = 1e-13;
+/// Nelder-Mead iterations of the polish that follows the grid and the swarm.
+pub const POLISH_ITERATIONS: u64 = 300;
 /// Restarts of Nelder-Mead from its own result (a fresh simplex escapes a collapsed one).
 const POLISH_RESTARTS: usize = 2;
 

@@ -116,7 +116,7 @@ fn search(problem: &Problem, nominal: &Evaluation) -> SearchResult {
         OptimizerSpec::Grid {
             points_per_variable,
             polish,
-        } => search.grid(points_per_variable, polish, 2000),
+        } => search.grid(points_per_variable, polish, drivers::POLISH_ITERATIONS),
         OptimizerSpec::NelderMead {
             starts,
             max_iterations,
@@ -126,7 +126,7 @@ fn search(problem: &Problem, nominal: &Evaluation) -> SearchResult {
             iterations,
             starts,
             polish,
-        } => search.particle_swarm(particles, iterations, starts, polish, spec.seed, 2000),
+        } => search.particle_swarm(particles, iterations, starts, polish, spec.seed, drivers::POLISH_ITERATIONS),
     }
     let best = landing::land(&search.merit);
     let merit = &search.merit;

@@ -204,7 +204,7 @@ fn default_one() -> usize {
     1
 }
 fn default_nm_iterations() -> u64 {
-    2000
+    300
 }
 fn default_particles() -> usize {
     40
