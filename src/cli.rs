@@ -2,7 +2,7 @@
 //! file into a study, the readable summary of a design, the line printed after a run, and
 //! failures as one-line messages (the file, the line where known, the field, what is wrong).
 
-use crate::evaluate::Figures;
+use crate::evaluate::{Figures, FoldWingFigures, FourBarFigures, MarginJson};
 use crate::optimize::{Study, StudyError};
 use crate::problem::{Problem, ProblemError};
 use crate::report::{self, ReportError};
@@ -78,20 +78,99 @@ pub fn figures_json(study: &Study) -> String {
 /// Grashof class, mobility, and every constraint with its margin.
 pub fn summary(study: &Study) -> String {
     let p = &study.problem;
-    let f = study.nominal.figures();
+    let figures = study.nominal.figures();
     let mut s = String::new();
-    let _ = writeln!(s, "{} ({})", p.name, f.mechanism);
+    let _ = writeln!(s, "{} ({})", p.name, p.mechanism.kind());
     if let Some(path) = &p.path {
         let _ = writeln!(s, "  file: {}", path.display());
     }
     s.push('\n');
-    s.push_str(&figure_lines(&f));
+    let constraints = match &figures {
+        Figures::FourBar(f) => {
+            s.push_str(&figure_lines(f));
+            &f.constraints
+        }
+        Figures::FoldWing(f) => {
+            s.push_str(&fold_wing_lines(f));
+            &f.constraints
+        }
+    };
     s.push('\n');
-    s.push_str(&constraint_lines(&f));
+    s.push_str(&constraint_lines(constraints));
     s
 }
 
-fn figure_lines(f: &Figures) -> String {
+fn fold_wing_lines(f: &FoldWingFigures) -> String {
+    let mut s = String::new();
+    let mut row = |label: &str, value: String| {
+        let _ = writeln!(s, "  {label:<20} {value}");
+    };
+    row(
+        "inner flap up",
+        format!("{:.2} deg above horizontal", f.inner_flap_up_deg),
+    );
+    row(
+        "inner flap down",
+        format!("{:.2} deg below horizontal", f.inner_flap_down_deg),
+    );
+    row(
+        "inner flap range",
+        format!("{:.2} deg", f.inner_flap_range_deg),
+    );
+    row(
+        "fold",
+        format!(
+            "{:.2} to {:.2} deg (outer wing relative to inner)",
+            f.fold_min_deg, f.fold_max_deg
+        ),
+    );
+    row(
+        "fold on upstroke",
+        format!("up to {:.2} deg", f.fold_upstroke_deg),
+    );
+    row(
+        "fold on downstroke",
+        format!("up to {:.2} deg", f.fold_downstroke_deg),
+    );
+    for l in &f.transmission_by_loop {
+        row(
+            &format!("transmission at {}", l.point),
+            format!("{:.2} to {:.2} deg", l.min_deg, l.max_deg),
+        );
+    }
+    row(
+        "time ratio",
+        format!(
+            "{:.4} (downstroke {:.1} % of the cycle)",
+            f.time_ratio,
+            100.0 * f.downstroke_fraction
+        ),
+    );
+    let e = &f.figure_eight;
+    row(
+        "wing-tip path",
+        format!(
+            "{} ({} crossing(s), lobes {:?} mm2, {:.1} x {:.1} mm)",
+            if e.is_figure_eight {
+                "figure-eight"
+            } else {
+                "not a figure-eight"
+            },
+            e.crossings.len(),
+            e.lobe_areas_mm2
+                .iter()
+                .map(|a| (a * 10.0).round() / 10.0)
+                .collect::<Vec<_>>(),
+            e.width_mm,
+            e.height_mm
+        ),
+    );
+    row("mirror error", format!("{:.2e} mm", f.mirror_error_mm));
+    row("mobility", format!("{} degree(s) of freedom", f.mobility));
+    s
+}
+
+fn figure_lines(f: &FourBarFigures) -> String {
     let mut s = String::new();
     let mut row = |label: &str, value: String| {
         let _ = writeln!(s, "  {label:<20} {value}");
@@ -138,25 +217,20 @@ fn figure_lines(f: &Figures) -> String {
     s
 }
 
-fn constraint_lines(f: &Figures) -> String {
+fn constraint_lines(constraints: &[MarginJson]) -> String {
     let mut s = String::new();
-    if f.constraints.is_empty() {
+    if constraints.is_empty() {
         s.push_str("constraints: none\n");
         return s;
     }
-    let violated = f.constraints.iter().filter(|c| !c.satisfied).count();
+    let violated = constraints.iter().filter(|c| !c.satisfied).count();
     let verdict = match violated {
         0 => "all satisfied".to_string(),
         n => format!("{n} violated"),
     };
     let _ = writeln!(s, "constraints ({verdict}):");
-    let width = f
-        .constraints
-        .iter()
-        .map(|c| c.name.len())
-        .max()
-        .unwrap_or(0);
-    for c in &f.constraints {
+    let width = constraints.iter().map(|c| c.name.len()).max().unwrap_or(0);
+    for c in constraints {
         let _ = writeln!(
             s,
             "  {:<width$}  {:>12.4} {:<5}  {}",

@@ -2,7 +2,10 @@
 //! the constraint's own unit (degrees, millimetres, or a plain ratio), so that a report can
 //! say how far a design is from every limit and an optimiser can tell which ones are active.
 
+use crate::analysis::figure_eight::PathShape;
+use crate::analysis::fold::FoldWingAnalysis;
 use crate::analysis::{FourBarAnalysis, GrashofClass};
+use crate::evaluate::Detail;
 use crate::linkage::fourbar::{FourBar, FourBarLink};
 use serde::{Deserialize, Serialize};
 
@@ -48,6 +51,21 @@ pub enum Constraint {
     FlapDown { target_deg: f64, tolerance_deg: f64 },
     /// At least this much flap range (deg).
     MinFlapRange { min_deg: f64 },
+    /// Folding wing: the outer wing folds by at least this much during the upstroke (deg).
+    FoldUpstroke { min_deg: f64 },
+    /// Folding wing: the outer wing stays within this much of fully extended during the
+    /// downstroke (deg).
+    FoldDownstroke { max_deg: f64 },
+    /// Folding wing: the wing-tip path is a figure-eight whose smaller lobe covers at least
+    /// `min_lobe_fraction` of the path's bounding box (margin in that fraction).
+    FigureEight {
+        #[serde(default = "default_lobe_fraction")]
+        min_lobe_fraction: f64,
+    },
+}
+
+fn default_lobe_fraction() -> f64 {
+    0.01
 }
 
 fn default_mu_min() -> f64 {
@@ -116,6 +134,99 @@ impl Constraint {
                 tolerance_deg,
             } => format!("flap down {target_deg} +- {tolerance_deg} deg"),
             Constraint::MinFlapRange { min_deg } => format!("flap range at least {min_deg} deg"),
+            Constraint::FoldUpstroke { min_deg } => {
+                format!("outer wing folds at least {min_deg} deg on the upstroke")
+            }
+            Constraint::FoldDownstroke { max_deg } => {
+                format!("outer wing within {max_deg} deg of extended on the downstroke")
+            }
+            Constraint::FigureEight { min_lobe_fraction } => {
+                format!("wing-tip path a figure-eight, smaller lobe at least {min_lobe_fraction} of its box")
+            }
+        }
+    }
+
+    /// Whether the constraint means anything for a mechanism of this kind.
+    pub fn applies_to(&self, kind: &str) -> bool {
+        match self {
+            Constraint::TransmissionAngle { .. }
+            | Constraint::FlapUp { .. }
+            | Constraint::FlapDown { .. }
+            | Constraint::MinFlapRange { .. } => true,
+            Constraint::Grashof { .. }
+            | Constraint::ShortestLink { .. }
+            | Constraint::LongestLink { .. }
+            | Constraint::Length { .. }
+            | Constraint::LengthRatio { .. }
+            | Constraint::Clash { .. } => kind == "four_bar",
+            Constraint::FoldUpstroke { .. }
+            | Constraint::FoldDownstroke { .. }
+            | Constraint::FigureEight { .. } => kind == "fold_wing",
+        }
+    }
+
+    /// The margins of this constraint for an evaluated design (none where it does not apply).
+    pub fn margins(&self, detail: &Detail) -> Vec<Margin> {
+        match detail {
+            Detail::FourBar(e) => self.four_bar_margins(&e.bar, &e.analysis),
+            Detail::FoldWing(e) => self.fold_wing_margins(&e.analysis),
+        }
+    }
+
+    /// The margins of this constraint for a folding wing.
+    pub fn fold_wing_margins(&self, a: &FoldWingAnalysis) -> Vec<Margin> {
+        let deg = f64::to_degrees;
+        match *self {
+            Constraint::TransmissionAngle { min_deg, max_deg } => {
+                let (lo, hi) = a.transmission_extremes();
+                vec![
+                    Margin::new("transmission_angle_min", deg(lo) - min_deg, "deg"),
+                    Margin::new("transmission_angle_max", max_deg - deg(hi), "deg"),
+                ]
+            }
+            Constraint::FlapUp {
+                target_deg,
+                tolerance_deg,
+            } => vec![Margin::new(
+                "flap_up",
+                tolerance_deg - (deg(a.inner_flap_up.value) - target_deg).abs(),
+                "deg",
+            )],
+            Constraint::FlapDown {
+                target_deg,
+                tolerance_deg,
+            } => vec![Margin::new(
+                "flap_down",
+                tolerance_deg - (deg(a.inner_flap_down.value) - target_deg).abs(),
+                "deg",
+            )],
+            Constraint::MinFlapRange { min_deg } => vec![Margin::new(
+                "flap_range_min",
+                deg(a.inner_flap_up.value + a.inner_flap_down.value) - min_deg,
+                "deg",
+            )],
+            Constraint::FoldUpstroke { min_deg } => {
+                vec![Margin::new(
+                    "fold_upstroke",
+                    deg(a.fold_upstroke) - min_deg,
+                    "deg",
+                )]
+            }
+            Constraint::FoldDownstroke { max_deg } => {
+                vec![Margin::new(
+                    "fold_downstroke",
+                    max_deg - deg(a.fold_downstroke),
+                    "deg",
+                )]
+            }
+            Constraint::FigureEight { min_lobe_fraction } => {
+                vec![Margin::new(
+                    "figure_eight",
+                    figure_eight_margin(&a.tip_path, min_lobe_fraction),
+                    "fraction",
+                )]
+            }
+            _ => Vec::new(),
         }
     }
 
@@ -172,6 +283,17 @@ impl Constraint {
                 Ok(())
             }
             Constraint::MinFlapRange { min_deg } => finite(min_deg, "min_deg"),
+            Constraint::FoldUpstroke { min_deg } => finite(min_deg, "min_deg"),
+            Constraint::FoldDownstroke { max_deg } => finite(max_deg, "max_deg"),
+            Constraint::FigureEight { min_lobe_fraction } => {
+                if min_lobe_fraction.is_finite() && (0.0..1.0).contains(&min_lobe_fraction) {
+                    Ok(())
+                } else {
+                    Err(format!(
+                        "min_lobe_fraction must be in [0, 1), got {min_lobe_fraction}"
+                    ))
+                }
+            }
             Constraint::Grashof { .. }
             | Constraint::ShortestLink { .. }
             | Constraint::LongestLink { .. } => Ok(()),
@@ -297,8 +419,27 @@ impl Constraint {
                     "deg",
                 )]
             }
+            Constraint::FoldUpstroke { .. }
+            | Constraint::FoldDownstroke { .. }
+            | Constraint::FigureEight { .. } => Vec::new(),
         }
     }
+}
+
+/// How far a closed path is from being a figure-eight whose smaller lobe covers
+/// `min_fraction` of its bounding box. The area enclosed in opposite senses,
+/// (sum |lobe| - |signed area|) / 2, equals the smaller lobe of a figure-eight and vanishes for a
+/// path that winds one way only, so the margin rises continuously as the second lobe opens.
+/// Two or more crossings count against it, one `min_fraction` per extra crossing.
+pub fn figure_eight_margin(path: &PathShape, min_fraction: f64) -> f64 {
+    let bbox = path.width * path.height;
+    if bbox <= 0.0 {
+        return -min_fraction;
+    }
+    let total: f64 = path.lobes.iter().map(|l| l.area.abs()).sum();
+    let opposite = 0.5 * (total - path.signed_area.abs()).max(0.0);
+    let extra = path.crossings.len().saturating_sub(1) as f64;
+    opposite / bbox - min_fraction - extra * min_fraction
 }
 
 fn class_key(class: GrashofClass) -> String {

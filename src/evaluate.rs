@@ -2,9 +2,13 @@
 //! figures, every constraint margin, and the objective value. The JSON contract of
 //! `analyze --json` and `design.json` is [`Figures`].
 
+use crate::analysis::figure_eight::{PathShape, Sense};
+use crate::analysis::fold::{analyze_fold_wing, FoldWingAnalysis};
 use crate::analysis::{analyze_four_bar, mobility::mobility, FourBarAnalysis};
 use crate::constraints::{Constraint, Margin};
+use crate::linkage::fold_wing::{FoldWing, FoldWingLinkage};
 use crate::linkage::fourbar::{FourBar, FourBarLinkage};
+use crate::linkage::Mechanism;
 use crate::problem::{AnalysisSettings, MechanismSpec, Objective};
 use serde::Serialize;
 
@@ -12,10 +16,40 @@ use serde::Serialize;
 #[derive(Debug, Clone)]
 pub struct Evaluation {
     pub spec: MechanismSpec,
+    pub detail: Detail,
+    pub margins: Vec<Margin>,
+}
+
+/// The mechanism-specific part of an evaluation.
+#[derive(Debug, Clone)]
+pub enum Detail {
+    FourBar(FourBarEvaluation),
+    FoldWing(FoldWingEvaluation),
+}
+
+/// A four-bar, solved and analysed.
+#[derive(Debug, Clone)]
+pub struct FourBarEvaluation {
     pub bar: FourBar,
     pub linkage: FourBarLinkage,
     pub analysis: FourBarAnalysis,
-    pub margins: Vec<Margin>,
+}
+
+/// A folding wing, solved and analysed.
+#[derive(Debug, Clone)]
+pub struct FoldWingEvaluation {
+    pub wing: FoldWing,
+    pub linkage: FoldWingLinkage,
+    pub analysis: FoldWingAnalysis,
+}
+
+impl Detail {
+    pub fn mechanism(&self) -> &Mechanism {
+        match self {
+            Detail::FourBar(e) => &e.linkage.mechanism,
+            Detail::FoldWing(e) => &e.linkage.mechanism,
+        }
+    }
 }
 
 /// Why a design could not be evaluated.
@@ -34,22 +68,39 @@ pub fn evaluate(
     constraints: &[Constraint],
     settings: &AnalysisSettings,
 ) -> Result<Evaluation, EvaluationError> {
-    let MechanismSpec::FourBar(four_bar) = spec;
-    let bar = four_bar.to_four_bar();
-    let linkage = bar
-        .linkage()
-        .map_err(|e| EvaluationError::Definition(e.to_string()))?;
-    let analysis = analyze_four_bar(&bar, &linkage, settings.steps)
-        .map_err(|e| EvaluationError::Analysis(e.to_string()))?;
+    let definition =
+        |e: crate::linkage::mechanism::DefinitionError| EvaluationError::Definition(e.to_string());
+    let detail = match spec {
+        MechanismSpec::FourBar(four_bar) => {
+            let bar = four_bar.to_four_bar();
+            let linkage = bar.linkage().map_err(definition)?;
+            let analysis = analyze_four_bar(&bar, &linkage, settings.steps)
+                .map_err(|e| EvaluationError::Analysis(e.to_string()))?;
+            Detail::FourBar(FourBarEvaluation {
+                bar,
+                linkage,
+                analysis,
+            })
+        }
+        MechanismSpec::FoldWing(fold) => {
+            let wing = fold.to_fold_wing();
+            let linkage = wing.linkage().map_err(definition)?;
+            let analysis =
+                analyze_fold_wing(&linkage, settings.steps).map_err(EvaluationError::Analysis)?;
+            Detail::FoldWing(FoldWingEvaluation {
+                wing,
+                linkage,
+                analysis,
+            })
+        }
+    };
     let margins = constraints
         .iter()
-        .flat_map(|c| c.four_bar_margins(&bar, &analysis))
+        .flat_map(|c| c.margins(&detail))
         .collect();
     Ok(Evaluation {
         spec: spec.clone(),
-        bar,
-        linkage,
-        analysis,
+        detail,
         margins,
     })
 }
@@ -58,24 +109,32 @@ pub fn evaluate(
 /// mechanism cannot be assembled somewhere; how far it is from closing). Lets a search steer
 /// out of designs that cannot be evaluated.
 pub fn assembly_slack_mm(spec: &MechanismSpec, steps: usize) -> f64 {
-    let MechanismSpec::FourBar(four_bar) = spec;
-    let bar = four_bar.to_four_bar();
-    let Ok(linkage) = bar.linkage() else {
-        return f64::NEG_INFINITY;
+    let (mechanism, grashof) = match spec {
+        MechanismSpec::FourBar(four_bar) => {
+            let bar = four_bar.to_four_bar();
+            let Ok(linkage) = bar.linkage() else {
+                return f64::NEG_INFINITY;
+            };
+            let terms =
+                crate::analysis::GrashofTerms::new(bar.crank, bar.coupler, bar.rocker, bar.ground);
+            (linkage.mechanism, Some(terms))
+        }
+        MechanismSpec::FoldWing(fold) => match fold.to_fold_wing().linkage() {
+            Ok(linkage) => (linkage.mechanism, None),
+            Err(_) => return f64::NEG_INFINITY,
+        },
     };
-    let m = &linkage.mechanism;
-    let mut position = vec![crate::linkage::Vec2::zeros(); m.point_count()];
+    let mut position = vec![crate::linkage::Vec2::zeros(); mechanism.point_count()];
     let mut slack = (0..steps)
         .map(|k| {
-            m.closure_slack(
+            mechanism.closure_slack(
                 std::f64::consts::TAU * k as f64 / steps as f64,
                 &mut position,
             )
         })
         .fold(f64::INFINITY, f64::min);
     // Grashof: even if every sample closed, a crank that cannot turn fully fails in between.
-    let terms = crate::analysis::GrashofTerms::new(bar.crank, bar.coupler, bar.rocker, bar.ground);
-    if !terms.class().input_turns_fully() {
+    if let Some(terms) = grashof.filter(|t| !t.class().input_turns_fully()) {
         let to_turn = terms
             .margin_to(crate::analysis::GrashofClass::CrankRocker)
             .max(terms.margin_to(crate::analysis::GrashofClass::CrankCrank));
@@ -105,45 +164,140 @@ impl Evaluation {
     /// departure of the transmission angle from 90 deg has several; a refinement step can then
     /// treat it in epigraph form instead of differentiating across its kink.
     pub fn objective_terms(&self, objective: Objective) -> Vec<f64> {
-        match objective {
-            Objective::MaximizeFlapRange => vec![self.analysis.flap_range.to_degrees()],
-            Objective::MinimizeTransmissionDeviation => {
-                let t = &self.analysis.transmission;
-                let right = 90f64.to_radians();
-                vec![
-                    (right - t.min.value).to_degrees(),
-                    (t.max.value - right).to_degrees(),
-                ]
+        let right = 90f64.to_radians();
+        let deviation = |lo: f64, hi: f64| [(right - lo).to_degrees(), (hi - right).to_degrees()];
+        match (&self.detail, objective) {
+            (Detail::FourBar(e), Objective::MaximizeFlapRange) => {
+                vec![e.analysis.flap_range.to_degrees()]
             }
+            (Detail::FourBar(e), Objective::MinimizeTransmissionDeviation) => {
+                let t = &e.analysis.transmission;
+                deviation(t.min.value, t.max.value).to_vec()
+            }
+            (Detail::FoldWing(e), Objective::MaximizeFlapRange) => {
+                let a = &e.analysis;
+                vec![(a.inner_flap_up.value + a.inner_flap_down.value).to_degrees()]
+            }
+            (Detail::FoldWing(e), Objective::MinimizeTransmissionDeviation) => e
+                .analysis
+                .transmission
+                .iter()
+                .flat_map(|t| deviation(t.range.min.value, t.range.max.value))
+                .collect(),
         }
     }
 
+    /// The four-bar part, when the design is a four-bar.
+    pub fn four_bar(&self) -> Option<&FourBarEvaluation> {
+        match &self.detail {
+            Detail::FourBar(e) => Some(e),
+            _ => None,
+        }
+    }
+
+    /// The folding-wing part, when the design is a folding wing.
+    pub fn fold_wing(&self) -> Option<&FoldWingEvaluation> {
+        match &self.detail {
+            Detail::FoldWing(e) => Some(e),
+            _ => None,
+        }
+    }
+
+    /// The stable JSON figures of this design.
     pub fn figures(&self) -> Figures {
-        let a = &self.analysis;
         let deg = f64::to_degrees;
-        Figures {
-            mechanism: self.spec.kind().to_string(),
-            flap_up_deg: deg(a.flap_up.value),
-            flap_down_deg: deg(a.flap_down.value),
-            flap_range_deg: deg(a.flap_range),
-            flap_up_crank_angle_deg: deg(a.flap_up.angle),
-            flap_down_crank_angle_deg: deg(a.flap_down.angle),
-            transmission_angle_min_deg: deg(a.transmission.min.value),
-            transmission_angle_max_deg: deg(a.transmission.max.value),
-            transmission_angle_min_crank_angle_deg: deg(a.transmission.min.angle),
-            transmission_angle_max_crank_angle_deg: deg(a.transmission.max.angle),
-            time_ratio: a.time_ratio,
-            downstroke_fraction: a.downstroke_fraction,
-            grashof: a.grashof.name().to_string(),
-            mobility: mobility(&self.linkage.mechanism).degrees_of_freedom(),
-            constraints: self.margins.iter().map(MarginJson::from).collect(),
+        let constraints = self.margins.iter().map(MarginJson::from).collect();
+        let mobility = mobility(self.detail.mechanism()).degrees_of_freedom();
+        match &self.detail {
+            Detail::FourBar(e) => {
+                let a = &e.analysis;
+                Figures::FourBar(FourBarFigures {
+                    mechanism: self.spec.kind().to_string(),
+                    flap_up_deg: deg(a.flap_up.value),
+                    flap_down_deg: deg(a.flap_down.value),
+                    flap_range_deg: deg(a.flap_range),
+                    flap_up_crank_angle_deg: deg(a.flap_up.angle),
+                    flap_down_crank_angle_deg: deg(a.flap_down.angle),
+                    transmission_angle_min_deg: deg(a.transmission.min.value),
+                    transmission_angle_max_deg: deg(a.transmission.max.value),
+                    transmission_angle_min_crank_angle_deg: deg(a.transmission.min.angle),
+                    transmission_angle_max_crank_angle_deg: deg(a.transmission.max.angle),
+                    time_ratio: a.time_ratio,
+                    downstroke_fraction: a.downstroke_fraction,
+                    grashof: a.grashof.name().to_string(),
+                    mobility,
+                    constraints,
+                })
+            }
+            Detail::FoldWing(e) => {
+                let a = &e.analysis;
+                let (lo, hi) = a.transmission_extremes();
+                Figures::FoldWing(FoldWingFigures {
+                    mechanism: self.spec.kind().to_string(),
+                    inner_flap_up_deg: deg(a.inner_flap_up.value),
+                    inner_flap_down_deg: deg(a.inner_flap_down.value),
+                    inner_flap_range_deg: deg(a.inner_flap_up.value + a.inner_flap_down.value),
+                    fold_min_deg: deg(a.fold_min.value),
+                    fold_max_deg: deg(a.fold_max.value),
+                    fold_upstroke_deg: deg(a.fold_upstroke),
+                    fold_downstroke_deg: deg(a.fold_downstroke),
+                    transmission_angle_min_deg: deg(lo),
+                    transmission_angle_max_deg: deg(hi),
+                    transmission_by_loop: a
+                        .transmission
+                        .iter()
+                        .map(|t| LoopJson {
+                            point: t.point.clone(),
+                            min_deg: deg(t.range.min.value),
+                            max_deg: deg(t.range.max.value),
+                        })
+                        .collect(),
+                    time_ratio: a.time_ratio,
+                    downstroke_fraction: a.downstroke_fraction,
+                    mirror_error_mm: a.mirror_error * 1e3,
+                    mobility,
+                    figure_eight: FigureEightJson::from(&a.tip_path),
+                    constraints,
+                })
+            }
         }
     }
 }
 
-/// The stable JSON figures of one design.
+/// The stable JSON figures of one design: fields flattened at the top level.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Figures {
+#[serde(untagged)]
+pub enum Figures {
+    FourBar(FourBarFigures),
+    FoldWing(FoldWingFigures),
+}
+
+impl Figures {
+    pub fn four_bar(&self) -> Option<&FourBarFigures> {
+        match self {
+            Figures::FourBar(f) => Some(f),
+            _ => None,
+        }
+    }
+
+    pub fn fold_wing(&self) -> Option<&FoldWingFigures> {
+        match self {
+            Figures::FoldWing(f) => Some(f),
+            _ => None,
+        }
+    }
+
+    pub fn mobility(&self) -> i64 {
+        match self {
+            Figures::FourBar(f) => f.mobility,
+            Figures::FoldWing(f) => f.mobility,
+        }
+    }
+}
+
+/// Figures of a four-bar.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FourBarFigures {
     pub mechanism: String,
     pub flap_up_deg: f64,
     pub flap_down_deg: f64,
@@ -159,6 +313,74 @@ pub struct Figures {
     pub grashof: String,
     pub mobility: i64,
     pub constraints: Vec<MarginJson>,
+}
+
+/// Figures of a folding wing (the right wing; the left mirrors it).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FoldWingFigures {
+    pub mechanism: String,
+    pub inner_flap_up_deg: f64,
+    pub inner_flap_down_deg: f64,
+    pub inner_flap_range_deg: f64,
+    pub fold_min_deg: f64,
+    pub fold_max_deg: f64,
+    pub fold_upstroke_deg: f64,
+    pub fold_downstroke_deg: f64,
+    /// Over every loop of both wings.
+    pub transmission_angle_min_deg: f64,
+    pub transmission_angle_max_deg: f64,
+    pub transmission_by_loop: Vec<LoopJson>,
+    pub time_ratio: f64,
+    pub downstroke_fraction: f64,
+    pub mirror_error_mm: f64,
+    pub mobility: i64,
+    pub figure_eight: FigureEightJson,
+    pub constraints: Vec<MarginJson>,
+}
+
+/// One loop's transmission-angle range.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LoopJson {
+    pub point: String,
+    pub min_deg: f64,
+    pub max_deg: f64,
+}
+
+/// The wing-tip path's shape.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FigureEightJson {
+    pub is_figure_eight: bool,
+    /// Crossing points, [x, y] in mm.
+    pub crossings: Vec<[f64; 2]>,
+    pub lobe_areas_mm2: Vec<f64>,
+    /// "counter_clockwise" or "clockwise", one per lobe.
+    pub lobe_senses: Vec<String>,
+    pub width_mm: f64,
+    pub height_mm: f64,
+}
+
+impl From<&PathShape> for FigureEightJson {
+    fn from(p: &PathShape) -> Self {
+        FigureEightJson {
+            is_figure_eight: p.is_figure_eight,
+            crossings: p
+                .crossings
+                .iter()
+                .map(|c| [c.point.x * 1e3, c.point.y * 1e3])
+                .collect(),
+            lobe_areas_mm2: p.lobes.iter().map(|l| l.area * 1e6).collect(),
+            lobe_senses: p
+                .lobes
+                .iter()
+                .map(|l| match l.sense {
+                    Sense::CounterClockwise => "counter_clockwise".to_string(),
+                    Sense::Clockwise => "clockwise".to_string(),
+                })
+                .collect(),
+            width_mm: p.width * 1e3,
+            height_mm: p.height * 1e3,
+        }
+    }
 }
 
 /// One constraint in JSON.

@@ -228,7 +228,7 @@ fn check_against_exhaustive(file: &str, table: Table, seed_range: f64) {
         (closed - found).abs() < 1e-9,
         "closed form {closed} vs solver {found}"
     );
-    assert!((study.nominal.figures().flap_range_deg - seed_range).abs() < 0.01);
+    assert!((study.nominal.figures().four_bar().unwrap().flap_range_deg - seed_range).abs() < 0.01);
     assert!(found > seed_range);
 }
 
@@ -246,7 +246,8 @@ fn dual_crank_optimum_matches_exhaustive_search() {
 fn active_constraints_hold_exactly() {
     let problem = Problem::load(Path::new("problems/seed003_single_crank.toml")).unwrap();
     let search = Study::run(&problem).unwrap().search.unwrap();
-    let figures = search.best.figures();
+    let all = search.best.figures();
+    let figures = all.four_bar().unwrap();
     // The minimum transmission angle presses on its 40 deg bound: 40.000 to 1e-6 deg, never
     // below it.
     assert!(figures.transmission_angle_min_deg >= 40.0);

@@ -73,7 +73,8 @@ fn target_flap_search_meets_its_targets() {
     let problem = Problem::load(Path::new("problems/target_flap.toml")).unwrap();
     let search = Study::run(&problem).unwrap().search.unwrap();
     assert!(search.feasible);
-    let f = search.best.figures();
+    let figures = search.best.figures();
+    let f = figures.four_bar().unwrap();
     assert!(
         (f.flap_up_deg - 40.0).abs() <= 0.1,
         "flap up {}",

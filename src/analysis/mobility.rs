@@ -11,7 +11,7 @@ pub struct Mobility {
     pub links: usize,
     /// Lower pairs (revolute joints).
     pub full_joints: usize,
-    /// Higher pairs (none in a pin-jointed linkage).
+    /// Higher pairs: gear meshes.
     pub half_joints: usize,
 }
 
@@ -33,6 +33,6 @@ pub fn mobility(mechanism: &Mechanism) -> Mobility {
     Mobility {
         links: mechanism.links().len(),
         full_joints,
-        half_joints: 0,
+        half_joints: mechanism.gears().len(),
     }
 }

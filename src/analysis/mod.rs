@@ -3,9 +3,12 @@
 //! [`crate::linkage::Cycle`]; nothing here changes one.
 
 pub mod extrema;
+pub mod figure_eight;
 pub mod flapping;
+pub mod fold;
 pub mod grashof;
 pub mod mobility;
+pub mod signals;
 
 pub use flapping::{analyze_four_bar, FourBarAnalysis};
 pub use grashof::{GrashofClass, GrashofTerms};

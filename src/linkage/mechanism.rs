@@ -88,6 +88,8 @@ pub struct Mechanism {
     names: Vec<String>,
     placements: Vec<Placement>,
     links: Vec<Link>,
+    /// Gear meshes between links (higher pairs), by link index.
+    gears: Vec<(usize, usize)>,
     /// For a rigid point whose base length |toward - origin| follows from the placements:
     /// its `along` and `across` divided by that length.
     rigid_frames: Vec<Option<(f64, f64)>>,
@@ -120,6 +122,11 @@ impl Mechanism {
 
     pub fn links(&self) -> &[Link] {
         &self.links
+    }
+
+    /// Gear meshes (higher pairs) between links, by index into [`Mechanism::links`].
+    pub fn gears(&self) -> &[(usize, usize)] {
+        &self.gears
     }
 
     /// A one-line description of an assembly error, naming the point and the crank angle.
@@ -367,6 +374,12 @@ pub enum DefinitionError {
         what: &'static str,
         value: f64,
     },
+    #[error("duplicate link name '{0}'")]
+    DuplicateLink(String),
+    #[error("unknown link '{0}'")]
+    UnknownLink(String),
+    #[error("point '{point}' needs {what}")]
+    MissingLink { point: String, what: String },
     #[error("point '{point}': {what} must be finite, got {value}")]
     NotFinite {
         point: String,
@@ -381,6 +394,7 @@ pub struct MechanismBuilder {
     names: Vec<String>,
     placements: Vec<Placement>,
     links: Vec<(String, Vec<String>)>,
+    gears: Vec<(String, String)>,
 }
 
 impl MechanismBuilder {
@@ -509,6 +523,12 @@ impl MechanismBuilder {
         )
     }
 
+    /// Declare that two links mesh as gears (a higher pair, for mobility).
+    pub fn gear(&mut self, first: &str, second: &str) -> &mut Self {
+        self.gears.push((first.into(), second.into()));
+        self
+    }
+
     /// Declare a rigid link carrying the named points (used for mobility and reports).
     pub fn link(&mut self, name: &str, points: &[&str]) -> &mut Self {
         self.links
@@ -516,9 +536,17 @@ impl MechanismBuilder {
         self
     }
 
+    /// Check every reference and that the declared links carry what the placements assume:
+    /// a crank pin shares a link with its pivot; a dyad point shares one link with each of its
+    /// two known points, and they are different links; a rigid point shares a link with both
+    /// points of its frame.
     pub fn build(self) -> Result<Mechanism, DefinitionError> {
+        let mut names_seen = std::collections::HashSet::new();
         let mut links = Vec::with_capacity(self.links.len());
         for (name, points) in &self.links {
+            if !names_seen.insert(name.as_str()) {
+                return Err(DefinitionError::DuplicateLink(name.clone()));
+            }
             let ids = points
                 .iter()
                 .map(|p| self.find(name, p))
@@ -527,6 +555,67 @@ impl MechanismBuilder {
                 name: name.clone(),
                 points: ids,
             });
+        }
+        let link_of = |name: &str| {
+            links
+                .iter()
+                .position(|l| l.name == name)
+                .ok_or_else(|| DefinitionError::UnknownLink(name.into()))
+        };
+        let mut gears = Vec::with_capacity(self.gears.len());
+        for (a, b) in &self.gears {
+            gears.push((link_of(a)?, link_of(b)?));
+        }
+        let carrying = |points: &[PointId]| -> Vec<usize> {
+            (0..links.len())
+                .filter(|&l| points.iter().all(|p| links[l].points.contains(p)))
+                .collect()
+        };
+        let missing = |i: usize, what: String| DefinitionError::MissingLink {
+            point: self.names[i].clone(),
+            what,
+        };
+        for (i, placement) in self.placements.iter().enumerate() {
+            let here = PointId(i);
+            let name = |p: PointId| self.names[p.0].clone();
+            match *placement {
+                Placement::Fixed(_) => {}
+                Placement::Crank { pivot, .. } => {
+                    if carrying(&[here, pivot]).is_empty() {
+                        return Err(missing(
+                            i,
+                            format!("a link joining it to its pivot {}", name(pivot)),
+                        ));
+                    }
+                }
+                Placement::Dyad { first, second, .. } => {
+                    let (a, b) = (carrying(&[here, first]), carrying(&[here, second]));
+                    if a.is_empty() {
+                        return Err(missing(i, format!("a link joining it to {}", name(first))));
+                    }
+                    if b.is_empty() {
+                        return Err(missing(i, format!("a link joining it to {}", name(second))));
+                    }
+                    if a.iter().all(|l| b.contains(l)) && b.iter().all(|l| a.contains(l)) {
+                        return Err(missing(
+                            i,
+                            format!("two different links to {} and {} (one rigid link cannot close a dyad)", name(first), name(second)),
+                        ));
+                    }
+                }
+                Placement::Rigid { origin, toward, .. } => {
+                    if carrying(&[here, origin, toward]).is_empty() {
+                        return Err(missing(
+                            i,
+                            format!(
+                                "a link carrying it with {} and {}",
+                                name(origin),
+                                name(toward)
+                            ),
+                        ));
+                    }
+                }
+            }
         }
         let rigid_frames = (0..self.placements.len())
             .map(|i| match self.placements[i] {
@@ -543,6 +632,7 @@ impl MechanismBuilder {
             names: self.names,
             placements: self.placements,
             links,
+            gears,
             rigid_frames,
         })
     }

@@ -6,6 +6,7 @@
 
 pub mod cycle;
 pub mod dyad;
+pub mod fold_wing;
 pub mod fourbar;
 pub mod mechanism;
 

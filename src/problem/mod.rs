@@ -2,7 +2,10 @@
 //! name the field and its line, and the conversion from file units (mm, deg, Hz) to SI, done
 //! once, here.
 
+pub mod fold_wing;
 pub mod location;
+
+pub use fold_wing::FoldWingSpec;
 
 use crate::constraints::Constraint;
 use crate::linkage::fourbar::{AttachedPoint, Circuit, FourBar};
@@ -43,6 +46,7 @@ struct ProblemFile {
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum MechanismSpec {
     FourBar(FourBarSpec),
+    FoldWing(FoldWingSpec),
 }
 
 /// A four-bar flapping linkage, file units.
@@ -398,6 +402,7 @@ impl MechanismSpec {
     fn validate(&self) -> Result<(), FieldError> {
         match self {
             MechanismSpec::FourBar(spec) => spec.validate(),
+            MechanismSpec::FoldWing(spec) => spec.validate(),
         }
     }
 
@@ -405,6 +410,7 @@ impl MechanismSpec {
     pub fn parameter_names(&self) -> &'static [&'static str] {
         match self {
             MechanismSpec::FourBar(_) => &FourBarSpec::PARAMETERS,
+            MechanismSpec::FoldWing(_) => &FoldWingSpec::PARAMETERS,
         }
     }
 
@@ -412,6 +418,7 @@ impl MechanismSpec {
     pub fn parameter(&self, name: &str) -> Option<f64> {
         match self {
             MechanismSpec::FourBar(spec) => spec.parameter(name),
+            MechanismSpec::FoldWing(spec) => spec.parameter(name),
         }
     }
 
@@ -423,12 +430,18 @@ impl MechanismSpec {
                 *s.parameter_mut(name)? = value;
                 Some(MechanismSpec::FourBar(s))
             }
+            MechanismSpec::FoldWing(spec) => {
+                let mut s = spec.clone();
+                *s.parameter_mut(name)? = value;
+                Some(MechanismSpec::FoldWing(s))
+            }
         }
     }
 
     pub fn kind(&self) -> &'static str {
         match self {
             MechanismSpec::FourBar(_) => "four_bar",
+            MechanismSpec::FoldWing(_) => "fold_wing",
         }
     }
 }

@@ -3,6 +3,7 @@
 //! angles, all in report units (deg, mm). Samples where the mechanism cannot be assembled are
 //! left out, so every curve is a list of unbroken runs and no value is ever non-finite.
 
+use super::fb;
 use crate::evaluate::Evaluation;
 use crate::linkage::{PointId, Vec2};
 use std::f64::consts::{PI, TAU};
@@ -34,7 +35,7 @@ pub struct Placed {
 /// Place every point of the design at `crank` (rad); `None` if it cannot be assembled there or
 /// a coordinate is not finite.
 pub fn positions(eval: &Evaluation, crank: f64) -> Option<Vec<Vec2>> {
-    let mechanism = &eval.linkage.mechanism;
+    let mechanism = &fb(eval).linkage.mechanism;
     let mut position = vec![Vec2::zeros(); mechanism.point_count()];
     mechanism.solve_positions(crank, &mut position).ok()?;
     position
@@ -57,7 +58,7 @@ pub fn pose(eval: &Evaluation, crank: f64) -> Placed {
 
 /// Sample the design over one crank turn.
 pub fn sample(eval: &Evaluation) -> Curves {
-    let linkage = &eval.linkage;
+    let linkage = &fb(eval).linkage;
     let n = linkage.mechanism.point_count();
     let mut curves = Curves {
         paths: vec![Vec::new(); n],

@@ -2,6 +2,7 @@
 //! they sit in their bounds, the analysis figures and every constraint margin for the nominal
 //! design beside the optimum, the search's numbers, and the plots inline.
 
+use super::fb;
 use crate::constraints::Margin;
 use crate::evaluate::Evaluation;
 use crate::linkage::fourbar::Circuit;
@@ -83,7 +84,7 @@ fn margin_labels(study: &Study, eval: &Evaluation) -> Vec<(String, String)> {
         .constraints
         .iter()
         .flat_map(|c| {
-            c.four_bar_margins(&eval.bar, &eval.analysis)
+            c.margins(&eval.detail)
                 .into_iter()
                 .map(move |m| (m.name, c.label()))
         })
@@ -135,7 +136,7 @@ fn write_report(out: &mut String, study: &Study) -> std::fmt::Result {
         "The mechanism is a four-bar flapping linkage (`{}`, {} circuit), sampled at {} crank \
          angles per turn at {} Hz, under {} constraint{}.",
         problem.mechanism.kind(),
-        circuit(nominal.bar.circuit),
+        circuit(fb(nominal).bar.circuit),
         problem.analysis.steps,
         plain(problem.analysis.frequency_hz),
         problem.constraints.len(),
@@ -240,8 +241,8 @@ fn write_report(out: &mut String, study: &Study) -> std::fmt::Result {
             writeln!(
                 out,
                 "| circuit | | {} | {} |\n",
-                circuit(nominal.bar.circuit),
-                circuit(s.best.bar.circuit)
+                circuit(fb(nominal).bar.circuit),
+                circuit(fb(&s.best).bar.circuit)
             )?;
         }
         None => {
@@ -255,7 +256,11 @@ fn write_report(out: &mut String, study: &Study) -> std::fmt::Result {
                     .map_or("n/a".into(), |x| num(x, 3));
                 writeln!(out, "| `{key}` | {} | {value} |", unit_of(key))?;
             }
-            writeln!(out, "| circuit | | {} |\n", circuit(nominal.bar.circuit))?;
+            writeln!(
+                out,
+                "| circuit | | {} |\n",
+                circuit(fb(nominal).bar.circuit)
+            )?;
         }
     }
 
@@ -274,38 +279,40 @@ fn write_report(out: &mut String, study: &Study) -> std::fmt::Result {
         ("flap up (deg above horizontal)", |e| {
             format!(
                 "{} at crank {}",
-                deg(e.analysis.flap_up.value),
-                deg(e.analysis.flap_up.angle)
+                deg(fb(e).analysis.flap_up.value),
+                deg(fb(e).analysis.flap_up.angle)
             )
         }),
         ("flap down (deg below horizontal)", |e| {
             format!(
                 "{} at crank {}",
-                deg(e.analysis.flap_down.value),
-                deg(e.analysis.flap_down.angle)
+                deg(fb(e).analysis.flap_down.value),
+                deg(fb(e).analysis.flap_down.angle)
             )
         }),
-        ("flap range (deg)", |e| deg(e.analysis.flap_range)),
+        ("flap range (deg)", |e| deg(fb(e).analysis.flap_range)),
         ("transmission angle min (deg)", |e| {
-            let t = &e.analysis.transmission.min;
+            let t = &fb(e).analysis.transmission.min;
             format!("{} at crank {}", deg(t.value), deg(t.angle))
         }),
         ("transmission angle max (deg)", |e| {
-            let t = &e.analysis.transmission.max;
+            let t = &fb(e).analysis.transmission.max;
             format!("{} at crank {}", deg(t.value), deg(t.angle))
         }),
         ("time ratio (slower / faster stroke)", |e| {
-            num(e.analysis.time_ratio, 4)
+            num(fb(e).analysis.time_ratio, 4)
         }),
         ("downstroke fraction (of a turn)", |e| {
-            num(e.analysis.downstroke_fraction, 4)
+            num(fb(e).analysis.downstroke_fraction, 4)
         }),
-        ("Grashof class", |e| e.analysis.grashof.name().to_string()),
+        ("Grashof class", |e| {
+            fb(e).analysis.grashof.name().to_string()
+        }),
         ("mobility (degrees of freedom)", |e| {
-            e.figures().mobility.to_string()
+            e.figures().mobility().to_string()
         }),
         ("wing-spar length O4-T (mm)", |e| {
-            num(e.bar.wing_length * 1e3, 3)
+            num(fb(e).bar.wing_length * 1e3, 3)
         }),
     ];
     for (name, value) in rows {

@@ -15,6 +15,7 @@ pub mod svg;
 pub use json::design_json;
 
 use crate::constraints::Constraint;
+use crate::evaluate::{Evaluation, FourBarEvaluation};
 use crate::optimize::Study;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -40,6 +41,12 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> ReportError + '_ {
 }
 
 /// Transmission-angle window of the problem (deg): its first `transmission_angle`
+/// The four-bar part of an evaluation. The four-bar drawings and tables are made only for
+/// four-bar studies ([`render`] dispatches on the mechanism first).
+pub(crate) fn fb(e: &Evaluation) -> &FourBarEvaluation {
+    e.four_bar().expect("four-bar report of a four-bar design")
+}
+
 /// constraint, else 40 to 140.
 pub fn transmission_window(study: &Study) -> (f64, f64) {
     study
@@ -56,6 +63,15 @@ pub fn transmission_window(study: &Study) -> (f64, f64) {
 /// Every file of the report, rendered: (file name, contents).
 pub fn render(study: &Study) -> Result<Vec<(&'static str, String)>, ReportError> {
     let name = &study.problem.name;
+    if study.nominal.four_bar().is_none() {
+        return Err(ReportError::Plot {
+            name: "report".into(),
+            message: format!(
+                "no report layout for a {} mechanism",
+                study.problem.mechanism.kind()
+            ),
+        });
+    }
     let nominal_curves = curves::sample(&study.nominal);
     let best = study.search.as_ref().map(|s| (s, curves::sample(&s.best)));
     let mut files = Vec::new();

@@ -3,6 +3,7 @@
 //! convergence of a search.
 
 use super::curves::{self, bounds, padded, Curves, Run};
+use super::fb;
 use super::ReportError;
 use crate::evaluate::Evaluation;
 use plotters::coord::ranged1d::ValueFormatter;
@@ -219,14 +220,14 @@ pub fn mechanism(
     title: &str,
     monochrome: bool,
 ) -> Result<String, ReportError> {
-    let linkage = &eval.linkage;
+    let linkage = &fb(eval).linkage;
     let m = &linkage.mechanism;
     let faint: Vec<_> = (0..8)
         .map(|k| curves::pose(eval, TAU * k as f64 / 8.0))
         .filter_map(|p| p.points)
         .collect();
     // Bold at flap up; at crank angle 0, or the first faint pose, if that cannot be placed.
-    let at_flap_up = curves::pose(eval, eval.analysis.flap_up.angle);
+    let at_flap_up = curves::pose(eval, fb(eval).analysis.flap_up.angle);
     let bold_at_flap_up = at_flap_up.points.is_some();
     let bold_note = match at_flap_up.points {
         Some(_) => format!("crank at {:.1}° (flap up)", at_flap_up.crank_deg),
@@ -241,8 +242,8 @@ pub fn mechanism(
             .points
             .and_then(|p| p.get(linkage.tip.0).copied())
     };
-    let up_tip = tip_at(eval.analysis.flap_up.angle);
-    let down_tip = tip_at(eval.analysis.flap_down.angle);
+    let up_tip = tip_at(fb(eval).analysis.flap_up.angle);
+    let down_tip = tip_at(fb(eval).analysis.flap_down.angle);
     let tip_color = if monochrome { GREY } else { TIP_PATH };
 
     let all_points = curves
@@ -444,7 +445,7 @@ struct JointLabel {
 /// sits on the side facing away from the links at the joint (a unit direction, y up), and
 /// beside (not under) a ground pivot, whose symbol hangs below it.
 fn joint_labels(eval: &Evaluation, pose: &[(f64, f64)], mm_per_px: f64) -> Vec<JointLabel> {
-    let m = &eval.linkage.mechanism;
+    let m = &fb(eval).linkage.mechanism;
     let same = 6.0 * mm_per_px;
     let fixed = |i: usize| is_fixed(m, i);
     let mut groups: Vec<(usize, Vec<usize>)> = Vec::new();
@@ -552,7 +553,7 @@ fn note_hpos(x: f64) -> (HPos, i32) {
 /// Flap angle against crank angle, extremes marked, for each design.
 pub fn flap_angle(file: &str, title: &str, shown: &[Shown]) -> Result<String, ReportError> {
     let values = shown.iter().flat_map(|s| {
-        let a = &s.eval.analysis;
+        let a = &fb(s.eval).analysis;
         s.curves.flap.iter().flatten().map(|p| p.1).chain([
             a.flap_up.value.to_degrees(),
             -a.flap_down.value.to_degrees(),
@@ -581,7 +582,7 @@ pub fn flap_angle(file: &str, title: &str, shown: &[Shown]) -> Result<String, Re
             draw_runs(&mut chart, &s.curves.flap, s.color(), s.label)?;
         }
         for s in shown {
-            let a = &s.eval.analysis;
+            let a = &fb(s.eval).analysis;
             let up = (a.flap_up.angle.to_degrees(), a.flap_up.value.to_degrees());
             let down = (
                 a.flap_down.angle.to_degrees(),
@@ -614,7 +615,7 @@ pub fn transmission_angle(
     window: (f64, f64),
 ) -> Result<String, ReportError> {
     let values = shown.iter().flat_map(|s| {
-        let t = &s.eval.analysis.transmission;
+        let t = &fb(s.eval).analysis.transmission;
         s.curves
             .transmission
             .iter()
@@ -656,7 +657,7 @@ pub fn transmission_angle(
             draw_runs(&mut chart, &s.curves.transmission, s.color(), s.label)?;
         }
         for s in shown {
-            let t = &s.eval.analysis.transmission;
+            let t = &fb(s.eval).analysis.transmission;
             let max = (t.max.angle.to_degrees(), t.max.value.to_degrees());
             let min = (t.min.angle.to_degrees(), t.min.value.to_degrees());
             mark(

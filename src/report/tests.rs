@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::problem::Problem;
+use crate::report::fb;
 use serde_json::Value;
 use std::sync::OnceLock;
 
@@ -223,7 +224,7 @@ fn mechanism_is_drawn_to_equal_scale() {
             Some(span(&mut pts))
         })
         .collect();
-    let joints = [eval.linkage.a, eval.linkage.b];
+    let joints = [fb(eval).linkage.a, fb(eval).linkage.b];
     assert_eq!(drawn.len(), joints.len(), "one path per moving joint");
     for (joint, (w_px, h_px)) in joints.iter().zip(drawn) {
         let (w_mm, h_mm) = span(&mut c.path(*joint).iter().flatten().copied());
@@ -235,7 +236,7 @@ fn mechanism_is_drawn_to_equal_scale() {
             "{sx} vs {sy} px/mm"
         );
     }
-    let (w, h) = span(&mut c.path(eval.linkage.a).iter().flatten().copied());
+    let (w, h) = span(&mut c.path(fb(eval).linkage.a).iter().flatten().copied());
     assert!((w - h).abs() < 1e-3 * w, "crank circle {w} x {h} mm");
 }
 

@@ -1,0 +1,180 @@
+//! Figures of the folding wing over one crank turn: the inner wing's flap limits, the outer
+//! wing's fold angle (relative to the inner wing) over each stroke, the transmission angle of
+//! every loop, the mirror symmetry of the two sides, and the shape of the wing-tip path.
+
+use super::extrema::{periodic_range, Extremum, Range};
+use super::figure_eight::{analyze_path, PathShape};
+use super::mobility::mobility;
+use super::signals::{
+    dyad_transmission_key, dyad_transmission_signal, dyads, LineAngle, RelativeAngle,
+};
+use crate::linkage::fold_wing::FoldWingLinkage;
+use crate::linkage::{CrankDrive, PointId, Pose, Vec2};
+use std::cell::RefCell;
+use std::f64::consts::TAU;
+
+/// The transmission angle range of one loop, named by its dyad point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoopTransmission {
+    pub point: String,
+    pub range: Range,
+}
+
+/// Analysis of a folding wing. Angles in radians, lengths in metres; the right wing (side 1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FoldWingAnalysis {
+    /// Highest direction of the inner wing D -> E above horizontal.
+    pub inner_flap_up: Extremum,
+    /// Lowest, as a positive depth below horizontal.
+    pub inner_flap_down: Extremum,
+    /// Outer wing E -> H relative to the inner wing D -> E (0: in line; negative: folded down).
+    pub fold_min: Extremum,
+    pub fold_max: Extremum,
+    /// Largest |fold| while the inner wing rises, and while it falls.
+    pub fold_upstroke: f64,
+    pub fold_downstroke: f64,
+    pub transmission: Vec<LoopTransmission>,
+    pub downstroke_fraction: f64,
+    pub time_ratio: f64,
+    pub mobility: i64,
+    /// Largest distance between a left-side point and the mirror image of its right-side twin.
+    pub mirror_error: f64,
+    /// Shape of the wing-tip (H1) path.
+    pub tip_path: PathShape,
+}
+
+impl FoldWingAnalysis {
+    /// Smallest and largest transmission angle over every loop.
+    pub fn transmission_extremes(&self) -> (f64, f64) {
+        self.transmission
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), t| {
+                (lo.min(t.range.min.value), hi.max(t.range.max.value))
+            })
+    }
+}
+
+/// The signals of a folding wing, for analysis and plots.
+#[derive(Debug, Clone, Copy)]
+pub struct FoldSignals {
+    pub inner: LineAngle,
+    pub fold: RelativeAngle,
+}
+
+impl FoldSignals {
+    pub fn new(linkage: &FoldWingLinkage, position: &[Vec2]) -> Self {
+        let s = linkage.sides[0];
+        let inner = LineAngle::at(s.d, s.e, position);
+        let outer = LineAngle::at(s.e, s.h, position);
+        FoldSignals {
+            inner,
+            fold: RelativeAngle {
+                first: inner,
+                second: outer,
+            },
+        }
+    }
+}
+
+/// Analyse on `steps` samples, extremes refined between samples.
+pub fn analyze_fold_wing(
+    linkage: &FoldWingLinkage,
+    steps: usize,
+) -> Result<FoldWingAnalysis, String> {
+    let mechanism = &linkage.mechanism;
+    let [right, left] = linkage.sides;
+    let mut first = vec![Vec2::zeros(); mechanism.point_count()];
+    mechanism
+        .solve_positions(0.0, &mut first)
+        .map_err(|e| mechanism.describe(&e, 0.0))?;
+    let signals = FoldSignals::new(linkage, &first);
+    let loops = dyads(mechanism);
+    let pairs: Vec<(PointId, PointId)> = [
+        (right.o, left.o),
+        (right.a, left.a),
+        (right.c, left.c),
+        (right.d, left.d),
+        (right.e, left.e),
+        (right.b, left.b),
+        (right.f, left.f),
+        (right.h, left.h),
+    ]
+    .into();
+    let mut angles = Vec::with_capacity(steps);
+    let mut flap = Vec::with_capacity(steps);
+    let mut fold = Vec::with_capacity(steps);
+    let mut keys = vec![Vec::with_capacity(steps); loops.len()];
+    let mut tip = Vec::with_capacity(steps);
+    let mut mirror_error: f64 = 0.0;
+    mechanism
+        .sweep_positions(steps, |_, angle, x| {
+            angles.push(angle);
+            flap.push(signals.inner.key(x));
+            fold.push(signals.fold.value(x));
+            for (k, &p) in loops.iter().enumerate() {
+                keys[k].push(dyad_transmission_key(mechanism, p, x));
+            }
+            tip.push(x[right.h.0]);
+            for &(r, l) in &pairs {
+                let m = Vec2::new(-x[r.0].x, x[r.0].y);
+                mirror_error = mirror_error.max((x[l.0] - m).norm());
+            }
+        })
+        .map_err(|(angle, e)| mechanism.describe(&e, angle))?;
+    let pose = RefCell::new(Pose::default());
+    let solved = |angle: f64| {
+        let mut pose = pose.borrow_mut();
+        mechanism
+            .solve(CrankDrive::PER_RADIAN.at(angle), &mut pose)
+            .ok()
+            .map(|_| pose.clone())
+    };
+    let flap_range = periodic_range(&angles, &flap, |a| {
+        solved(a).map(|p| signals.inner.signal(&p))
+    });
+    let fold_range = periodic_range(&angles, &fold, |a| {
+        solved(a).map(|p| signals.fold.signal(&p))
+    });
+    let transmission = loops
+        .iter()
+        .zip(&keys)
+        .map(|(&p, k)| LoopTransmission {
+            point: mechanism.name(p).to_string(),
+            range: periodic_range(&angles, k, |a| {
+                solved(a).and_then(|pose| dyad_transmission_signal(mechanism, p, &pose))
+            }),
+        })
+        .collect();
+    // Strokes: the downstroke runs from flap up to flap down in the crank's sense.
+    let top = flap_range.max.angle;
+    let downstroke = (flap_range.min.angle - top).rem_euclid(TAU);
+    let in_downstroke = |angle: f64| (angle - top).rem_euclid(TAU) <= downstroke;
+    let (mut fold_up, mut fold_down) = (0.0f64, 0.0f64);
+    let samples = angles.iter().zip(&fold).map(|(&a, &f)| (a, f));
+    let refined = [fold_range.min, fold_range.max].map(|e| (e.angle, e.value));
+    for (angle, f) in samples.chain(refined) {
+        if in_downstroke(angle) {
+            fold_down = fold_down.max(f.abs());
+        } else {
+            fold_up = fold_up.max(f.abs());
+        }
+    }
+    let upstroke = TAU - downstroke;
+    Ok(FoldWingAnalysis {
+        inner_flap_up: flap_range.max,
+        inner_flap_down: Extremum {
+            angle: flap_range.min.angle,
+            value: -flap_range.min.value,
+        },
+        fold_min: fold_range.min,
+        fold_max: fold_range.max,
+        fold_upstroke: fold_up,
+        fold_downstroke: fold_down,
+        transmission,
+        downstroke_fraction: downstroke / TAU,
+        time_ratio: downstroke.max(upstroke) / downstroke.min(upstroke),
+        mobility: mobility(mechanism).degrees_of_freedom(),
+        mirror_error,
+        tip_path: analyze_path(&tip),
+    })
+}

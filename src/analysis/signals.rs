@@ -1,0 +1,143 @@
+//! Named signals of any mechanism, with their first and second derivatives from a solved pose:
+//! the direction of a line between two points, the angle between two lines, and the
+//! transmission angle at a dyad.
+
+use super::extrema::Signal;
+use crate::linkage::{
+    angle_of, cross, direction, line_acceleration, line_rate, pseudo_angle, Mechanism, Placement,
+    PointId, Pose, Vec2,
+};
+use std::f64::consts::TAU;
+
+/// Direction of the line `from -> to`, radians, continuous over a swing: measured on a branch
+/// cut opposite `reference` (the line's direction somewhere on the swing).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LineAngle {
+    pub from: PointId,
+    pub to: PointId,
+    reference: Vec2,
+}
+
+impl LineAngle {
+    pub fn new(from: PointId, to: PointId, reference_angle: f64) -> Self {
+        LineAngle {
+            from,
+            to,
+            reference: direction(reference_angle),
+        }
+    }
+
+    /// The line's direction at `position`, used as the reference.
+    pub fn at(from: PointId, to: PointId, position: &[Vec2]) -> Self {
+        Self::new(from, to, angle_of(&(position[to.0] - position[from.0])))
+    }
+
+    fn relative(&self, position: &[Vec2]) -> Vec2 {
+        let v = position[self.to.0] - position[self.from.0];
+        let r = self.reference;
+        Vec2::new(r.x * v.x + r.y * v.y, r.x * v.y - r.y * v.x)
+    }
+
+    pub fn value(&self, position: &[Vec2]) -> f64 {
+        angle_of(&self.reference) + angle_of(&self.relative(position))
+    }
+
+    /// An increasing function of the value, for locating extremes.
+    pub fn key(&self, position: &[Vec2]) -> f64 {
+        pseudo_angle(&self.relative(position))
+    }
+
+    pub fn signal(&self, pose: &Pose) -> Signal {
+        let (x, v, a) = (&pose.position, &pose.velocity, &pose.acceleration);
+        let (p, q) = (self.from.0, self.to.0);
+        Signal {
+            value: self.value(x),
+            rate: line_rate(&x[p], &x[q], &v[p], &v[q]),
+            curvature: line_acceleration(&x[p], &x[q], &v[p], &v[q], &a[p], &a[q]),
+        }
+    }
+}
+
+/// The angle of line `second` relative to line `first` (second's direction minus first's),
+/// wrapped to (-pi, pi].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RelativeAngle {
+    pub first: LineAngle,
+    pub second: LineAngle,
+}
+
+impl RelativeAngle {
+    pub fn value(&self, position: &[Vec2]) -> f64 {
+        let d = self.second.value(position) - self.first.value(position);
+        d - TAU * ((d + std::f64::consts::PI) / TAU).floor()
+    }
+
+    pub fn signal(&self, pose: &Pose) -> Signal {
+        let (a, b) = (self.first.signal(pose), self.second.signal(pose));
+        Signal {
+            value: self.value(&pose.position),
+            rate: b.rate - a.rate,
+            curvature: b.curvature - a.curvature,
+        }
+    }
+}
+
+/// The transmission angle at dyad point `point`: the angle between its two links (to its first
+/// and to its second known point), radians in [0, pi]. `None` if `point` is not a dyad.
+pub fn dyad_transmission(mechanism: &Mechanism, point: PointId, position: &[Vec2]) -> Option<f64> {
+    let Placement::Dyad {
+        first,
+        first_length,
+        second,
+        second_length,
+        ..
+    } = *mechanism.placement(point)
+    else {
+        return None;
+    };
+    let x = position[point.0];
+    let cos =
+        (position[first.0] - x).dot(&(position[second.0] - x)) / (first_length * second_length);
+    Some(cos.clamp(-1.0, 1.0).acos())
+}
+
+/// An increasing function of the transmission angle at a dyad (minus its cosine, unscaled).
+pub fn dyad_transmission_key(mechanism: &Mechanism, point: PointId, position: &[Vec2]) -> f64 {
+    match *mechanism.placement(point) {
+        Placement::Dyad { first, second, .. } => {
+            let x = position[point.0];
+            -(position[first.0] - x).dot(&(position[second.0] - x))
+        }
+        _ => 0.0,
+    }
+}
+
+/// The transmission angle at a dyad with its derivatives.
+pub fn dyad_transmission_signal(
+    mechanism: &Mechanism,
+    point: PointId,
+    pose: &Pose,
+) -> Option<Signal> {
+    let Placement::Dyad { first, second, .. } = *mechanism.placement(point) else {
+        return None;
+    };
+    let (x, v, a) = (&pose.position, &pose.velocity, &pose.acceleration);
+    let (i, p, q) = (point.0, first.0, second.0);
+    let sign = cross(&(x[p] - x[i]), &(x[q] - x[i])).signum();
+    let rate = line_rate(&x[i], &x[q], &v[i], &v[q]) - line_rate(&x[i], &x[p], &v[i], &v[p]);
+    let curvature = line_acceleration(&x[i], &x[q], &v[i], &v[q], &a[i], &a[q])
+        - line_acceleration(&x[i], &x[p], &v[i], &v[p], &a[i], &a[p]);
+    Some(Signal {
+        value: dyad_transmission(mechanism, point, x)?,
+        rate: sign * rate,
+        curvature: sign * curvature,
+    })
+}
+
+/// Every dyad of a mechanism, in solving order.
+pub fn dyads(mechanism: &Mechanism) -> Vec<PointId> {
+    (0..mechanism.point_count())
+        .map(PointId)
+        .filter(|&p| matches!(mechanism.placement(p), Placement::Dyad { .. }))
+        .collect()
+}

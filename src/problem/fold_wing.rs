@@ -1,0 +1,201 @@
+//! The folding wing's problem-file section (`kind = "fold_wing"`): dimensions in mm and deg,
+//! validation, and conversion to [`FoldWing`].
+
+use super::{field, FieldError};
+use crate::linkage::fold_wing::{FoldAnchor, FoldWing};
+use crate::linkage::Branch;
+use serde::{Deserialize, Serialize};
+
+/// Where the fold link is anchored, as written in a file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AnchorKind {
+    Ground,
+    Coupler,
+}
+
+/// A folding wing, file units. See [`FoldWing`] for the geometry.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FoldWingSpec {
+    pub half_spacing_mm: f64,
+    pub crank_mm: f64,
+    pub coupler_mm: f64,
+    pub lever_mm: f64,
+    pub ground_mm: f64,
+    pub ground_angle_deg: f64,
+    pub inner_wing_mm: f64,
+    #[serde(default)]
+    pub inner_offset_deg: f64,
+    pub fold_anchor: AnchorKind,
+    /// Coupler anchor: along A -> C from A, and to its left (mm).
+    #[serde(default)]
+    pub anchor_along_mm: f64,
+    #[serde(default)]
+    pub anchor_across_mm: f64,
+    /// Ground anchor: distance from D and direction from horizontal.
+    #[serde(default)]
+    pub anchor_distance_mm: f64,
+    #[serde(default)]
+    pub anchor_angle_deg: f64,
+    pub fold_link_mm: f64,
+    pub outer_link_mm: f64,
+    pub outer_wing_mm: f64,
+    pub outer_angle_deg: f64,
+    #[serde(default = "default_left")]
+    pub coupler_branch: Branch,
+    #[serde(default = "default_left")]
+    pub fold_branch: Branch,
+    #[serde(default)]
+    pub crank_phase_deg: f64,
+    /// Mean chord of the wing (reports and membrane drawing only), mm.
+    #[serde(default)]
+    pub chord_mm: Option<f64>,
+}
+
+fn default_left() -> Branch {
+    Branch::Left
+}
+
+impl FoldWingSpec {
+    pub const PARAMETERS: [&'static str; 17] = [
+        "half_spacing_mm",
+        "crank_mm",
+        "coupler_mm",
+        "lever_mm",
+        "ground_mm",
+        "ground_angle_deg",
+        "inner_wing_mm",
+        "inner_offset_deg",
+        "anchor_along_mm",
+        "anchor_across_mm",
+        "anchor_distance_mm",
+        "anchor_angle_deg",
+        "fold_link_mm",
+        "outer_link_mm",
+        "outer_wing_mm",
+        "outer_angle_deg",
+        "crank_phase_deg",
+    ];
+
+    pub fn parameter(&self, name: &str) -> Option<f64> {
+        let mut copy = self.clone();
+        copy.parameter_mut(name).map(|v| *v)
+    }
+
+    pub(super) fn parameter_mut(&mut self, name: &str) -> Option<&mut f64> {
+        Some(match name {
+            "half_spacing_mm" => &mut self.half_spacing_mm,
+            "crank_mm" => &mut self.crank_mm,
+            "coupler_mm" => &mut self.coupler_mm,
+            "lever_mm" => &mut self.lever_mm,
+            "ground_mm" => &mut self.ground_mm,
+            "ground_angle_deg" => &mut self.ground_angle_deg,
+            "inner_wing_mm" => &mut self.inner_wing_mm,
+            "inner_offset_deg" => &mut self.inner_offset_deg,
+            "anchor_along_mm" => &mut self.anchor_along_mm,
+            "anchor_across_mm" => &mut self.anchor_across_mm,
+            "anchor_distance_mm" => &mut self.anchor_distance_mm,
+            "anchor_angle_deg" => &mut self.anchor_angle_deg,
+            "fold_link_mm" => &mut self.fold_link_mm,
+            "outer_link_mm" => &mut self.outer_link_mm,
+            "outer_wing_mm" => &mut self.outer_wing_mm,
+            "outer_angle_deg" => &mut self.outer_angle_deg,
+            "crank_phase_deg" => &mut self.crank_phase_deg,
+            _ => return None,
+        })
+    }
+
+    pub(super) fn validate(&self) -> Result<(), FieldError> {
+        let lengths = [
+            ("crank_mm", self.crank_mm),
+            ("coupler_mm", self.coupler_mm),
+            ("lever_mm", self.lever_mm),
+            ("ground_mm", self.ground_mm),
+            ("inner_wing_mm", self.inner_wing_mm),
+            ("fold_link_mm", self.fold_link_mm),
+            ("outer_link_mm", self.outer_link_mm),
+            ("outer_wing_mm", self.outer_wing_mm),
+        ];
+        for (name, v) in lengths {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(field(
+                    format!("mechanism.{name}"),
+                    format!("must be a positive length in mm, got {v}"),
+                ));
+            }
+        }
+        let finite = [
+            ("half_spacing_mm", self.half_spacing_mm),
+            ("ground_angle_deg", self.ground_angle_deg),
+            ("inner_offset_deg", self.inner_offset_deg),
+            ("anchor_along_mm", self.anchor_along_mm),
+            ("anchor_across_mm", self.anchor_across_mm),
+            ("anchor_distance_mm", self.anchor_distance_mm),
+            ("anchor_angle_deg", self.anchor_angle_deg),
+            ("outer_angle_deg", self.outer_angle_deg),
+            ("crank_phase_deg", self.crank_phase_deg),
+        ];
+        for (name, v) in finite {
+            if !v.is_finite() {
+                return Err(field(
+                    format!("mechanism.{name}"),
+                    format!("must be a finite number, got {v}"),
+                ));
+            }
+        }
+        if self.half_spacing_mm < 0.0 {
+            return Err(field(
+                "mechanism.half_spacing_mm",
+                "must not be negative (the right crank pivot lies at +x)",
+            ));
+        }
+        if self.fold_anchor == AnchorKind::Ground && self.anchor_distance_mm.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return Err(field(
+                "mechanism.anchor_distance_mm",
+                "a ground anchor needs a positive distance from D",
+            ));
+        }
+        if let Some(c) = self.chord_mm {
+            if !(c.is_finite() && c > 0.0) {
+                return Err(field(
+                    "mechanism.chord_mm",
+                    format!("must be a positive length in mm, got {c}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// SI dimensions.
+    pub fn to_fold_wing(&self) -> FoldWing {
+        let (mm, deg) = (1e-3, f64::to_radians);
+        FoldWing {
+            half_spacing: self.half_spacing_mm * mm,
+            crank: self.crank_mm * mm,
+            coupler: self.coupler_mm * mm,
+            lever: self.lever_mm * mm,
+            ground: self.ground_mm * mm,
+            ground_angle: deg(self.ground_angle_deg),
+            inner_wing: self.inner_wing_mm * mm,
+            inner_offset: deg(self.inner_offset_deg),
+            fold_anchor: match self.fold_anchor {
+                AnchorKind::Ground => FoldAnchor::Ground {
+                    distance: self.anchor_distance_mm * mm,
+                    angle: deg(self.anchor_angle_deg),
+                },
+                AnchorKind::Coupler => FoldAnchor::Coupler {
+                    along: self.anchor_along_mm * mm,
+                    across: self.anchor_across_mm * mm,
+                },
+            },
+            fold_link: self.fold_link_mm * mm,
+            outer_link: self.outer_link_mm * mm,
+            outer_wing: self.outer_wing_mm * mm,
+            outer_angle: deg(self.outer_angle_deg),
+            coupler_branch: self.coupler_branch,
+            fold_branch: self.fold_branch,
+            crank_phase: deg(self.crank_phase_deg),
+        }
+    }
+}
