@@ -4,6 +4,9 @@
 //! the seed problem (analysis with refined extremes, and constraint margins), and the
 //! problem's whole optimisation study.
 //!
+//! Also the two-sided folding wing of seed 001 (`problems/seed001_fold_wing.toml`): one
+//! 360-step cycle of every point's position and velocity.
+//!
 //! The cycle benchmarks report crank steps per second (360 elements per cycle).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
@@ -75,7 +78,32 @@ fn cycle(c: &mut Criterion) {
             }
         })
     });
+    let fold = fold_wing_linkage();
+    let drive = CrankDrive::steady(5.0);
+    group.bench_function("fold_wing_cycle_360_positions_velocities", |b| {
+        b.iter(|| {
+            for k in 0..STEPS {
+                let angle = TAU * k as f64 / STEPS as f64;
+                fold.mechanism
+                    .solve_velocities(drive.at(angle), &mut pose)
+                    .expect("the seed fold wing turns fully");
+                black_box(&pose);
+            }
+        })
+    });
     group.finish();
+}
+
+/// The folding wing of `problems/seed001_fold_wing.toml`.
+fn fold_wing_linkage() -> flapsynth::linkage::fold_wing::FoldWingLinkage {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed001_fold_wing.toml");
+    let problem = Problem::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    match &problem.mechanism {
+        flapsynth::problem::MechanismSpec::FoldWing(spec) => {
+            spec.to_fold_wing().linkage().expect("well defined")
+        }
+        _ => panic!("seed001_fold_wing.toml holds a fold wing"),
+    }
 }
 
 fn evaluation(c: &mut Criterion) {

@@ -166,37 +166,61 @@ impl Mechanism {
         Ok(())
     }
 
-    /// Positions, velocities and accelerations of every point at one crank state.
-    pub fn solve(&self, crank: CrankState, pose: &mut Pose) -> Result<(), AssemblyError> {
+    /// Positions and velocities of every point at one crank state (accelerations untouched).
+    pub fn solve_velocities(
+        &self,
+        crank: CrankState,
+        pose: &mut Pose,
+    ) -> Result<(), AssemblyError> {
         let n = self.point_count();
         pose.position.resize(n, Vec2::zeros());
         pose.velocity.resize(n, Vec2::zeros());
-        pose.acceleration.resize(n, Vec2::zeros());
         self.solve_positions(crank.angle, &mut pose.position)?;
-        let (x, v, a) = (&pose.position, &mut pose.velocity, &mut pose.acceleration);
+        let (x, v) = (&pose.position, &mut pose.velocity);
         for (i, placement) in self.placements.iter().enumerate() {
-            let toggle = AssemblyError {
-                point: PointId(i),
-                failure: AssemblyFailure::Toggle,
-            };
-            match *placement {
-                Placement::Fixed(_) => {
-                    v[i] = Vec2::zeros();
-                    a[i] = Vec2::zeros();
-                }
+            v[i] = match *placement {
+                Placement::Fixed(_) => Vec2::zeros(),
                 Placement::Crank { pivot, ratio, .. } => {
-                    let r = x[i] - x[pivot.0];
-                    let w = ratio * crank.speed;
-                    let alpha = ratio * crank.acceleration;
-                    v[i] = v[pivot.0] + perp(&r) * w;
-                    a[i] = a[pivot.0] + perp(&r) * alpha - r * (w * w);
+                    v[pivot.0] + perp(&(x[i] - x[pivot.0])) * (ratio * crank.speed)
                 }
                 Placement::Dyad { first, second, .. } => {
                     let (p, q) = (first.0, second.0);
-                    v[i] = dyad::velocity(&x[i], &x[p], &v[p], &x[q], &v[q]).ok_or(toggle)?;
-                    a[i] =
-                        dyad::acceleration(&x[i], &v[i], &x[p], &v[p], &a[p], &x[q], &v[q], &a[q])
-                            .ok_or(toggle)?;
+                    dyad::velocity(&x[i], &x[p], &v[p], &x[q], &v[q]).ok_or(AssemblyError {
+                        point: PointId(i),
+                        failure: AssemblyFailure::Toggle,
+                    })?
+                }
+                Placement::Rigid { origin, toward, .. } => {
+                    let (o, t) = (origin.0, toward.0);
+                    let base = x[t] - x[o];
+                    let w = cross(&base, &(v[t] - v[o])) / base.norm_squared();
+                    v[o] + perp(&(x[i] - x[o])) * w
+                }
+            };
+        }
+        Ok(())
+    }
+
+    /// Positions, velocities and accelerations of every point at one crank state.
+    pub fn solve(&self, crank: CrankState, pose: &mut Pose) -> Result<(), AssemblyError> {
+        self.solve_velocities(crank, pose)?;
+        pose.acceleration.resize(self.point_count(), Vec2::zeros());
+        let (x, v, a) = (&pose.position, &pose.velocity, &mut pose.acceleration);
+        for (i, placement) in self.placements.iter().enumerate() {
+            a[i] = match *placement {
+                Placement::Fixed(_) => Vec2::zeros(),
+                Placement::Crank { pivot, ratio, .. } => {
+                    let r = x[i] - x[pivot.0];
+                    let w = ratio * crank.speed;
+                    a[pivot.0] + perp(&r) * (ratio * crank.acceleration) - r * (w * w)
+                }
+                Placement::Dyad { first, second, .. } => {
+                    let (p, q) = (first.0, second.0);
+                    dyad::acceleration(&x[i], &v[i], &x[p], &v[p], &a[p], &x[q], &v[q], &a[q])
+                        .ok_or(AssemblyError {
+                            point: PointId(i),
+                            failure: AssemblyFailure::Toggle,
+                        })?
                 }
                 Placement::Rigid { origin, toward, .. } => {
                     let (o, t) = (origin.0, toward.0);
@@ -205,10 +229,9 @@ impl Mechanism {
                     let w = cross(&base, &(v[t] - v[o])) / len2;
                     let alpha = cross(&base, &(a[t] - a[o])) / len2;
                     let r = x[i] - x[o];
-                    v[i] = v[o] + perp(&r) * w;
-                    a[i] = a[o] + perp(&r) * alpha - r * (w * w);
+                    a[o] + perp(&r) * alpha - r * (w * w)
                 }
-            }
+            };
         }
         Ok(())
     }

@@ -126,7 +126,14 @@ fn search(problem: &Problem, nominal: &Evaluation) -> SearchResult {
             iterations,
             starts,
             polish,
-        } => search.particle_swarm(particles, iterations, starts, polish, spec.seed, drivers::POLISH_ITERATIONS),
+        } => search.particle_swarm(
+            particles,
+            iterations,
+            starts,
+            polish,
+            spec.seed,
+            drivers::POLISH_ITERATIONS,
+        ),
     }
     let best = landing::land(&search.merit);
     let merit = &search.merit;

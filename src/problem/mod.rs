@@ -586,11 +586,16 @@ impl OptimizeSpec {
                     format!("lower bound {} is above upper bound {}", v.min, v.max),
                 ));
             }
-            if v.name.ends_with("_mm") && v.min <= 0.0 {
-                return Err(field(
-                    at("min"),
-                    format!("a length bound must be positive, got {}", v.min),
-                ));
+            // Each bound must itself be a valid value of the key (a length bound positive, ...).
+            for (bound, value) in [("min", v.min), ("max", v.max)] {
+                if let Some(spec) = mechanism.with_parameter(&v.name, value) {
+                    spec.validate().map_err(|e| {
+                        field(
+                            at(bound),
+                            format!("{} at this bound: {}", v.name, e.message),
+                        )
+                    })?;
+                }
             }
         }
         let bad = |k: &str, m: String| Err(field(format!("optimize.optimizer.{k}"), m));

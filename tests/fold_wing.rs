@@ -1,0 +1,185 @@
+//! The folding wing (seed 001): mobility, mirror symmetry of the two sides, loop closure,
+//! velocities and accelerations against finite differences, and why the fold link must not be
+//! anchored to the ground for a figure-eight.
+
+use flapsynth::analysis::figure_eight::analyze_path;
+use flapsynth::analysis::fold::analyze_fold_wing;
+use flapsynth::analysis::mobility::mobility;
+use flapsynth::linkage::fold_wing::{FoldAnchor, FoldWing, FoldWingLinkage};
+use flapsynth::linkage::mechanism::CrankState;
+use flapsynth::linkage::{Branch, Pose, Vec2};
+use proptest::prelude::*;
+use std::f64::consts::TAU;
+
+const MM: f64 = 1e-3;
+
+fn wing() -> FoldWing {
+    FoldWing {
+        half_spacing: 15.0 * MM,
+        crank: 8.0 * MM,
+        coupler: 45.0 * MM,
+        lever: 18.0 * MM,
+        ground: 45.0 * MM,
+        ground_angle: 80f64.to_radians(),
+        inner_wing: 195.0 * MM,
+        inner_offset: 0.0,
+        fold_anchor: FoldAnchor::Coupler {
+            along: 55.0 * MM,
+            across: 0.0,
+        },
+        fold_link: 213.0 * MM,
+        outer_link: 10.0 * MM,
+        outer_wing: 80.0 * MM,
+        outer_angle: 105f64.to_radians(),
+        coupler_branch: Branch::Left,
+        fold_branch: Branch::Left,
+        crank_phase: 0.0,
+    }
+}
+
+/// Every pair of points a rigid link or a dyad keeps at a fixed distance, with that distance.
+fn fixed_distances(w: &FoldWing, l: &FoldWingLinkage) -> Vec<(usize, usize, f64)> {
+    let mut v = Vec::new();
+    for s in l.sides {
+        v.push((s.o.0, s.a.0, w.crank));
+        v.push((s.a.0, s.c.0, w.coupler));
+        v.push((s.d.0, s.c.0, w.lever));
+        v.push((s.d.0, s.e.0, w.inner_wing));
+        v.push((s.e.0, s.f.0, w.outer_link));
+        v.push((s.b.0, s.f.0, w.fold_link));
+        v.push((s.e.0, s.h.0, w.outer_wing));
+    }
+    v
+}
+
+#[test]
+fn the_two_sided_mechanism_has_one_degree_of_freedom() {
+    let l = wing().linkage().unwrap();
+    let m = mobility(&l.mechanism);
+    // 11 links (ground + 5 per side), 14 revolute joints, 1 gear mesh: 3 * 10 - 2 * 14 - 1.
+    assert_eq!((m.links, m.full_joints, m.half_joints), (11, 14, 1));
+    assert_eq!(m.degrees_of_freedom(), 1);
+}
+
+#[test]
+fn the_wings_mirror_each_other_at_every_crank_angle() {
+    let l = wing().linkage().unwrap();
+    let mut x = vec![Vec2::zeros(); l.mechanism.point_count()];
+    let [r, left] = l.sides;
+    let pairs = [
+        (r.a, left.a),
+        (r.c, left.c),
+        (r.e, left.e),
+        (r.f, left.f),
+        (r.h, left.h),
+        (r.b, left.b),
+    ];
+    for k in 0..720 {
+        l.mechanism
+            .solve_positions(TAU * k as f64 / 720.0, &mut x)
+            .unwrap();
+        for (p, q) in pairs {
+            let mirror = Vec2::new(-x[p.0].x, x[p.0].y);
+            assert!(
+                (x[q.0] - mirror).norm() < 1e-12,
+                "step {k}: {:?} vs {:?}",
+                x[q.0],
+                mirror
+            );
+        }
+    }
+    assert!(analyze_fold_wing(&l, 360).unwrap().mirror_error < 1e-12);
+}
+
+#[test]
+fn a_ground_anchored_fold_link_cannot_trace_a_figure_eight() {
+    // With B on the ground, H depends on the inner wing's angle alone: the tip runs back and
+    // forth along one arc and the path encloses no area.
+    let mut w = wing();
+    w.fold_anchor = FoldAnchor::Ground {
+        distance: 10.0 * MM,
+        angle: 200f64.to_radians(),
+    };
+    w.fold_link = 195.0 * MM;
+    let l = w.linkage().unwrap();
+    let mut x = vec![Vec2::zeros(); l.mechanism.point_count()];
+    let mut path = Vec::new();
+    for k in 0..720 {
+        l.mechanism
+            .solve_positions(TAU * k as f64 / 720.0, &mut x)
+            .unwrap();
+        path.push(x[l.sides[0].h.0]);
+    }
+    let shape = analyze_path(&path);
+    let size = shape.width.max(shape.height);
+    // Only slivers between samples of the two passes: below 1e-6 of the path's size squared
+    // (0.1 mm^2 for this 0.3 m path, against lobes of some 300 mm^2 when anchored on the
+    // coupler).
+    assert!(
+        shape.signed_area.abs() < 1e-6 * size * size,
+        "encloses {}",
+        shape.signed_area
+    );
+    assert!(!shape.is_figure_eight);
+    // Anchored on the coupler (the nominal design), the same wing's tip traces a figure-eight.
+    let nominal = analyze_fold_wing(&wing().linkage().unwrap(), 360).unwrap();
+    assert!(nominal.tip_path.is_figure_eight);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// Random nearby folding wings keep every link length at every step, and their velocities
+    /// and accelerations are the derivatives of their positions.
+    #[test]
+    fn closure_and_derivatives(
+        crank in 5.0f64..10.0,
+        coupler in 40.0f64..50.0,
+        lever in 15.0f64..22.0,
+        along in 40.0f64..60.0,
+        outer_link in 8.0f64..15.0,
+        angle in 0.0f64..TAU,
+    ) {
+        let mut w = wing();
+        w.crank = crank * MM;
+        w.coupler = coupler * MM;
+        w.lever = lever * MM;
+        w.fold_anchor = FoldAnchor::Coupler { along: along * MM, across: 0.0 };
+        w.outer_link = outer_link * MM;
+        let l = w.linkage().unwrap();
+        let m = &l.mechanism;
+        let mut x = vec![Vec2::zeros(); m.point_count()];
+        let mut all_close = true;
+        for k in 0..360 {
+            if m.solve_positions(TAU * k as f64 / 360.0, &mut x).is_err() {
+                all_close = false;
+                break;
+            }
+            for (p, q, len) in fixed_distances(&w, &l) {
+                let d = (x[p] - x[q]).norm();
+                prop_assert!((d - len).abs() <= 1e-9 * len, "|{p}{q}| = {d}, want {len}");
+            }
+        }
+        prop_assume!(all_close);
+        // Central differences: truncation O(h^2) with h = 1e-5 rad (velocity) and 1e-4 rad
+        // (acceleration) on lengths of 0.3 m; 1e-7 m/rad and 1e-5 m/rad^2 cover both with room.
+        let position = |a: f64| {
+            let mut p = vec![Vec2::zeros(); m.point_count()];
+            m.solve_positions(a, &mut p).ok().map(|_| p)
+        };
+        let (h1, h2) = (1e-5, 1e-4);
+        let (Some(p0), Some(pp), Some(pm), Some(pp2), Some(pm2)) =
+            (position(angle), position(angle + h1), position(angle - h1), position(angle + h2), position(angle - h2))
+        else {
+            return Ok(());
+        };
+        let mut pose = Pose::default();
+        m.solve(CrankState { angle, speed: 1.0, acceleration: 0.0 }, &mut pose).unwrap();
+        for i in 0..m.point_count() {
+            let v = (pp[i] - pm[i]) / (2.0 * h1);
+            let a = (pp2[i] - 2.0 * p0[i] + pm2[i]) / (h2 * h2);
+            prop_assert!((pose.velocity[i] - v).norm() < 1e-7, "velocity of {}", m.name(flapsynth::linkage::PointId(i)));
+            prop_assert!((pose.acceleration[i] - a).norm() < 1e-5, "acceleration of {}", m.name(flapsynth::linkage::PointId(i)));
+        }
+    }
+}
