@@ -9,15 +9,19 @@
 //! - Non-finite samples are skipped, and so is any sample within the tolerance of the sample
 //!   kept before it (duplicates, and a closing copy of the first sample). The tolerance is
 //!   [`RELATIVE_TOLERANCE`] times the larger side of the path's bounding box.
-//! - Self-crossings are proper intersections of two non-adjacent segments, found with a
-//!   uniform grid of cells about twice the mean segment length (each segment is entered in
-//!   the cells it passes through, so the work is near linear in the number of samples).
+//! - Self-crossings are proper intersections of two non-adjacent segments (each strictly
+//!   separates the other's ends), found with a uniform grid whose cells span a few segments
+//!   (each segment is entered in the cells it passes through, and only segments sharing a
+//!   cell are tested, so the work is near linear in the number of samples).
 //! - Degenerate contacts (a sample within the tolerance of a segment it does not belong to:
 //!   a path passing exactly through one of its own samples, or touching itself) are broken
 //!   first by moving that sample a few tolerances, in the direction, among sixteen, that
-//!   leaves the fewest crossings near it. The parity of crossings there cannot change, so a
-//!   transversal passage keeps its one crossing and a tangential touch gets none. After this
-//!   no orientation test that decides a crossing is within rounding of zero.
+//!   leaves the fewest crossings near it. Every small move leaves the same parity of
+//!   crossings there, so a transversal passage keeps its one crossing and a tangential touch
+//!   gets none. Once no contact is left, no orientation test that decides a crossing is
+//!   within rounding of zero. A path that retraces itself (a stretch drawn twice) has
+//!   contacts that moving single samples cannot break; its crossings are then whatever
+//!   rounding makes them.
 //! - Lobes: the path is cut at a crossing whose two passages are nearest along the path (the
 //!   loop between them goes first), giving two closed sub-paths; each sub-path that still
 //!   crosses itself is cut again. A lobe is a sub-path without self-crossings; lobes of a path
@@ -199,7 +203,10 @@ pub fn analyze_path(path: &[Vec2]) -> PathShape {
     let mut both: Vec<(Crossing, Vec2)> = found
         .into_iter()
         .map(|f| {
-            let (pi, pj) = (params.at(f.segments[0], f.at[0]), params.at(f.segments[1], f.at[1]));
+            let (pi, pj) = (
+                params.at(f.segments[0], f.at[0]),
+                params.at(f.segments[1], f.at[1]),
+            );
             let (i, j) = (samples[f.segments[0]], samples[f.segments[1]]);
             let (segments, params) = if pi <= pj {
                 ([i, j], [pi, pj])
@@ -218,16 +225,17 @@ pub fn analyze_path(path: &[Vec2]) -> PathShape {
     let (crossings, local): (Vec<Crossing>, Vec<Vec2>) = both.into_iter().unzip();
     let lobes = split_lobes(&points, &crossings, &local, &params, frame);
     let m = points.len();
-    let signed_area =
-        frame.area(0.5 * (0..m).map(|k| cross(&points[k], &points[succ(k, m)])).sum::<f64>());
+    let signed_area = frame.area(
+        0.5 * (0..m)
+            .map(|k| cross(&points[k], &points[succ(k, m)]))
+            .sum::<f64>(),
+    );
     // Compared in working units, where neither side can overflow.
     let min_area = MIN_LOBE_FRACTION * (width / size) * (height / size);
     let is_figure_eight = crossings.len() == 1
         && lobes.len() == 2
         && lobes[0].sense != lobes[1].sense
-        && lobes
-            .iter()
-            .all(|lobe| lobe.area / size / size > min_area);
+        && lobes.iter().all(|lobe| lobe.area / size / size > min_area);
     PathShape {
         crossings,
         lobes,
@@ -493,8 +501,7 @@ fn scan(points: &[Vec2], grid: &Grid, tol: f64, contacts: &mut [bool]) -> Vec<Fo
             for &j in &cell[x + 1..] {
                 let j = j as usize;
                 let (lj, hj) = boxes[j];
-                if hi.x < lj.x || hj.x < lo.x || hi.y < lj.y || hj.y < lo.y || adjacent(i, j, m)
-                {
+                if hi.x < lj.x || hj.x < lo.x || hi.y < lj.y || hj.y < lo.y || adjacent(i, j, m) {
                     continue;
                 }
                 let (a, b) = (&points[i], &points[succ(i, m)]);
@@ -619,7 +626,7 @@ fn break_contacts(
                 break;
             }
             for d in 0..NUDGE_DIRECTIONS {
-                let turn = (d + 1) / 2;
+                let turn = d.div_ceil(2);
                 let sign = if d % 2 == 1 { 1.0 } else { -1.0 };
                 let (s, c) = (sign * TAU * turn as f64 / NUDGE_DIRECTIONS as f64).sin_cos();
                 let direction = Vec2::new(c * base.x - s * base.y, s * base.x + c * base.y);
@@ -699,9 +706,12 @@ impl Nodes {
             nodes.at.push(*p);
             nodes.param.push(here);
             // Passages on segment k: up to the next sample, or round to the first.
-            let end = params.samples.get(k + 1).map_or(f64::INFINITY, |&s| s as f64);
+            let end = params
+                .samples
+                .get(k + 1)
+                .map_or(f64::INFINITY, |&s| s as f64);
             while let Some(&&(param, crossing)) = next.peek() {
-                if k + 1 < points.len() && !(param < end) {
+                if k + 1 < points.len() && param >= end {
                     break;
                 }
                 nodes.passages.push((nodes.at.len(), crossing));
@@ -887,7 +897,10 @@ fn make_lobe(sub: &SubPath, nodes: &Nodes, params: &Params, frame: Frame) -> Lob
         twice_area += nodes.twice_area[last] - nodes.twice_area[first];
         moment += nodes.moment[last] - nodes.moment[first];
         // The join to the next run (a cut: zero length) or, for the whole path, its close.
-        let (p, q) = (nodes.at[last % n], nodes.at[runs[(r + 1) % runs.len()].from]);
+        let (p, q) = (
+            nodes.at[last % n],
+            nodes.at[runs[(r + 1) % runs.len()].from],
+        );
         let c = cross(&p, &q);
         twice_area += c;
         moment += (p + q) * c;
@@ -957,11 +970,11 @@ mod tests {
     //! curve's by `-(h^2 / 12) * integral(p' x p'') dt + O(h^4)` (expand `p(t) x p(t + h)` and
     //! sum; the first two terms integrate exactly for a periodic curve). Over each lobe below
     //! that is at most 4e-6 of the lobe's area at n = 3600 (lemniscate 2.0e-6, limacon inner
-    //! 3.9e-6 and outer 1.4e-6, Lissajous 2.5e-6, touching rose 2.5e-6; the integrals were
-    //! evaluated by dense quadrature), so areas are checked to 2e-5 relative. A chord of a
-    //! curve with curvature at most `k`, sampled at speed at most `v`, lies within
-    //! `k v^2 h^2 / 8` of its arc; two chords crossing at angle `phi` then cross within
-    //! `2 / sin(phi)` times that of the curve's crossing.
+    //! 3.9e-6 and outer 1.4e-6, Lissajous 2.5e-6, touching rose 2.5e-6, whole trefoil 2.2e-6;
+    //! the integrals by dense quadrature, the trefoil's in closed form, 62 pi), so areas are
+    //! checked to 2e-5 relative. A chord of a curve with curvature at most `k`, sampled at
+    //! speed at most `v`, lies within `k v^2 h^2 / 8` of its arc; two chords crossing at angle
+    //! `phi` then cross within `2 / sin(phi)` times that of the curve's crossing.
 
     use super::*;
     use std::f64::consts::{FRAC_PI_2, PI, SQRT_2};
@@ -1031,7 +1044,11 @@ mod tests {
         // Each lobe: a^2 / 2 (r^2 = a^2 cos 2 theta, integrated over |theta| < pi / 4).
         let (right, left) = right_and_left(&shape);
         for lobe in [right, left] {
-            assert!(relative(lobe.area, A * A / 2.0) < AREA_TOLERANCE, "{}", lobe.area);
+            assert!(
+                relative(lobe.area, A * A / 2.0) < AREA_TOLERANCE,
+                "{}",
+                lobe.area
+            );
             assert_eq!(lobe.crossings, vec![0]);
             assert_eq!(lobe.spans.len(), 1);
             assert!((lobe.spans[0].length - N as f64 / 2.0).abs() < 0.02);
@@ -1147,7 +1164,13 @@ mod tests {
         let polygon = N as f64 / 2.0 * a * b * H.sin();
         assert!(relative(lobe.area, polygon) < 1e-12);
         assert!(relative(lobe.area, PI * a * b) < 1e-6);
-        assert_eq!(lobe.spans, vec![PathSpan { start: 0.0, length: N as f64 }]);
+        assert_eq!(
+            lobe.spans,
+            vec![PathSpan {
+                start: 0.0,
+                length: N as f64
+            }]
+        );
         assert!(lobe.centroid.norm() < 1e-12 * a);
         // Samples at t = 0, pi/2, pi, 3 pi/2 hit the extremes.
         assert!(relative(shape.width, 2.0 * a) < 1e-12);
@@ -1166,8 +1189,9 @@ mod tests {
         let shape = analyze_path(&path);
         assert_eq!(shape.crossings.len(), 1);
         assert!(!shape.is_figure_eight);
-        // Curvature <= 1.5 / a, speed <= 1.5 a, strands 60 degrees apart:
-        // 2 / sin 60 * 1.5 * 1.5^2 a h^2 / 8 < a h^2.
+        // At the pole the curvature is 2 / (a sin alpha) = 2.3 / a and the speed
+        // a sin alpha = 0.87 a, the strands 60 degrees apart:
+        // 2 / sin 60 * 2.3 * 0.87^2 a h^2 / 8 = 0.5 a h^2.
         assert!(shape.crossings[0].point.norm() < a * H * H);
         // Shoelace of a sub-path = (1/2) integral r^2 dt over its t (p x p' = r^2, also where
         // r < 0). Inner: (1/2) integral over |t - pi| < alpha of (b + a cos t)^2
@@ -1185,7 +1209,11 @@ mod tests {
         } else {
             (&shape.lobes[1], &shape.lobes[0])
         };
-        assert!(relative(inner.area, inner_area) < AREA_TOLERANCE, "{}", inner.area);
+        assert!(
+            relative(inner.area, inner_area) < AREA_TOLERANCE,
+            "{}",
+            inner.area
+        );
         assert!(relative(outer.area, total - inner_area) < AREA_TOLERANCE);
         assert_eq!(inner.sense, Sense::CounterClockwise);
         assert_eq!(outer.sense, Sense::CounterClockwise);
@@ -1213,13 +1241,11 @@ mod tests {
             assert!(!shape.is_figure_eight);
             // Near the crossings the curvature is below 0.05 / s, the speed below 3.2 s,
             // the strands 32 degrees apart: within 2 / sin 32 * 0.05 * 3.2^2 s h^2 / 8 < s h^2.
-            let mut xs: Vec<f64> = shape.crossings.iter().map(|c| c.point.x).collect();
-            xs.sort_by(f64::total_cmp);
-            for (c, x) in shape.crossings.iter().zip([-0.5 * s, 0.5 * s]) {
-                let _ = c;
-                assert!(xs.iter().any(|&cx| (cx - x).abs() < s * H * H));
+            let mut points: Vec<Vec2> = shape.crossings.iter().map(|c| c.point).collect();
+            points.sort_by(|p, q| p.x.total_cmp(&q.x));
+            for (point, x) in points.iter().zip([-0.5 * s, 0.5 * s]) {
+                assert!((point - Vec2::new(x, 0.0)).norm() < s * H * H, "{point:?}");
             }
-            assert!(shape.crossings.iter().all(|c| c.point.y.abs() < s * H * H));
             let mut lobes: Vec<&Lobe> = shape.lobes.iter().collect();
             assert_eq!(lobes.len(), 3);
             lobes.sort_by(|p, q| p.centroid.x.total_cmp(&q.centroid.x));
@@ -1316,7 +1342,8 @@ mod tests {
             assert_eq!(shape.is_figure_eight, eight, "e = {e}");
             let mut areas: Vec<f64> = shape.lobes.iter().map(|l| l.signed_area).collect();
             areas.sort_by(f64::total_cmp);
-            assert!(relative(areas[0], -1.0) < 1e-12 && relative(areas[1], e * e) < 1e-12, "{areas:?} {:?}", shape.crossings);
+            // To rounding, which is relative to the path's size, not to the lobe's.
+            assert!((areas[0] + 1.0).abs() < 1e-14 && (areas[1] - e * e).abs() < 1e-14);
         }
     }
 
@@ -1351,12 +1378,18 @@ mod tests {
         for case in 0..60 {
             let path: Vec<Vec2> = if case % 2 == 0 {
                 let m = 4 + (uniform() * 150.0) as usize;
-                (0..m).map(|_| Vec2::new(uniform(), 0.3 * uniform())).collect()
+                (0..m)
+                    .map(|_| Vec2::new(uniform(), 0.3 * uniform()))
+                    .collect()
             } else {
                 let terms: Vec<(f64, f64, f64)> = (0..4)
                     .map(|k| {
                         let frequency = (uniform() * 9.0) as i32 - 4;
-                        (f64::from(frequency), uniform() / (1.0 + k as f64), TAU * uniform())
+                        (
+                            f64::from(frequency),
+                            uniform() / (1.0 + k as f64),
+                            TAU * uniform(),
+                        )
                     })
                     .collect();
                 sample(2000, 0.0, |t| {
@@ -1368,7 +1401,11 @@ mod tests {
                 })
             };
             let shape = analyze_path(&path);
-            assert_eq!(shape.crossings.len(), crossings_by_brute_force(&path), "case {case}");
+            assert_eq!(
+                shape.crossings.len(),
+                crossings_by_brute_force(&path),
+                "case {case}"
+            );
             let scale = shape.width * shape.height;
             assert_lobes_add_up(&shape, scale);
             let steps: f64 = shape
@@ -1420,8 +1457,12 @@ mod tests {
     #[test]
     #[ignore = "timing: run with --release -- --ignored --nocapture"]
     fn timing_at_3600_samples() {
-        let cases: [(&str, Vec<Vec2>); 3] = [
+        let cases: [(&str, Vec<Vec2>); 4] = [
             ("lemniscate", sample(N, PHASE, lemniscate(A))),
+            (
+                "Lissajous 1:3, samples on its crossings",
+                sample(N, 0.0, |t| Vec2::new(t.cos(), (3.0 * t).sin())),
+            ),
             (
                 "lemniscate started at its crossing",
                 sample(N, FRAC_PI_2, lemniscate(A)),
@@ -1432,13 +1473,18 @@ mod tests {
             ),
         ];
         for (name, path) in &cases {
-            let runs = 2000;
-            let start = std::time::Instant::now();
-            for _ in 0..runs {
-                std::hint::black_box(analyze_path(std::hint::black_box(path)));
-            }
-            let each = start.elapsed().as_secs_f64() / runs as f64;
-            println!("{name}: {:.1} us per analysis", each * 1e6);
+            // Best of ten batches: the least disturbed by other work on the machine.
+            let runs = 200;
+            let best = (0..10)
+                .map(|_| {
+                    let start = std::time::Instant::now();
+                    for _ in 0..runs {
+                        std::hint::black_box(analyze_path(std::hint::black_box(path)));
+                    }
+                    start.elapsed().as_secs_f64() / runs as f64
+                })
+                .fold(f64::INFINITY, f64::min);
+            println!("{name}: {:.1} us per analysis", best * 1e6);
         }
     }
 }
