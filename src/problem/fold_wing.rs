@@ -150,7 +150,9 @@ impl FoldWingSpec {
                 "must not be negative (the right crank pivot lies at +x)",
             ));
         }
-        if self.fold_anchor == AnchorKind::Ground && self.anchor_distance_mm.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+        if self.fold_anchor == AnchorKind::Ground
+            && self.anchor_distance_mm.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+        {
             return Err(field(
                 "mechanism.anchor_distance_mm",
                 "a ground anchor needs a positive distance from D",

@@ -1,11 +1,11 @@
-//! What the plots draw, computed from an evaluated design: the flap and transmission angles
-//! over one crank turn, the paths of the mechanism's points, and its poses at chosen crank
-//! angles, all in report units (deg, mm). Samples where the mechanism cannot be assembled are
-//! left out, so every curve is a list of unbroken runs and no value is ever non-finite.
+//! What the plots draw, computed from an evaluated design: any mechanism's poses at chosen
+//! crank angles, and for a four-bar the flap and transmission angles over one crank turn and
+//! the paths of its points, all in report units (deg, mm); with the axis-range helpers every
+//! plot uses. Samples where the mechanism cannot be assembled are left out, so every curve is
+//! a list of unbroken runs and no value is ever non-finite.
 
-use super::fb;
-use crate::evaluate::Evaluation;
-use crate::linkage::{PointId, Vec2};
+use crate::evaluate::FourBarEvaluation;
+use crate::linkage::{Mechanism, PointId, Vec2};
 use std::f64::consts::{PI, TAU};
 
 /// Crank-angle samples per turn for the plots (the last sample repeats the first, at 360 deg).
@@ -32,10 +32,9 @@ pub struct Placed {
     pub points: Option<Vec<(f64, f64)>>,
 }
 
-/// Place every point of the design at `crank` (rad); `None` if it cannot be assembled there or
-/// a coordinate is not finite.
-pub fn positions(eval: &Evaluation, crank: f64) -> Option<Vec<Vec2>> {
-    let mechanism = &fb(eval).linkage.mechanism;
+/// Place every point of `mechanism` at `crank` (rad); `None` if it cannot be assembled there
+/// or a coordinate is not finite.
+pub fn positions(mechanism: &Mechanism, crank: f64) -> Option<Vec<Vec2>> {
     let mut position = vec![Vec2::zeros(); mechanism.point_count()];
     mechanism.solve_positions(crank, &mut position).ok()?;
     position
@@ -44,21 +43,22 @@ pub fn positions(eval: &Evaluation, crank: f64) -> Option<Vec<Vec2>> {
         .then_some(position)
 }
 
-fn mm(p: &Vec2) -> (f64, f64) {
+/// A point in mm.
+pub fn mm(p: &Vec2) -> (f64, f64) {
     (p.x * 1e3, p.y * 1e3)
 }
 
-/// The design's pose at crank angle `crank` (rad), in mm.
-pub fn pose(eval: &Evaluation, crank: f64) -> Placed {
+/// The mechanism's pose at crank angle `crank` (rad), in mm.
+pub fn pose(mechanism: &Mechanism, crank: f64) -> Placed {
     Placed {
         crank_deg: crank.to_degrees(),
-        points: positions(eval, crank).map(|p| p.iter().map(mm).collect()),
+        points: positions(mechanism, crank).map(|p| p.iter().map(mm).collect()),
     }
 }
 
-/// Sample the design over one crank turn.
-pub fn sample(eval: &Evaluation) -> Curves {
-    let linkage = &fb(eval).linkage;
+/// Sample a four-bar over one crank turn.
+pub fn sample(eval: &FourBarEvaluation) -> Curves {
+    let linkage = &eval.linkage;
     let n = linkage.mechanism.point_count();
     let mut curves = Curves {
         paths: vec![Vec::new(); n],
@@ -69,7 +69,7 @@ pub fn sample(eval: &Evaluation) -> Curves {
     for k in 0..=PLOT_STEPS {
         let crank = TAU * k as f64 / PLOT_STEPS as f64;
         let x = crank.to_degrees();
-        let Some(position) = positions(eval, crank) else {
+        let Some(position) = positions(&linkage.mechanism, crank) else {
             open = false;
             continue;
         };
@@ -101,7 +101,8 @@ pub fn sample(eval: &Evaluation) -> Curves {
     curves
 }
 
-fn push_last(runs: &mut [Run], value: (f64, f64)) {
+/// Append to the last run.
+pub fn push_last(runs: &mut [Run], value: (f64, f64)) {
     if let Some(run) = runs.last_mut() {
         run.push(value);
     }

@@ -1,21 +1,32 @@
 //! Reports of a study: `report.md`, `design.json` and SVG plots, written to a temporary
 //! folder and renamed into place.
 //!
-//! Everything is rendered in memory first ([`curves`] samples the designs, [`svg`] draws,
-//! [`markdown`] and [`json`] write the text); the files then go into a hidden sibling folder
-//! `out_root/.<name>.partial-<pid>-<n>` that is renamed to `out_root/<name>` only once complete.
-//! An earlier report there is moved aside first and deleted after, so a reader sees either
-//! the old report whole or the new one whole, and a failed run leaves no partial folder.
+//! Everything is rendered in memory first, in the layout of the study's mechanism ([`render`]
+//! dispatches on the nominal design's [`Detail`]): for a four-bar, [`curves`] samples the
+//! designs, [`svg`] draws and [`markdown`] writes the review; for a folding wing,
+//! [`fold_curves`], [`fold_svg`] and [`fold_markdown`]. Every layout shares [`plot`]'s
+//! drawing primitives, [`review`]'s sections, the animated cycle of [`animation`], the
+//! convergence plot and [`json`]'s `design.json`. The files then go into a hidden sibling
+//! folder `out_root/.<name>.partial-<pid>-<n>` that is renamed to `out_root/<name>` only once
+//! complete. An earlier report there is moved aside first and deleted after, so a reader sees
+//! either the old report whole or the new one whole, and a failed run leaves no partial folder.
 
+pub mod animation;
 pub mod curves;
+pub mod fold_curves;
+pub mod fold_markdown;
+pub mod fold_svg;
 pub mod json;
 pub mod markdown;
+pub mod plot;
+pub mod review;
 pub mod svg;
 
 pub use json::design_json;
 
 use crate::constraints::Constraint;
-use crate::evaluate::{Evaluation, FourBarEvaluation};
+use crate::evaluate::{Detail, Evaluation, FoldWingEvaluation, FourBarEvaluation};
+use crate::linkage::{Mechanism, PointId};
 use crate::optimize::Study;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -41,12 +52,6 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> ReportError + '_ {
 }
 
 /// Transmission-angle window of the problem (deg): its first `transmission_angle`
-/// The four-bar part of an evaluation. The four-bar drawings and tables are made only for
-/// four-bar studies ([`render`] dispatches on the mechanism first).
-pub(crate) fn fb(e: &Evaluation) -> &FourBarEvaluation {
-    e.four_bar().expect("four-bar report of a four-bar design")
-}
-
 /// constraint, else 40 to 140.
 pub fn transmission_window(study: &Study) -> (f64, f64) {
     study
@@ -60,69 +65,151 @@ pub fn transmission_window(study: &Study) -> (f64, f64) {
         .unwrap_or((40.0, 140.0))
 }
 
+/// A rendered file: (file name, contents).
+pub type File = (&'static str, String);
+
 /// Every file of the report, rendered: (file name, contents).
-pub fn render(study: &Study) -> Result<Vec<(&'static str, String)>, ReportError> {
-    let name = &study.problem.name;
-    if study.nominal.four_bar().is_none() {
-        return Err(ReportError::Plot {
+pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
+    let mut files = match &study.nominal.detail {
+        Detail::FourBar(nominal) => {
+            four_bar_files(study, nominal, best_part(study, Evaluation::four_bar)?)?
+        }
+        Detail::FoldWing(nominal) => {
+            fold_wing_files(study, nominal, best_part(study, Evaluation::fold_wing)?)?
+        }
+    };
+    if let Some(file) = convergence(study)? {
+        files.push(file);
+    }
+    let json =
+        serde_json::to_string_pretty(&design_json(study)).map_err(|e| ReportError::Plot {
+            name: "design.json".into(),
+            message: e.to_string(),
+        })?;
+    files.push(("design.json", json + "\n"));
+    let report = match &study.nominal.detail {
+        Detail::FourBar(nominal) => {
+            markdown::render(study, nominal, best_part(study, Evaluation::four_bar)?)
+        }
+        Detail::FoldWing(nominal) => {
+            fold_markdown::render(study, nominal, best_part(study, Evaluation::fold_wing)?)
+        }
+    };
+    files.push(("report.md", report));
+    Ok(files)
+}
+
+/// The mechanism-specific part of the search's optimum (`None` without a search); an error
+/// if the optimum is not the same kind of mechanism as the nominal design.
+fn best_part<'a, T>(
+    study: &'a Study,
+    part: fn(&'a Evaluation) -> Option<&'a T>,
+) -> Result<Option<&'a T>, ReportError> {
+    match &study.search {
+        None => Ok(None),
+        Some(s) => part(&s.best).map(Some).ok_or_else(|| ReportError::Plot {
             name: "report".into(),
             message: format!(
-                "no report layout for a {} mechanism",
-                study.problem.mechanism.kind()
+                "the optimum is a {} design, the nominal a {} one",
+                s.best.spec.kind(),
+                study.nominal.spec.kind()
             ),
-        });
+        }),
     }
-    let nominal_curves = curves::sample(&study.nominal);
-    let best = study.search.as_ref().map(|s| (s, curves::sample(&s.best)));
-    let mut files = Vec::new();
+}
 
-    // Mechanism drawings.
-    match &best {
-        Some((s, c)) => {
-            files.push((
+/// `animation.svg` of `mechanism` over one cycle at the problem's frequency, the paths of
+/// `traced` drawn faintly in their colours.
+fn animation_file(
+    study: &Study,
+    mechanism: &Mechanism,
+    traced: &[(PointId, &'static str)],
+    design: &str,
+) -> File {
+    let frames = animation::frames(mechanism, animation::FRAMES);
+    let traces: Vec<animation::Trace> = traced
+        .iter()
+        .map(|&(p, colour)| animation::Trace {
+            colour,
+            ..animation::trace(mechanism, p, animation::TRACE_STEPS)
+        })
+        .collect();
+    let title = format!("{}: {design}, one cycle", study.problem.name);
+    let links = animation::all_links(mechanism);
+    let svg = animation::svg(&animation::Animation {
+        title: &title,
+        mechanism,
+        frames: &frames,
+        links: &links,
+        traces: &traces,
+        period_s: fold_curves::period(study.problem.analysis.frequency_hz),
+    });
+    ("animation.svg", svg)
+}
+
+/// Colours of the wing-tip paths in the animations, as in the mechanism drawings.
+const TIP_COLOUR: &str = "#8C32AA";
+const INNER_TIP_COLOUR: &str = "#1496A0";
+
+/// Which design the animation shows.
+fn design_name(study: &Study) -> &'static str {
+    if study.search.is_some() {
+        "optimum"
+    } else {
+        "nominal design"
+    }
+}
+
+/// The four-bar's drawings: mechanism, flap angle, transmission angle, animation.
+fn four_bar_files(
+    study: &Study,
+    nominal: &FourBarEvaluation,
+    best: Option<&FourBarEvaluation>,
+) -> Result<Vec<File>, ReportError> {
+    let name = &study.problem.name;
+    let nominal_curves = curves::sample(nominal);
+    let best_curves = best.map(|b| (b, curves::sample(b)));
+    let mut files = Vec::new();
+    let draw = |file: &'static str, e: &FourBarEvaluation, c, title: &str, mono| {
+        svg::mechanism(file, e, c, title, mono).map(|svg| (file, svg))
+    };
+    match &best_curves {
+        Some((b, c)) => {
+            files.push(draw(
                 "mechanism.svg",
-                svg::mechanism(
-                    "mechanism.svg",
-                    &s.best,
-                    c,
-                    &format!("{name}: optimum"),
-                    false,
-                )?,
-            ));
-            files.push((
+                b,
+                c,
+                &format!("{name}: optimum"),
+                false,
+            )?);
+            files.push(draw(
                 "mechanism_nominal.svg",
-                svg::mechanism(
-                    "mechanism_nominal.svg",
-                    &study.nominal,
-                    &nominal_curves,
-                    &format!("{name}: nominal design"),
-                    true,
-                )?,
-            ));
-        }
-        None => files.push((
-            "mechanism.svg",
-            svg::mechanism(
-                "mechanism.svg",
-                &study.nominal,
+                nominal,
                 &nominal_curves,
                 &format!("{name}: nominal design"),
-                false,
-            )?,
-        )),
+                true,
+            )?);
+        }
+        None => files.push(draw(
+            "mechanism.svg",
+            nominal,
+            &nominal_curves,
+            &format!("{name}: nominal design"),
+            false,
+        )?),
     }
 
     // Angles over the cycle: the nominal in grey behind the optimum.
     let mut shown = vec![svg::Shown {
         label: "nominal",
-        eval: &study.nominal,
+        eval: nominal,
         curves: &nominal_curves,
         highlight: best.is_none(),
     }];
-    if let Some((s, c)) = &best {
+    if let Some((b, c)) = &best_curves {
         shown.push(svg::Shown {
             label: "optimum",
-            eval: &s.best,
+            eval: b,
             curves: c,
             highlight: true,
         });
@@ -144,56 +231,157 @@ pub fn render(study: &Study) -> Result<Vec<(&'static str, String)>, ReportError>
             transmission_window(study),
         )?,
     ));
+    let shown_design = best.unwrap_or(nominal);
+    files.push(animation_file(
+        study,
+        &shown_design.linkage.mechanism,
+        &[(shown_design.linkage.tip, TIP_COLOUR)],
+        design_name(study),
+    ));
+    Ok(files)
+}
 
-    // Convergence.
-    if let (Some((s, _)), Some(spec)) = (&best, &study.problem.optimize) {
-        let sense = if spec.objective.maximizes() {
-            -1.0
-        } else {
-            1.0
-        };
-        let mut runs: Vec<curves::Run> = Vec::new();
-        let mut current: Option<usize> = None;
-        for h in &s.history {
-            let value = sense * h.best_merit;
-            if current != Some(h.run) {
-                runs.push(Vec::new());
-                current = Some(h.run);
-            }
-            if let Some(run) = runs.last_mut() {
-                if value.is_finite() {
-                    run.push((h.evaluations as f64, value));
-                }
+/// The folding wing's drawings: both wings, flap and fold against time, transmission
+/// angles, the wing-tip path with its figure-eight analysis, animation.
+fn fold_wing_files(
+    study: &Study,
+    nominal: &FoldWingEvaluation,
+    best: Option<&FoldWingEvaluation>,
+) -> Result<Vec<File>, ReportError> {
+    let name = &study.problem.name;
+    let frequency = study.problem.analysis.frequency_hz;
+    let nominal_curves = fold_curves::sample(nominal, frequency);
+    let best_curves = best.map(|b| (b, fold_curves::sample(b, frequency)));
+    let mut files = Vec::new();
+    let draw = |file: &'static str, e: &FoldWingEvaluation, c, title: &str, mono| {
+        fold_svg::mechanism(file, e, c, title, mono).map(|svg| (file, svg))
+    };
+    match &best_curves {
+        Some((b, c)) => {
+            files.push(draw(
+                "mechanism.svg",
+                b,
+                c,
+                &format!("{name}: optimum"),
+                false,
+            )?);
+            files.push(draw(
+                "mechanism_nominal.svg",
+                nominal,
+                &nominal_curves,
+                &format!("{name}: nominal design"),
+                true,
+            )?);
+        }
+        None => files.push(draw(
+            "mechanism.svg",
+            nominal,
+            &nominal_curves,
+            &format!("{name}: nominal design"),
+            false,
+        )?),
+    }
+    let mut shown = vec![fold_svg::FoldShown {
+        label: "nominal",
+        eval: nominal,
+        curves: &nominal_curves,
+        highlight: best.is_none(),
+    }];
+    if let Some((b, c)) = &best_curves {
+        shown.push(fold_svg::FoldShown {
+            label: "optimum",
+            eval: b,
+            curves: c,
+            highlight: true,
+        });
+    }
+    files.push((
+        "flap_fold.svg",
+        fold_svg::flap_fold(
+            "flap_fold.svg",
+            &format!("{name}: inner-wing flap and outer-wing fold over one cycle"),
+            &shown,
+            frequency,
+        )?,
+    ));
+    files.push((
+        "transmission_angle.svg",
+        fold_svg::transmission_angle(
+            "transmission_angle.svg",
+            &format!("{name}: transmission angle of every loop over one crank turn"),
+            &shown,
+            transmission_window(study),
+        )?,
+    ));
+    let (shown_design, shown_curves) = match &best_curves {
+        Some((b, c)) => (*b, c),
+        None => (nominal, &nominal_curves),
+    };
+    files.push((
+        "tip_path.svg",
+        fold_svg::tip_path(
+            "tip_path.svg",
+            &format!("{name}: wing-tip path ({})", design_name(study)),
+            shown_design,
+            shown_curves,
+            study.problem.analysis.steps,
+        )?,
+    ));
+    let [right, left] = shown_design.linkage.sides;
+    files.push(animation_file(
+        study,
+        &shown_design.linkage.mechanism,
+        &[
+            (right.e, INNER_TIP_COLOUR),
+            (right.h, TIP_COLOUR),
+            (left.e, INNER_TIP_COLOUR),
+            (left.h, TIP_COLOUR),
+        ],
+        design_name(study),
+    ));
+    Ok(files)
+}
+
+/// The convergence plot of a search (`None` without one).
+fn convergence(study: &Study) -> Result<Option<File>, ReportError> {
+    let (Some(s), Some(spec)) = (&study.search, &study.problem.optimize) else {
+        return Ok(None);
+    };
+    let sense = if spec.objective.maximizes() {
+        -1.0
+    } else {
+        1.0
+    };
+    let mut runs: Vec<curves::Run> = Vec::new();
+    let mut current: Option<usize> = None;
+    for h in &s.history {
+        let value = sense * h.best_merit;
+        if current != Some(h.run) {
+            runs.push(Vec::new());
+            current = Some(h.run);
+        }
+        if let Some(run) = runs.last_mut() {
+            if value.is_finite() {
+                run.push((h.evaluations as f64, value));
             }
         }
-        runs.retain(|r| !r.is_empty());
-        let runs: Vec<curves::Run> = runs.iter().map(|r| curves::steps_only(r)).collect();
-        let title = format!("{name}: convergence ({})", s.optimizer);
-        let objective_label = "best objective (deg)";
-        files.push((
-            "convergence.svg",
-            svg::convergence(
-                "convergence.svg",
-                &svg::Convergence {
-                    title: &title,
-                    objective_label,
-                    feasible_progress: &s.feasible_progress,
-                    runs,
-                    evaluations: s.evaluations,
-                    optimum: s.objective,
-                },
-            )?,
-        ));
     }
-
-    let json =
-        serde_json::to_string_pretty(&design_json(study)).map_err(|e| ReportError::Plot {
-            name: "design.json".into(),
-            message: e.to_string(),
-        })?;
-    files.push(("design.json", json + "\n"));
-    files.push(("report.md", markdown::render(study)));
-    Ok(files)
+    runs.retain(|r| !r.is_empty());
+    let runs: Vec<curves::Run> = runs.iter().map(|r| curves::steps_only(r)).collect();
+    let title = format!("{}: convergence ({})", study.problem.name, s.optimizer);
+    let objective_label = "best objective (deg)";
+    let svg = plot::convergence(
+        "convergence.svg",
+        &plot::Convergence {
+            title: &title,
+            objective_label,
+            feasible_progress: &s.feasible_progress,
+            runs,
+            evaluations: s.evaluations,
+            optimum: s.objective,
+        },
+    )?;
+    Ok(Some(("convergence.svg", svg)))
 }
 
 /// Write the report of `study` to `out_root/<problem name>/`, replacing any earlier one
@@ -274,3 +462,6 @@ fn remove(path: &Path) -> std::io::Result<()> {
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod fold_tests;

@@ -3,7 +3,6 @@
 
 use super::*;
 use crate::problem::Problem;
-use crate::report::fb;
 use serde_json::Value;
 use std::sync::OnceLock;
 
@@ -66,12 +65,12 @@ min = 13
 max = 130
 "#;
 
-fn search_study() -> &'static Study {
+pub(super) fn search_study() -> &'static Study {
     static STUDY: OnceLock<Study> = OnceLock::new();
     STUDY.get_or_init(|| Study::run(&Problem::parse(SEARCH, "test.toml").unwrap()).unwrap())
 }
 
-fn analysis_study() -> &'static Study {
+pub(super) fn analysis_study() -> &'static Study {
     static STUDY: OnceLock<Study> = OnceLock::new();
     STUDY.get_or_init(|| {
         let text = SEARCH
@@ -83,11 +82,11 @@ fn analysis_study() -> &'static Study {
     })
 }
 
-fn read(folder: &Path, file: &str) -> String {
+pub(super) fn read(folder: &Path, file: &str) -> String {
     fs::read_to_string(folder.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"))
 }
 
-fn assert_svg(text: &str, file: &str) {
+pub(super) fn assert_svg(text: &str, file: &str) {
     assert!(
         text.trim_start().starts_with("<svg"),
         "{file} is not an SVG"
@@ -101,7 +100,7 @@ fn assert_svg(text: &str, file: &str) {
 }
 
 /// No non-finite number anywhere.
-fn assert_clean(text: &str, file: &str) {
+pub(super) fn assert_clean(text: &str, file: &str) {
     for bad in ["NaN", "nan", "inf"] {
         let found = text.match_indices(bad).any(|(i, _)| {
             // "inf" may start an ordinary word ("information"); a number would follow a
@@ -115,7 +114,7 @@ fn assert_clean(text: &str, file: &str) {
 }
 
 /// The contents of every `<text>` element.
-fn texts(svg: &str) -> Vec<String> {
+pub(super) fn texts(svg: &str) -> Vec<String> {
     svg.split("<text")
         .skip(1)
         .filter_map(|t| {
@@ -126,7 +125,7 @@ fn texts(svg: &str) -> Vec<String> {
         .collect()
 }
 
-fn no_partial(root: &Path) {
+pub(super) fn no_partial(root: &Path) {
     if let Ok(entries) = fs::read_dir(root) {
         for e in entries.flatten() {
             let n = e.file_name().to_string_lossy().into_owned();
@@ -203,7 +202,7 @@ fn search_report_has_every_file_and_well_formed_svgs() {
 #[test]
 fn mechanism_is_drawn_to_equal_scale() {
     let study = search_study();
-    let eval = &study.search.as_ref().unwrap().best;
+    let eval = study.search.as_ref().unwrap().best.four_bar().unwrap();
     let c = curves::sample(eval);
     let span = |pts: &mut dyn Iterator<Item = (f64, f64)>| {
         let pts: Vec<_> = pts.collect();
@@ -224,7 +223,7 @@ fn mechanism_is_drawn_to_equal_scale() {
             Some(span(&mut pts))
         })
         .collect();
-    let joints = [fb(eval).linkage.a, fb(eval).linkage.b];
+    let joints = [eval.linkage.a, eval.linkage.b];
     assert_eq!(drawn.len(), joints.len(), "one path per moving joint");
     for (joint, (w_px, h_px)) in joints.iter().zip(drawn) {
         let (w_mm, h_mm) = span(&mut c.path(*joint).iter().flatten().copied());
@@ -236,7 +235,7 @@ fn mechanism_is_drawn_to_equal_scale() {
             "{sx} vs {sy} px/mm"
         );
     }
-    let (w, h) = span(&mut c.path(fb(eval).linkage.a).iter().flatten().copied());
+    let (w, h) = span(&mut c.path(eval.linkage.a).iter().flatten().copied());
     assert!((w - h).abs() < 1e-3 * w, "crank circle {w} x {h} mm");
 }
 
@@ -331,7 +330,7 @@ fn design_json_follows_the_contract() {
 fn markdown_reviews_the_design() {
     let study = search_study();
     let s = study.search.as_ref().unwrap();
-    let md = markdown::render(study);
+    let md = markdown::render(study, study.nominal.four_bar().unwrap(), s.best.four_bar());
     assert!(md.starts_with("# Design review: report_test"));
     assert!(md.contains("Table 3.2 conditions"), "problem description");
     assert!(md.contains("maximise the flap range"), "objective");
@@ -467,11 +466,11 @@ fn a_name_that_is_not_a_folder_name_is_refused() {
 #[test]
 fn clipping_keeps_the_inside_pieces() {
     let run = [(0.0, 0.0), (1.0, 2.0), (2.0, 0.0), (3.0, 0.5)];
-    let pieces = svg::clip(&run, (0.0, 3.0), (0.0, 1.0));
+    let pieces = plot::clip(&run, (0.0, 3.0), (0.0, 1.0));
     assert_eq!(pieces.len(), 2);
     assert_eq!(pieces[0], vec![(0.0, 0.0), (0.5, 1.0)]);
     assert_eq!(pieces[1], vec![(1.5, 1.0), (2.0, 0.0), (3.0, 0.5)]);
-    assert!(svg::clip(&[(0.0, 5.0), (1.0, 6.0)], (0.0, 1.0), (0.0, 1.0)).is_empty());
+    assert!(plot::clip(&[(0.0, 5.0), (1.0, 6.0)], (0.0, 1.0), (0.0, 1.0)).is_empty());
 }
 
 #[test]
@@ -538,6 +537,7 @@ fn write_sample_reports() {
         "{}",
         write_report(analysis_study(), &root).unwrap().display()
     );
+    println!("{}", write_report(search_study(), &root).unwrap().display());
     // Extra points: a coupler point C, a spar off the rocker line; and T on B.
     let base = SEARCH.split("[optimize]").next().unwrap();
     let extra = base.replace("report_test", "report_extra_points").replace(

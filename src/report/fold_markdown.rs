@@ -1,0 +1,313 @@
+//! The folding wing's `report.md`: the design review of a fold-wing study. The problem, the
+//! design variables and dimensions (every fold-wing key, the anchor and the branches), the
+//! flap, fold, stroke and per-loop transmission figures for the nominal design beside the
+//! optimum, the figure-eight analysis of the wing-tip path, the constraint margins, the
+//! search and the plots (the shared sections are in [`super::review`]).
+
+use super::review::{self, deg, num};
+use crate::analysis::figure_eight::{PathShape, Sense};
+use crate::evaluate::{Evaluation, FoldWingEvaluation};
+use crate::linkage::fold_wing::FoldAnchor;
+use crate::linkage::Branch;
+use crate::optimize::Study;
+use std::fmt::Write;
+
+/// Plots of the report's last section, in order: (file, caption). The nominal mechanism and
+/// the convergence only with a search; the wing-tip path is shown in the figure-eight
+/// section.
+pub fn plots(has_search: bool) -> Vec<(&'static str, &'static str)> {
+    let mut v = vec![("mechanism.svg", "Mechanism")];
+    if has_search {
+        v.push(("mechanism_nominal.svg", "Nominal mechanism"));
+    }
+    v.push(("flap_fold.svg", "Flap and fold angles"));
+    v.push(("transmission_angle.svg", "Transmission angle"));
+    v.push(("animation.svg", "Animation of one cycle"));
+    if has_search {
+        v.push(("convergence.svg", "Convergence"));
+    }
+    v
+}
+
+fn branch(b: Branch) -> &'static str {
+    match b {
+        Branch::Left => "left",
+        Branch::Right => "right",
+    }
+}
+
+fn anchor(a: &FoldAnchor) -> String {
+    match *a {
+        FoldAnchor::Ground { distance, angle } => format!(
+            "ground ({} mm from D at {}°)",
+            num(distance * 1e3, 3),
+            deg(angle)
+        ),
+        FoldAnchor::Coupler { along, across } => format!(
+            "coupler ({} mm along A -> C, {} mm across)",
+            num(along * 1e3, 3),
+            num(across * 1e3, 3)
+        ),
+    }
+}
+
+fn sense(s: Sense) -> &'static str {
+    match s {
+        Sense::CounterClockwise => "counter-clockwise",
+        Sense::Clockwise => "clockwise",
+    }
+}
+
+/// The whole report of a folding-wing study: `nominal` is the folding-wing part of the
+/// nominal design, `best` that of the optimum (with a search).
+pub fn render(
+    study: &Study,
+    nominal: &FoldWingEvaluation,
+    best: Option<&FoldWingEvaluation>,
+) -> String {
+    let mut out = String::new();
+    // Writing to a String cannot fail.
+    let _ = write_report(&mut out, study, nominal, best);
+    out
+}
+
+fn write_report(
+    out: &mut String,
+    study: &Study,
+    nominal: &FoldWingEvaluation,
+    best: Option<&FoldWingEvaluation>,
+) -> std::fmt::Result {
+    let search = study.search.as_ref();
+    let wing = &nominal.wing;
+    let mechanism = format!(
+        "a two-sided folding wing (`{}`: crank, coupler, inner wing, fold link and outer wing \
+         per side, the left wing the mirror of the right; fold link anchored to the {}; \
+         branches: coupler {}, fold {})",
+        study.problem.mechanism.kind(),
+        match wing.fold_anchor {
+            FoldAnchor::Ground { .. } => "ground",
+            FoldAnchor::Coupler { .. } => "coupler",
+        },
+        branch(wing.coupler_branch),
+        branch(wing.fold_branch),
+    );
+    review::problem(out, study, &mechanism)?;
+    review::outcome(out, study)?;
+    let designs: Vec<(&Evaluation, &FoldWingEvaluation)> =
+        std::iter::once((&study.nominal, nominal))
+            .chain(search.map(|s| &s.best).zip(best))
+            .collect();
+    let per = |f: fn(&FoldWingEvaluation) -> String| -> Vec<String> {
+        designs.iter().map(|(_, e)| f(e)).collect()
+    };
+    review::design(
+        out,
+        study,
+        &[
+            ("fold anchor", per(|e| anchor(&e.wing.fold_anchor))),
+            (
+                "coupler branch",
+                per(|e| branch(e.wing.coupler_branch).into()),
+            ),
+            ("fold branch", per(|e| branch(e.wing.fold_branch).into())),
+        ],
+    )?;
+
+    // ---- Figures
+    writeln!(out, "## Analysis figures\n")?;
+    writeln!(
+        out,
+        "Figures of the right wing (joints ending in 1); the left wing mirrors it (the mirror \
+         error is the largest distance between a left joint and its right twin's mirror \
+         image). The flap angle is the inner wing D1 -> E1 above horizontal; the fold angle is \
+         the outer wing E1 -> H1 relative to the inner wing (0: in line, negative: folded \
+         down).\n"
+    )?;
+    if designs.len() > 1 {
+        writeln!(out, "| figure | nominal | optimum |")?;
+        writeln!(out, "| --- | ---: | ---: |")?;
+    } else {
+        writeln!(out, "| figure | value |")?;
+        writeln!(out, "| --- | ---: |")?;
+    }
+    let at = |value: f64, angle: f64| format!("{} at crank {}", deg(value), deg(angle));
+    let mut rows: Vec<(String, Vec<String>)> = vec![
+        (
+            "inner flap up (deg above horizontal)".into(),
+            per(|e| {
+                let x = &e.analysis.inner_flap_up;
+                format!("{} at crank {}", deg(x.value), deg(x.angle))
+            }),
+        ),
+        (
+            "inner flap down (deg below horizontal)".into(),
+            per(|e| {
+                let x = &e.analysis.inner_flap_down;
+                format!("{} at crank {}", deg(x.value), deg(x.angle))
+            }),
+        ),
+        (
+            "inner flap range (deg)".into(),
+            per(|e| deg(e.analysis.inner_flap_up.value + e.analysis.inner_flap_down.value)),
+        ),
+        (
+            "fold min (deg)".into(),
+            designs
+                .iter()
+                .map(|(_, e)| at(e.analysis.fold_min.value, e.analysis.fold_min.angle))
+                .collect(),
+        ),
+        (
+            "fold max (deg)".into(),
+            designs
+                .iter()
+                .map(|(_, e)| at(e.analysis.fold_max.value, e.analysis.fold_max.angle))
+                .collect(),
+        ),
+        (
+            "fold on upstroke (largest \\|fold\\|, deg)".into(),
+            per(|e| deg(e.analysis.fold_upstroke)),
+        ),
+        (
+            "fold on downstroke (largest \\|fold\\|, deg)".into(),
+            per(|e| deg(e.analysis.fold_downstroke)),
+        ),
+    ];
+    for t in &nominal.analysis.transmission {
+        for (which, is_min) in [("min", true), ("max", false)] {
+            let cells = designs
+                .iter()
+                .map(|(_, e)| {
+                    e.analysis
+                        .transmission
+                        .iter()
+                        .find(|x| x.point == t.point)
+                        .map_or("n/a".into(), |x| {
+                            let r = if is_min { &x.range.min } else { &x.range.max };
+                            at(r.value, r.angle)
+                        })
+                })
+                .collect();
+            rows.push((
+                format!(
+                    "transmission angle at {} {which} (deg)",
+                    review::cell(&t.point)
+                ),
+                cells,
+            ));
+        }
+    }
+    rows.extend([
+        (
+            "time ratio (slower / faster stroke)".to_string(),
+            per(|e| num(e.analysis.time_ratio, 4)),
+        ),
+        (
+            "downstroke fraction (of a turn)".to_string(),
+            per(|e| num(e.analysis.downstroke_fraction, 4)),
+        ),
+        (
+            "mobility (degrees of freedom)".to_string(),
+            designs
+                .iter()
+                .map(|(eval, _)| eval.figures().mobility().to_string())
+                .collect(),
+        ),
+        (
+            "mirror error (mm)".to_string(),
+            per(|e| format!("{:.3e}", e.analysis.mirror_error * 1e3)),
+        ),
+    ]);
+    for (name, cells) in rows {
+        writeln!(out, "| {name} | {} |", cells.join(" | "))?;
+    }
+    writeln!(
+        out,
+        "\nCrank angles are in degrees, counter-clockwise; at zero the right crank O1 -> A1 \
+         points along O1 -> D1 turned by `crank_phase_deg`. The downstroke runs from inner \
+         flap up to inner flap down in increasing crank angle.\n"
+    )?;
+
+    // ---- Figure-eight analysis
+    writeln!(out, "## Figure-eight analysis\n")?;
+    writeln!(
+        out,
+        "The path of the wing tip H1 over one crank turn ({} samples), cut into lobes at its \
+         self-crossings; a figure-eight has exactly one crossing and two lobes of opposite \
+         senses.\n",
+        study.problem.analysis.steps
+    )?;
+    let shapes: Vec<(&str, &PathShape)> = match best {
+        Some(b) => vec![
+            ("Optimum", &b.analysis.tip_path),
+            ("Nominal", &nominal.analysis.tip_path),
+        ],
+        None => vec![("", &nominal.analysis.tip_path)],
+    };
+    for (title, shape) in shapes {
+        if !title.is_empty() {
+            writeln!(out, "### {title}\n")?;
+        }
+        figure_eight(out, shape)?;
+    }
+    writeln!(out, "![Wing-tip path](tip_path.svg)\n")?;
+
+    review::constraints(out, study)?;
+    review::search(out, study)?;
+    review::plots(out, &plots(search.is_some()))
+}
+
+/// One path's figure-eight analysis: the verdict, crossings, lobes and extent.
+fn figure_eight(out: &mut String, shape: &PathShape) -> std::fmt::Result {
+    writeln!(
+        out,
+        "- figure-eight: **{}**",
+        if shape.is_figure_eight { "yes" } else { "no" }
+    )?;
+    writeln!(
+        out,
+        "- width × height: {} mm × {} mm",
+        num(shape.width * 1e3, 2),
+        num(shape.height * 1e3, 2)
+    )?;
+    if shape.crossings.is_empty() {
+        writeln!(out, "- crossings: none")?;
+    } else {
+        writeln!(out, "- crossings: {}", shape.crossings.len())?;
+    }
+    writeln!(out, "- lobes: {}\n", shape.lobes.len())?;
+    if !shape.crossings.is_empty() {
+        writeln!(out, "| crossing | x (mm) | y (mm) |")?;
+        writeln!(out, "| ---: | ---: | ---: |")?;
+        for (k, c) in shape.crossings.iter().enumerate() {
+            writeln!(
+                out,
+                "| {} | {} | {} |",
+                k + 1,
+                num(c.point.x * 1e3, 3),
+                num(c.point.y * 1e3, 3)
+            )?;
+        }
+        writeln!(out)?;
+    }
+    if !shape.lobes.is_empty() {
+        writeln!(
+            out,
+            "| lobe | area (mm²) | sense | centroid x (mm) | centroid y (mm) |"
+        )?;
+        writeln!(out, "| ---: | ---: | --- | ---: | ---: |")?;
+        for (k, l) in shape.lobes.iter().enumerate() {
+            writeln!(
+                out,
+                "| {} | {} | {} | {} | {} |",
+                k + 1,
+                num(l.area * 1e6, 2),
+                sense(l.sense),
+                num(l.centroid.x * 1e3, 3),
+                num(l.centroid.y * 1e3, 3)
+            )?;
+        }
+        writeln!(out)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,706 @@
+//! Tests of the folding-wing report (with and without a design search, with and without a
+//! figure-eight wing-tip path) and of the animated cycle written for every mechanism.
+
+use super::tests::{
+    analysis_study, assert_clean, assert_svg, no_partial, read, search_study, texts,
+};
+use super::*;
+use crate::linkage::Vec2;
+use crate::problem::Problem;
+use serde_json::Value;
+use std::sync::OnceLock;
+
+/// A folding wing whose wing-tip path is a single loop (no crossing).
+const FOLD: &str = r#"
+name = "fold_test"
+description = "Two-sided folding wing, fold link on the coupler."
+[mechanism]
+kind = "fold_wing"
+half_spacing_mm = 15
+crank_mm = 8
+coupler_mm = 45
+lever_mm = 18
+ground_mm = 45
+ground_angle_deg = 80
+inner_wing_mm = 195
+fold_anchor = "coupler"
+anchor_along_mm = 55
+fold_link_mm = 213
+outer_link_mm = 10
+outer_wing_mm = 80
+outer_angle_deg = 0
+coupler_branch = "left"
+fold_branch = "left"
+[analysis]
+steps = 360
+frequency_hz = 5
+[[constraints]]
+kind = "transmission_angle"
+"#;
+
+/// The same wing with the fold link anchored off the coupler line: its wing tip traces a
+/// figure-eight. Searched over two lengths.
+fn eight_text() -> String {
+    FOLD.replace("fold_test", "fold_eight")
+        .replace(
+            "anchor_along_mm = 55",
+            "anchor_along_mm = 55\nanchor_across_mm = 20",
+        )
+        .replace("fold_link_mm = 213", "fold_link_mm = 225")
+        .replace("outer_link_mm = 10", "outer_link_mm = 20")
+        + r#"
+[optimize]
+objective = "maximize_flap_range"
+seed = 1
+
+[optimize.optimizer]
+kind = "nelder_mead"
+starts = 1
+
+[[optimize.variables]]
+name = "lever_mm"
+min = 14
+max = 24
+
+[[optimize.variables]]
+name = "coupler_mm"
+min = 40
+max = 50
+"#
+}
+
+fn fold_study() -> &'static Study {
+    static STUDY: OnceLock<Study> = OnceLock::new();
+    STUDY.get_or_init(|| Study::run(&Problem::parse(FOLD, "fold.toml").unwrap()).unwrap())
+}
+
+fn eight_study() -> &'static Study {
+    static STUDY: OnceLock<Study> = OnceLock::new();
+    STUDY.get_or_init(|| Study::run(&Problem::parse(&eight_text(), "eight.toml").unwrap()).unwrap())
+}
+
+/// The reported design: the optimum with a search, else the nominal.
+fn reported(study: &Study) -> &Evaluation {
+    study.search.as_ref().map_or(&study.nominal, |s| &s.best)
+}
+
+/// The reported design's folding-wing part.
+fn reported_fold(study: &Study) -> &FoldWingEvaluation {
+    reported(study).fold_wing().unwrap()
+}
+
+/// The text of the element with `id` up to its closing tag.
+fn element<'a>(svg: &'a str, id: &str) -> &'a str {
+    let start = svg
+        .find(&format!("id=\"{id}\""))
+        .unwrap_or_else(|| panic!("no element {id}"));
+    let rest = &svg[start..];
+    let open = rest.find('>').unwrap_or(rest.len());
+    if rest[..open].ends_with('/') {
+        return &rest[..open];
+    }
+    let end = ["</circle>", "</polygon>", "</polyline>", "</text>"]
+        .iter()
+        .filter_map(|t| rest.find(t))
+        .min()
+        .unwrap_or(rest.len());
+    &rest[..end]
+}
+
+/// The `values` of the `<animate>` of `attribute` inside the element `id`, split at `;`.
+fn animated(svg: &str, id: &str, attribute: &str) -> Vec<String> {
+    let e = element(svg, id);
+    let at = e
+        .find(&format!("<animate attributeName=\"{attribute}\""))
+        .unwrap_or_else(|| panic!("{id} does not animate {attribute}"));
+    let rest = &e[at..];
+    let v = rest.find("values=\"").unwrap() + 8;
+    let rest = &rest[v..];
+    rest[..rest.find('"').unwrap()]
+        .split(';')
+        .map(String::from)
+        .collect()
+}
+
+/// Positions of every point at frame `k` of the animation.
+fn solved(mechanism: &Mechanism, k: usize) -> Vec<Vec2> {
+    let mut p = vec![Vec2::zeros(); mechanism.point_count()];
+    mechanism
+        .solve_positions(animation::frame_angle(k, animation::FRAMES), &mut p)
+        .unwrap();
+    p
+}
+
+/// The animation of a study's reported design is well formed, animates every moving link
+/// once and every moving joint, and its values at frame `k` are the solved positions (mm).
+fn check_animation(svg: &str, mechanism: &Mechanism, k: usize) {
+    assert!(svg.trim_start().starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    assert_clean(svg, "animation.svg");
+    assert!(svg.contains("<animate"));
+    assert!(svg.contains("repeatCount=\"indefinite\""));
+    let fixed =
+        |p: &PointId| matches!(mechanism.placement(*p), crate::linkage::Placement::Fixed(_));
+    let moving: Vec<&crate::linkage::mechanism::Link> = mechanism
+        .links()
+        .iter()
+        .filter(|l| !l.points.iter().all(fixed))
+        .collect();
+    assert_eq!(
+        svg.matches("<animate attributeName=\"points\"").count(),
+        moving.len(),
+        "one animated element per moving link"
+    );
+    let position = solved(mechanism, k);
+    for link in &moving {
+        let id = format!("link-{}", link.name);
+        let values = animated(svg, &id, "points");
+        assert_eq!(
+            values.len(),
+            animation::FRAMES + 1,
+            "{id}: a value per frame, closed"
+        );
+        assert_eq!(
+            values[0],
+            values[animation::FRAMES],
+            "{id}: the cycle closes"
+        );
+        // Every point of the link at frame k, in some order.
+        let pts: Vec<(f64, f64)> = values[k]
+            .split_whitespace()
+            .map(|p| {
+                let (x, y) = p.split_once(',').unwrap();
+                (x.parse().unwrap(), y.parse().unwrap())
+            })
+            .collect();
+        assert_eq!(pts.len(), link.points.len(), "{id}");
+        for p in &link.points {
+            let want = position[p.0] * 1e3;
+            assert!(
+                pts.iter()
+                    .any(|q| (q.0 - want.x).abs() < 1e-3 && (q.1 - want.y).abs() < 1e-3),
+                "{id}: {} not at {want:?} in frame {k}",
+                mechanism.name(*p)
+            );
+        }
+    }
+    for i in (0..mechanism.point_count()).map(PointId) {
+        let name = mechanism.name(i);
+        if fixed(&i) {
+            assert!(!element(svg, &format!("joint-{name}")).contains("<animate"));
+            continue;
+        }
+        let xs = animated(svg, &format!("joint-{name}"), "cx");
+        let ys = animated(svg, &format!("joint-{name}"), "cy");
+        assert_eq!(xs.len(), animation::FRAMES + 1);
+        let (x, y): (f64, f64) = (xs[k].parse().unwrap(), ys[k].parse().unwrap());
+        assert!(
+            (x - position[i.0].x * 1e3).abs() < 1e-3 && (y - position[i.0].y * 1e3).abs() < 1e-3,
+            "{name} at frame {k}: ({x}, {y}) vs {:?} mm",
+            position[i.0] * 1e3
+        );
+    }
+}
+
+const FOLD_KEYS: [&str; 15] = [
+    "inner_flap_up_deg",
+    "inner_flap_down_deg",
+    "inner_flap_range_deg",
+    "fold_min_deg",
+    "fold_max_deg",
+    "fold_upstroke_deg",
+    "fold_downstroke_deg",
+    "transmission_angle_min_deg",
+    "transmission_angle_max_deg",
+    "time_ratio",
+    "downstroke_fraction",
+    "mirror_error_mm",
+    "transmission_by_loop",
+    "figure_eight",
+    "mobility",
+];
+
+#[test]
+fn fold_wing_report_has_every_file() {
+    for (study, search) in [(fold_study(), false), (eight_study(), true)] {
+        let dir = tempfile::tempdir().unwrap();
+        let folder = write_report(study, dir.path()).unwrap();
+        let mut svgs = vec![
+            "mechanism.svg",
+            "flap_fold.svg",
+            "transmission_angle.svg",
+            "tip_path.svg",
+            "animation.svg",
+        ];
+        if search {
+            svgs.extend(["mechanism_nominal.svg", "convergence.svg"]);
+        } else {
+            assert!(!folder.join("mechanism_nominal.svg").exists());
+            assert!(!folder.join("convergence.svg").exists());
+        }
+        for file in &svgs {
+            let text = read(&folder, file);
+            assert_svg(&text, file);
+        }
+        for file in ["design.json", "report.md"] {
+            assert_clean(&read(&folder, file), file);
+        }
+        assert!(!folder.join("flap_angle.svg").exists());
+        no_partial(dir.path());
+    }
+}
+
+/// Both wings are drawn and every joint of both is named, in mm at equal scale.
+#[test]
+fn fold_mechanism_labels_both_wings() {
+    for study in [fold_study(), eight_study()] {
+        let files = render(study).unwrap();
+        let svg = &files.iter().find(|(f, _)| *f == "mechanism.svg").unwrap().1;
+        let labels: Vec<String> = texts(svg)
+            .iter()
+            .flat_map(|t| t.split(", ").map(String::from).collect::<Vec<_>>())
+            .collect();
+        for joint in ["O", "A", "C", "D", "E", "B", "F", "H"] {
+            for side in ["1", "2"] {
+                let name = format!("{joint}{side}");
+                assert!(labels.contains(&name), "{name} is not labelled");
+            }
+        }
+        assert!(svg.contains("x (mm)") && svg.contains("y (mm)"));
+        // The outer and inner wings are filled polygons.
+        assert!(svg.matches("<polygon").count() >= 4);
+    }
+}
+
+#[test]
+fn animation_values_are_the_solved_positions() {
+    for (study, k) in [(fold_study(), 17), (eight_study(), 40)] {
+        let files = render(study).unwrap();
+        let svg = &files.iter().find(|(f, _)| *f == "animation.svg").unwrap().1;
+        let e = reported_fold(study);
+        check_animation(svg, &e.linkage.mechanism, k);
+        // 5 Hz: 0.2 s per cycle, slowed to 2 s, and said so.
+        assert!(svg.contains("dur=\"2s\""));
+        assert!(svg.contains("10x slower"), "the slowing is stated");
+        for tip in ["E1", "H1", "E2", "H2"] {
+            assert!(
+                svg.contains(&format!("data-point=\"{tip}\"")),
+                "path of {tip}"
+            );
+        }
+    }
+}
+
+#[test]
+fn four_bar_report_has_an_animation() {
+    for study in [search_study(), analysis_study()] {
+        let dir = tempfile::tempdir().unwrap();
+        let folder = write_report(study, dir.path()).unwrap();
+        let svg = read(&folder, "animation.svg");
+        let e = reported(study).four_bar().unwrap();
+        check_animation(&svg, &e.linkage.mechanism, 9);
+        assert!(svg.contains("data-point=\"T\""));
+        // 4 Hz: 0.25 s, shown at 2 s.
+        assert!(svg.contains("dur=\"2s\"") && svg.contains("8x slower"));
+        let md = read(&folder, "report.md");
+        assert!(md.contains("![Animation of one cycle](animation.svg)"));
+    }
+}
+
+#[test]
+fn a_long_cycle_plays_in_real_time() {
+    assert_eq!(animation::played_period(0.2), 2.0);
+    assert_eq!(animation::played_period(3.5), 3.5);
+    assert_eq!(animation::played_period(f64::NAN), 2.0);
+    assert!(animation::caption(3.5).contains("real time"));
+    let mut study = fold_study().clone();
+    study.problem.analysis.frequency_hz = 0.25;
+    let files = render(&study).unwrap();
+    let svg = &files.iter().find(|(f, _)| *f == "animation.svg").unwrap().1;
+    assert!(svg.contains("dur=\"4s\""), "4 s per cycle at 0.25 Hz");
+}
+
+/// Frames that cannot be assembled are skipped; their neighbours keep their times.
+#[test]
+fn animation_skips_unassembled_frames() {
+    let e = fold_study().nominal.fold_wing().unwrap();
+    let m = &e.linkage.mechanism;
+    let mut frames = animation::frames(m, 12);
+    frames[0] = None;
+    frames[5] = None;
+    if let Some(p) = frames[7].as_mut() {
+        p[3].x = f64::NAN;
+    }
+    let links = animation::all_links(m);
+    let svg = animation::svg(&animation::Animation {
+        title: "t",
+        mechanism: m,
+        frames: &frames,
+        links: &links,
+        traces: &[],
+        period_s: 0.5,
+    });
+    assert_clean(&svg, "animation.svg");
+    let h1 = m.name(e.linkage.sides[0].h).to_string();
+    let xs = animated(&svg, &format!("joint-{h1}"), "cx");
+    // 9 frames kept, plus the closing value.
+    assert_eq!(xs.len(), 10);
+    let joint = element(&svg, &format!("joint-{h1}"));
+    let kt = &joint[joint.find("keyTimes=\"").unwrap() + 10..];
+    let kt: Vec<f64> = kt[..kt.find('"').unwrap()]
+        .split(';')
+        .map(|t| t.parse().unwrap())
+        .collect();
+    assert_eq!(kt.len(), 10);
+    assert_eq!((kt[0], kt[9]), (0.0, 1.0));
+    assert!(kt.windows(2).all(|w| w[0] <= w[1]));
+    assert!((kt[1] - 2.0 / 12.0).abs() < 1e-6, "frame 2 keeps its time");
+    // Nothing assembles: still an SVG, without animation.
+    let none = vec![None; 12];
+    let svg = animation::svg(&animation::Animation {
+        title: "t",
+        mechanism: m,
+        frames: &none,
+        links: &links,
+        traces: &[],
+        period_s: f64::NAN,
+    });
+    assert!(svg.trim_end().ends_with("</svg>") && !svg.contains("<animate"));
+    assert_clean(&svg, "animation.svg");
+}
+
+#[test]
+fn tip_path_marks_the_crossing() {
+    let study = eight_study();
+    let e = reported_fold(study);
+    let shape = &e.analysis.tip_path;
+    assert!(
+        shape.is_figure_eight && shape.crossings.len() == 1,
+        "the test design traces a figure-eight"
+    );
+    let files = render(study).unwrap();
+    let svg = &files.iter().find(|(f, _)| *f == "tip_path.svg").unwrap().1;
+    let labels = texts(svg);
+    let c = &shape.crossings[0];
+    let want = format!(
+        "crossing 1: ({:.1}, {:.1}) mm",
+        c.point.x * 1e3,
+        c.point.y * 1e3
+    );
+    assert!(labels.contains(&want), "{want} not in {labels:?}");
+    for (k, lobe) in shape.lobes.iter().enumerate() {
+        let sense = match lobe.sense {
+            crate::analysis::figure_eight::Sense::CounterClockwise => "counter-clockwise (ccw)",
+            crate::analysis::figure_eight::Sense::Clockwise => "clockwise (cw)",
+        };
+        let want = format!("lobe {}: {:.1} mm², {sense}", k + 1, lobe.area * 1e6);
+        assert!(labels.contains(&want), "{want}");
+    }
+    assert!(labels.contains(&format!("width {:.1} mm", shape.width * 1e3)));
+    assert!(labels.contains(&format!("height {:.1} mm", shape.height * 1e3)));
+    assert!(labels.iter().any(|l| l == "H1 path: a figure-eight"));
+
+    // A single loop: no crossing marked, its one lobe listed.
+    let files = render(fold_study()).unwrap();
+    let svg = &files.iter().find(|(f, _)| *f == "tip_path.svg").unwrap().1;
+    let labels = texts(svg);
+    assert!(fold_study()
+        .nominal
+        .fold_wing()
+        .unwrap()
+        .analysis
+        .tip_path
+        .crossings
+        .is_empty());
+    assert!(!labels.iter().any(|l| l.starts_with("crossing")));
+    assert!(labels.iter().any(|l| l.starts_with("lobe 1: ")));
+}
+
+/// The lobe outlines follow the analysis: their shoelace areas are the lobes' signed areas.
+#[test]
+fn lobe_outlines_enclose_the_lobe_areas() {
+    let study = eight_study();
+    let e = reported_fold(study);
+    let steps = study.problem.analysis.steps;
+    let samples: Vec<Vec2> = fold_curves::tip_samples(e, steps)
+        .into_iter()
+        .map(Option::unwrap)
+        .collect();
+    for lobe in &e.analysis.tip_path.lobes {
+        let outline = fold_curves::lobe_outline(&samples, lobe);
+        let n = outline.len();
+        let area: f64 = (0..n)
+            .map(|i| {
+                let (p, q) = (outline[i], outline[(i + 1) % n]);
+                p.0 * q.1 - q.0 * p.1
+            })
+            .sum::<f64>()
+            / 2.0;
+        let want = lobe.signed_area * 1e6;
+        assert!(
+            (area - want).abs() < 1e-3 * want.abs().max(1.0),
+            "{area} vs {want} mm2"
+        );
+    }
+}
+
+#[test]
+fn flap_fold_shades_both_strokes_in_time() {
+    let study = eight_study();
+    let files = render(study).unwrap();
+    let svg = &files.iter().find(|(f, _)| *f == "flap_fold.svg").unwrap().1;
+    let labels = texts(svg);
+    assert!(labels.iter().any(|l| l == "downstroke"));
+    assert!(labels.iter().any(|l| l == "upstroke"));
+    assert!(labels.iter().any(|l| l == "time (s)"));
+    assert!(labels.iter().any(|l| l.starts_with("flap up ")));
+    assert!(labels.iter().any(|l| l.starts_with("fold min ")));
+    // Time runs over one period: 0.2 s at 5 Hz.
+    let c = fold_curves::sample(reported_fold(study), 5.0);
+    let last = c.flap.last().and_then(|r| r.last()).unwrap().0;
+    assert!((last - 0.2).abs() < 1e-12, "{last}");
+}
+
+#[test]
+fn strokes_wrap_around_the_turn() {
+    use std::f64::consts::TAU;
+    let d = fold_curves::downstroke(1.0, 2.0);
+    assert_eq!(d, vec![(1.0, 2.0)]);
+    assert_eq!(fold_curves::complement(&d), vec![(0.0, 1.0), (2.0, TAU)]);
+    // From 5 rad on past a whole turn to 1 rad.
+    let d = fold_curves::downstroke(5.0, 1.0 + TAU);
+    assert_eq!(d.len(), 2);
+    assert_eq!(d[0], (5.0, TAU));
+    assert_eq!(d[1].0, 0.0);
+    assert!((d[1].1 - 1.0).abs() < 1e-12);
+    assert_eq!(fold_curves::complement(&d), vec![(d[1].1, 5.0)]);
+    assert!(fold_curves::downstroke(f64::NAN, 1.0).is_empty());
+}
+
+#[test]
+fn transmission_plot_has_every_loop_and_the_band() {
+    let study = fold_study();
+    let files = render(study).unwrap();
+    let svg = &files
+        .iter()
+        .find(|(f, _)| *f == "transmission_angle.svg")
+        .unwrap()
+        .1;
+    let labels = texts(svg);
+    for l in ["C1 (and C2 dashed)", "F1 (and F2 dashed)"] {
+        assert!(labels.iter().any(|t| t == l), "{l} in {labels:?}");
+    }
+    assert!(svg.contains("allowed 40.0° to 140.0°"));
+    let c = fold_curves::sample(study.nominal.fold_wing().unwrap(), 5.0);
+    let names: Vec<&str> = c.transmission.iter().map(|l| l.point.as_str()).collect();
+    assert_eq!(names, ["C1", "F1", "C2", "F2"]);
+    // The left wing mirrors the right.
+    for (r, l) in [(0, 2), (1, 3)] {
+        for (a, b) in c.transmission[r].runs[0]
+            .iter()
+            .zip(&c.transmission[l].runs[0])
+        {
+            assert!((a.1 - b.1).abs() < 1e-6);
+        }
+    }
+}
+
+#[test]
+fn fold_markdown_reviews_the_design() {
+    let study = eight_study();
+    let s = study.search.as_ref().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let folder = write_report(study, dir.path()).unwrap();
+    let md = read(&folder, "report.md");
+    assert!(md.starts_with("# Design review: fold_eight"));
+    assert!(md.contains("two-sided folding wing"));
+    for heading in [
+        "## Problem",
+        "## Outcome",
+        "## Design variables",
+        "## Dimensions",
+        "## Analysis figures",
+        "## Figure-eight analysis",
+        "## Constraints",
+        "## Search",
+        "## Plots",
+    ] {
+        assert!(md.contains(heading), "{heading}");
+    }
+    for v in &s.variables {
+        let row = md
+            .lines()
+            .find(|l| l.starts_with(&format!("| `{}` |", v.name)))
+            .unwrap();
+        assert!(row.contains(&format!("{:.3}", v.value)), "{row}");
+    }
+    for &key in study.nominal.spec.parameter_names() {
+        let nominal = study.nominal.spec.parameter(key).unwrap();
+        let best = s.best.spec.parameter(key).unwrap();
+        let row = format!(
+            "| `{key}` | {} | {nominal:.3} | {best:.3} |",
+            review::unit_of(key)
+        );
+        assert!(md.contains(&row), "{row}");
+    }
+    for figure in [
+        "inner flap up",
+        "inner flap down",
+        "inner flap range",
+        "fold min",
+        "fold max",
+        "fold on upstroke",
+        "fold on downstroke",
+        "transmission angle at C1 min",
+        "transmission angle at F1 max",
+        "transmission angle at F2 min",
+        "time ratio",
+        "downstroke fraction",
+        "mobility",
+        "mirror error",
+        "fold anchor",
+    ] {
+        assert!(md.contains(figure), "{figure}");
+    }
+    let shape = &reported_fold(study).analysis.tip_path;
+    assert!(md.contains("- figure-eight: **yes**"));
+    let c = &shape.crossings[0];
+    assert!(md.contains(&format!(
+        "| 1 | {:.3} | {:.3} |",
+        c.point.x * 1e3,
+        c.point.y * 1e3
+    )));
+    for lobe in &shape.lobes {
+        assert!(md.contains(&format!("{:.2}", lobe.area * 1e6)));
+    }
+    assert!(md.contains("counter-clockwise") && md.contains("| clockwise |"));
+    assert!(md.contains(&format!(
+        "{:.2} mm × {:.2} mm",
+        shape.width * 1e3,
+        shape.height * 1e3
+    )));
+    for plot in [
+        "mechanism.svg",
+        "mechanism_nominal.svg",
+        "flap_fold.svg",
+        "transmission_angle.svg",
+        "tip_path.svg",
+        "animation.svg",
+        "convergence.svg",
+    ] {
+        assert!(md.contains(&format!("]({plot})")), "{plot}");
+    }
+    let active = s.active_constraints();
+    for m in active {
+        let row = md
+            .lines()
+            .find(|l| l.contains(&format!("| `{}` |", m.name)))
+            .unwrap();
+        assert!(row.trim_end().ends_with("| **active** |"), "{row}");
+    }
+    assert_clean(&md, "report.md");
+
+    // Without a search: one column, no optimum.
+    let md = fold_markdown::render(fold_study(), reported_fold(fold_study()), None);
+    assert!(md.contains("no design search") && !md.contains("optimum"));
+    assert!(md.contains("- figure-eight: **no**"));
+    assert!(md.contains("- crossings: none"));
+}
+
+#[test]
+fn fold_design_json_has_the_fold_wing_keys() {
+    for study in [fold_study(), eight_study()] {
+        let dir = tempfile::tempdir().unwrap();
+        let folder = write_report(study, dir.path()).unwrap();
+        let parsed: Value = serde_json::from_str(&read(&folder, "design.json")).unwrap();
+        let built = design_json(study);
+        for v in [&parsed, &built] {
+            for key in FOLD_KEYS {
+                assert!(!v[key].is_null(), "{key}");
+                assert!(!v["nominal"][key].is_null(), "nominal.{key}");
+            }
+            assert_eq!(v["mechanism"].as_str(), Some("fold_wing"));
+            let fe = &v["figure_eight"];
+            assert!(fe["is_figure_eight"].is_boolean());
+            for key in ["crossings", "lobe_areas_mm2", "lobe_senses"] {
+                assert!(fe[key].is_array(), "figure_eight.{key}");
+            }
+            assert!(fe["width_mm"].is_f64() && fe["height_mm"].is_f64());
+            for key in [
+                "design",
+                "feasible",
+                "evaluations",
+                "active_constraints",
+                "constraints",
+            ] {
+                assert!(!v[key].is_null(), "{key}");
+            }
+            let loops = v["transmission_by_loop"].as_array().unwrap();
+            assert_eq!(loops.len(), 4);
+        }
+        let figures = serde_json::to_value(reported(study).figures()).unwrap();
+        for (key, value) in figures.as_object().unwrap() {
+            assert_eq!(&built[key], value, "{key}");
+        }
+        match &study.search {
+            Some(s) => {
+                assert_eq!(built["objective"].as_f64(), Some(s.objective));
+                assert_eq!(built["seed"].as_u64(), Some(1));
+                assert_eq!(built["design"].as_object().unwrap().len(), 2);
+                assert!(built["figure_eight"]["is_figure_eight"].as_bool().unwrap());
+                assert_eq!(
+                    built["figure_eight"]["crossings"][0]
+                        .as_array()
+                        .unwrap()
+                        .len(),
+                    2
+                );
+            }
+            None => {
+                assert!(built["objective"].is_null() && built["optimizer"].is_null());
+                assert_eq!(
+                    built["design"].as_object().unwrap().len(),
+                    study.nominal.spec.parameter_names().len()
+                );
+            }
+        }
+    }
+}
+
+/// Odd settings a study may carry still give a whole report without a non-finite number.
+#[test]
+fn odd_frequencies_still_give_clean_files() {
+    for f in [f64::NAN, 0.0, -3.0, 1e-9, 1e9] {
+        let mut study = fold_study().clone();
+        study.problem.analysis.frequency_hz = f;
+        let files = render(&study).unwrap();
+        for (file, text) in &files {
+            assert_clean(text, file);
+        }
+    }
+}
+
+#[test]
+fn polygons_are_clipped_to_the_plot() {
+    let square = [(0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 2.0)];
+    let cut = plot::clip_polygon(&square, (1.0, 3.0), (-1.0, 1.0));
+    let area: f64 = (0..cut.len())
+        .map(|i| {
+            let (p, q) = (cut[i], cut[(i + 1) % cut.len()]);
+            p.0 * q.1 - q.0 * p.1
+        })
+        .sum::<f64>()
+        / 2.0;
+    assert!((area - 1.0).abs() < 1e-12, "{area}");
+    assert!(plot::clip_polygon(&square, (5.0, 6.0), (5.0, 6.0)).is_empty());
+}
+
+/// Writes the fold-wing sample reports under target/ to look at:
+/// `cargo test --lib report::fold_tests -- --ignored`.
+#[test]
+#[ignore]
+fn write_fold_sample_reports() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/report-sample");
+    for study in [fold_study(), eight_study()] {
+        println!("{}", write_report(study, &root).unwrap().display());
+    }
+}

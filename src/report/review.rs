@@ -1,0 +1,366 @@
+//! The sections every design review (`report.md`) shares, whatever the mechanism: the problem
+//! paragraph, the outcome of a search, the design variables and dimensions tables, the
+//! constraint margins of the nominal design beside the optimum, the search's numbers and the
+//! plots; with the number and table-cell formatting they use. Each layout adds its own
+//! mechanism sentence, extra dimension rows and figures.
+
+use crate::constraints::Margin;
+use crate::evaluate::Evaluation;
+use crate::optimize::{Study, ACTIVE_TOLERANCE};
+use std::fmt::Write;
+
+/// A number to `decimals` places; never "NaN" or "-0.000".
+pub fn num(value: f64, decimals: usize) -> String {
+    if !value.is_finite() {
+        return "n/a".into();
+    }
+    let s = format!("{value:.decimals$}");
+    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+        s[1..].to_string()
+    } else {
+        s
+    }
+}
+
+/// A number as short as it prints exactly ("4", "2.5").
+pub fn plain(value: f64) -> String {
+    if value.is_finite() {
+        format!("{value}")
+    } else {
+        "n/a".into()
+    }
+}
+
+/// An angle given in radians, in degrees to three places.
+pub fn deg(radians: f64) -> String {
+    num(radians.to_degrees(), 3)
+}
+
+/// A margin in its unit's precision.
+fn margin(value: f64, unit: &str) -> String {
+    num(value, if unit == "ratio" { 4 } else { 3 })
+}
+
+/// Text safe inside a table cell.
+pub fn cell(text: &str) -> String {
+    text.replace('|', "\\|").replace(['\n', '\r'], " ")
+}
+
+/// The unit of a mechanism key, from its suffix.
+pub fn unit_of(key: &str) -> &'static str {
+    if key.ends_with("_mm") {
+        "mm"
+    } else if key.ends_with("_deg") {
+        "deg"
+    } else {
+        ""
+    }
+}
+
+/// The label of the constraint each margin of `eval` comes from, by margin name.
+fn margin_labels(study: &Study, eval: &Evaluation) -> Vec<(String, String)> {
+    study
+        .problem
+        .constraints
+        .iter()
+        .flat_map(|c| {
+            c.margins(&eval.detail)
+                .into_iter()
+                .map(move |m| (m.name, c.label()))
+        })
+        .collect()
+}
+
+fn status(m: Option<&Margin>) -> &'static str {
+    match m {
+        None => "",
+        Some(m) if !m.satisfied => "**VIOLATED**",
+        Some(m) if m.is_active(ACTIVE_TOLERANCE) => "**active**",
+        Some(_) => "satisfied",
+    }
+}
+
+/// The title and the problem paragraph: the description, "The mechanism is {mechanism},
+/// sampled ...", the objective and the file.
+pub fn problem(out: &mut String, study: &Study, mechanism: &str) -> std::fmt::Result {
+    let problem = &study.problem;
+    writeln!(out, "# Design review: {}\n", problem.name)?;
+    writeln!(out, "## Problem\n")?;
+    let mut paragraph = String::new();
+    let description = problem
+        .description
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    if !description.is_empty() {
+        paragraph.push_str(&description);
+        if !description.ends_with('.') {
+            paragraph.push('.');
+        }
+        paragraph.push(' ');
+    }
+    write!(
+        paragraph,
+        "The mechanism is {mechanism}, sampled at {} crank angles per turn at {} Hz, under {} \
+         constraint{}.",
+        problem.analysis.steps,
+        plain(problem.analysis.frequency_hz),
+        problem.constraints.len(),
+        if problem.constraints.len() == 1 {
+            ""
+        } else {
+            "s"
+        },
+    )?;
+    match &problem.optimize {
+        Some(spec) => write!(
+            paragraph,
+            " The search's objective is to {}, over {} design variable{}.",
+            spec.objective.describe(),
+            spec.variables.len(),
+            if spec.variables.len() == 1 { "" } else { "s" },
+        )?,
+        None => {
+            paragraph.push_str(" Only the nominal design is analysed; there is no design search.")
+        }
+    }
+    if let Some(path) = &problem.path {
+        write!(paragraph, " Problem file: `{}`.", path.display())?;
+    }
+    writeln!(out, "{paragraph}\n")
+}
+
+/// The outcome of a search (nothing without one).
+pub fn outcome(out: &mut String, study: &Study) -> std::fmt::Result {
+    let (Some(s), Some(spec)) = (&study.search, &study.problem.optimize) else {
+        return Ok(());
+    };
+    writeln!(out, "## Outcome\n")?;
+    if !s.feasible {
+        writeln!(
+            out,
+            "> **No feasible design was found.** The design reported below violates at \
+             least one constraint (marked VIOLATED).\n"
+        )?;
+    }
+    let active: Vec<String> = s
+        .active_constraints()
+        .iter()
+        .map(|m| format!("`{}`", m.name))
+        .collect();
+    writeln!(
+        out,
+        "Objective, to {}: {} deg at the nominal design, {} deg at the {} optimum. \
+         Active constraints: {}.\n",
+        spec.objective.describe(),
+        num(study.nominal.objective(spec.objective), 3),
+        num(s.objective, 3),
+        if s.feasible { "feasible" } else { "infeasible" },
+        if active.is_empty() {
+            "none".to_string()
+        } else {
+            active.join(", ")
+        },
+    )
+}
+
+/// A row of the dimensions table that is not a numeric key: its name and one cell per
+/// design (nominal, then the optimum with a search).
+pub type ExtraRow = (&'static str, Vec<String>);
+
+/// The design variables (with a search) and the dimensions table: every mechanism key, then
+/// `extra` rows.
+pub fn design(out: &mut String, study: &Study, extra: &[ExtraRow]) -> std::fmt::Result {
+    let nominal = &study.nominal;
+    let cells = |cells: &[String]| cells.join(" | ");
+    match &study.search {
+        Some(s) => {
+            writeln!(out, "## Design variables\n")?;
+            writeln!(
+                out,
+                "| variable | unit | nominal | optimum | min | max | on a bound |"
+            )?;
+            writeln!(out, "| --- | --- | ---: | ---: | ---: | ---: | --- |")?;
+            for v in &s.variables {
+                let at_nominal = nominal
+                    .spec
+                    .parameter(&v.name)
+                    .map_or("n/a".into(), |x| num(x, 3));
+                writeln!(
+                    out,
+                    "| `{}` | {} | {} | {} | {} | {} | {} |",
+                    cell(&v.name),
+                    unit_of(&v.name),
+                    at_nominal,
+                    num(v.value, 3),
+                    num(v.min, 3),
+                    num(v.max, 3),
+                    match v.at_bound {
+                        Some(bound) => format!("**{bound}**"),
+                        None => "no".into(),
+                    },
+                )?;
+            }
+            writeln!(out)?;
+            writeln!(out, "## Dimensions\n")?;
+            writeln!(out, "| key | unit | nominal | optimum |")?;
+            writeln!(out, "| --- | --- | ---: | ---: |")?;
+            for &key in nominal.spec.parameter_names() {
+                let value =
+                    |e: &Evaluation| e.spec.parameter(key).map_or("n/a".into(), |x| num(x, 3));
+                writeln!(
+                    out,
+                    "| `{key}` | {} | {} | {} |",
+                    unit_of(key),
+                    value(nominal),
+                    value(&s.best)
+                )?;
+            }
+        }
+        None => {
+            writeln!(out, "## Dimensions\n")?;
+            writeln!(out, "| key | unit | value |")?;
+            writeln!(out, "| --- | --- | ---: |")?;
+            for &key in nominal.spec.parameter_names() {
+                let value = nominal
+                    .spec
+                    .parameter(key)
+                    .map_or("n/a".into(), |x| num(x, 3));
+                writeln!(out, "| `{key}` | {} | {value} |", unit_of(key))?;
+            }
+        }
+    }
+    for (name, values) in extra {
+        writeln!(out, "| {name} | | {} |", cells(values))?;
+    }
+    writeln!(out)
+}
+
+/// Every constraint margin of the nominal design and of the optimum, with the constraints
+/// the reported design leaves unsatisfied.
+pub fn constraints(out: &mut String, study: &Study) -> std::fmt::Result {
+    let nominal = &study.nominal;
+    let best = study.search.as_ref().map(|s| &s.best);
+    writeln!(out, "## Constraints\n")?;
+    if nominal.margins.is_empty() {
+        return writeln!(out, "The problem has no constraints.\n");
+    }
+    writeln!(
+        out,
+        "Margins are signed: zero or more means satisfied; within {ACTIVE_TOLERANCE:e} of \
+         zero the constraint is active.\n"
+    )?;
+    let labels = margin_labels(study, nominal);
+    let label = |name: &str| {
+        labels
+            .iter()
+            .find(|(n, _)| n == name)
+            .map_or(String::new(), |(_, l)| cell(l))
+    };
+    match best {
+        Some(b) => {
+            writeln!(
+                out,
+                "| constraint | name | unit | nominal | status | optimum | status |"
+            )?;
+            writeln!(out, "| --- | --- | --- | ---: | --- | ---: | --- |")?;
+            for m in &nominal.margins {
+                let at_best = b.margins.iter().find(|x| x.name == m.name);
+                writeln!(
+                    out,
+                    "| {} | `{}` | {} | {} | {} | {} | {} |",
+                    label(&m.name),
+                    cell(&m.name),
+                    m.unit,
+                    margin(m.margin, m.unit),
+                    status(Some(m)),
+                    at_best.map_or("n/a".into(), |x| margin(x.margin, x.unit)),
+                    status(at_best),
+                )?;
+            }
+        }
+        None => {
+            writeln!(out, "| constraint | name | unit | margin | status |")?;
+            writeln!(out, "| --- | --- | --- | ---: | --- |")?;
+            for m in &nominal.margins {
+                writeln!(
+                    out,
+                    "| {} | `{}` | {} | {} | {} |",
+                    label(&m.name),
+                    cell(&m.name),
+                    m.unit,
+                    margin(m.margin, m.unit),
+                    status(Some(m)),
+                )?;
+            }
+        }
+    }
+    writeln!(out)?;
+    let reported = best.unwrap_or(nominal);
+    let violated: Vec<String> = reported
+        .margins
+        .iter()
+        .filter(|m| !m.satisfied)
+        .map(|m| format!("`{}`", m.name))
+        .collect();
+    if !violated.is_empty() {
+        writeln!(
+            out,
+            "**Unsatisfied constraints of the {} design: {}.**\n",
+            if best.is_some() {
+                "reported"
+            } else {
+                "nominal"
+            },
+            violated.join(", ")
+        )?;
+    }
+    Ok(())
+}
+
+/// The search's settings and numbers (nothing without a search).
+pub fn search(out: &mut String, study: &Study) -> std::fmt::Result {
+    let (Some(s), Some(spec)) = (&study.search, &study.problem.optimize) else {
+        return Ok(());
+    };
+    writeln!(out, "## Search\n")?;
+    writeln!(out, "| | |")?;
+    writeln!(out, "| --- | --- |")?;
+    writeln!(out, "| optimiser | `{}` |", cell(&s.optimizer))?;
+    let settings = match serde_json::to_value(&spec.optimizer) {
+        Ok(serde_json::Value::Object(map)) => map
+            .iter()
+            .filter(|(k, _)| k.as_str() != "kind")
+            .map(|(k, v)| format!("{k} = {v}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        _ => String::new(),
+    };
+    if !settings.is_empty() {
+        writeln!(out, "| settings | {} |", cell(&settings))?;
+    }
+    writeln!(out, "| seed | {} |", s.seed)?;
+    writeln!(out, "| runs | {} |", s.runs)?;
+    writeln!(out, "| evaluations | {} |", s.evaluations)?;
+    writeln!(
+        out,
+        "| wall time | {} s |",
+        num(s.wall_time.as_secs_f64(), 3)
+    )?;
+    writeln!(
+        out,
+        "| feasible | {} |",
+        if s.feasible { "yes" } else { "**no**" }
+    )?;
+    writeln!(out, "| objective | {} deg |", num(s.objective, 3))?;
+    writeln!(out)
+}
+
+/// The plots inline: (file, caption) each.
+pub fn plots(out: &mut String, plots: &[(&str, &str)]) -> std::fmt::Result {
+    writeln!(out, "## Plots\n")?;
+    for (file, caption) in plots {
+        writeln!(out, "![{caption}]({file})\n")?;
+    }
+    Ok(())
+}
