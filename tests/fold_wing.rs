@@ -183,3 +183,41 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn a_fold_wing_that_cannot_close_names_the_point_and_the_crank_angle() {
+    // A 100 mm fold link cannot reach from the coupler to the outer wing, ~200 mm out.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/problems/seed001_fold_wing.toml"
+    ))
+    .unwrap()
+    .replace("fold_link_mm = 213", "fold_link_mm = 100");
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("bad.toml");
+    std::fs::write(&file, &text).unwrap();
+    let out = dir.path().join("out");
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_flapsynth"))
+        .args([
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8(output.stderr).unwrap();
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("point F1") && stderr.contains("crank angle"),
+        "{stderr}"
+    );
+    let line = text
+        .lines()
+        .position(|l| l.trim() == "[mechanism]")
+        .unwrap()
+        + 1;
+    assert!(stderr.contains(&format!("bad.toml:{line}:")), "{stderr}");
+    assert!(!out.join("seed001_fold_wing").exists());
+}
