@@ -6,6 +6,7 @@
 //! Designs are drawn in file units (mm, deg) so that a failing case prints readably. Failures
 //! are not persisted to a file; `PROPTEST_RNG_SEED` reproduces a run.
 
+use flapsynth::analysis::flapping::AnalysisError;
 use flapsynth::analysis::{analyze_four_bar, GrashofClass, GrashofTerms};
 use flapsynth::linkage::fourbar::{Circuit, FourBar, FourBarLinkage};
 use flapsynth::linkage::mechanism::CrankState;
@@ -461,8 +462,11 @@ proptest! {
     fn flap_extremes_match_a_dense_scan(d in crank_rocker()) {
         let bar = d.bar();
         let linkage = bar.linkage().unwrap();
-        let analysis = analyze_four_bar(&bar, &linkage, 360)
-            .map_err(|e| TestCaseError::fail(e.to_string()))?;
+        // A spar swinging toward -x is refused (flap angles are for a wing pointing toward +x).
+        let analysis = match analyze_four_bar(&bar, &linkage, 360) {
+            Err(AnalysisError::SparPointsInboard(_)) => return Err(TestCaseError::reject("left-pointing spar")),
+            other => other.map_err(|e| TestCaseError::fail(e.to_string()))?,
+        };
         let spar = |p: &[Vec2]| p[linkage.tip.0] - p[linkage.o4.0];
         let turn = |p: &[Vec2], q: &[Vec2]| {
             let (u, v) = (spar(p), spar(q));
@@ -481,8 +485,10 @@ proptest! {
     fn transmission_extremes_match_a_dense_scan(d in crank_rocker()) {
         let bar = d.bar();
         let linkage = bar.linkage().unwrap();
-        let analysis = analyze_four_bar(&bar, &linkage, 360)
-            .map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let analysis = match analyze_four_bar(&bar, &linkage, 360) {
+            Err(AnalysisError::SparPointsInboard(_)) => return Err(TestCaseError::reject("left-pointing spar")),
+            other => other.map_err(|e| TestCaseError::fail(e.to_string()))?,
+        };
         let mu = |p: &[Vec2]| linkage.transmission_angle(p);
         let s = scan(&linkage, mu, |p, q| mu(q) - mu(p));
         check_extreme("transmission max", analysis.transmission.max.value, &s, 1.0)?;

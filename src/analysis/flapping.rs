@@ -37,6 +37,10 @@ pub enum AnalysisError {
     /// The wing link turns fully (a crank-crank): it has no flap limits.
     #[error("the rocker turns fully (a {0} linkage): the wing spar has no flap limits")]
     NoFlapLimits(GrashofClass),
+    /// The spar swings about a direction on the -x side: flap angles are measured for a wing
+    /// pointing toward +x (a right wing), so this one must be mirrored.
+    #[error("the wing spar swings about {0:.1} deg, toward -x: flap angles are measured for a wing pointing toward +x; mirror the design (ground_angle_deg -> 180 - ground_angle_deg, the other circuit)")]
+    SparPointsInboard(f64),
 }
 
 /// Evaluate the flap and transmission figures on `steps` samples, refined between samples.
@@ -79,6 +83,10 @@ pub fn analyze_four_bar(
             .map(|_| read(&pose))
     };
     let flap_range = periodic_range(&angles, &flap, |a| solved(a, &|p| linkage.flap_signal(p)));
+    let middle = 0.5 * (flap_range.max.value + flap_range.min.value);
+    if middle.cos() < 0.0 {
+        return Err(AnalysisError::SparPointsInboard(middle.to_degrees()));
+    }
     let transmission = periodic_range(&angles, &transmission, |a| {
         solved(a, &|p| linkage.transmission_signal(p))
     });

@@ -4,12 +4,13 @@
 
 use super::extrema::{periodic_range, Extremum, Range};
 use super::figure_eight::{analyze_path, PathShape};
+use super::grashof::GrashofTerms;
 use super::mobility::mobility;
 use super::signals::{
     dyad_transmission_key, dyad_transmission_signal, dyads, LineAngle, RelativeAngle,
 };
 use crate::linkage::fold_wing::FoldWingLinkage;
-use crate::linkage::{CrankDrive, PointId, Pose, Vec2};
+use crate::linkage::{CrankDrive, Mechanism, PointId, Pose, Vec2};
 use std::cell::RefCell;
 use std::f64::consts::TAU;
 
@@ -76,6 +77,48 @@ impl FoldSignals {
     }
 }
 
+/// A dyad closed between a crank pin and a ground point makes a four-bar loop with the crank;
+/// samples that all close can still miss a gap between them when that four-bar's crank cannot
+/// turn fully. Returns a message for the first such loop.
+fn crank_loops_turn_fully(mechanism: &Mechanism) -> Option<String> {
+    use crate::linkage::Placement::{Crank, Dyad, Fixed};
+    for p in dyads(mechanism) {
+        let Dyad {
+            first,
+            first_length,
+            second,
+            second_length,
+            ..
+        } = *mechanism.placement(p)
+        else {
+            continue;
+        };
+        let (Crank { pivot, radius, .. }, Fixed(ground)) =
+            (mechanism.placement(first), mechanism.placement(second))
+        else {
+            continue;
+        };
+        let Fixed(pivot_at) = *mechanism.placement(*pivot) else {
+            continue;
+        };
+        let terms = GrashofTerms::new(
+            *radius,
+            first_length,
+            second_length,
+            (ground - pivot_at).norm(),
+        );
+        if !terms.class().input_turns_fully() {
+            return Some(format!(
+                "the crank {} cannot turn fully: the loop closed at {} forms a {} four-bar",
+                mechanism.name(first),
+                mechanism.name(p),
+                terms.class()
+            ));
+        }
+    }
+    None
+}
+
 /// Analyse on `steps` samples, extremes refined between samples.
 pub fn analyze_fold_wing(
     linkage: &FoldWingLinkage,
@@ -100,6 +143,9 @@ pub fn analyze_fold_wing(
         (right.h, left.h),
     ]
     .into();
+    if let Some(message) = crank_loops_turn_fully(mechanism) {
+        return Err(message);
+    }
     let mut angles = Vec::with_capacity(steps);
     let mut flap = Vec::with_capacity(steps);
     let mut fold = Vec::with_capacity(steps);
@@ -145,18 +191,47 @@ pub fn analyze_fold_wing(
             }),
         })
         .collect();
-    // Strokes: the downstroke runs from flap up to flap down in the crank's sense.
+    // Strokes: the downstroke runs from flap up to flap down in the crank's sense. The largest
+    // |fold| over a stroke is at one of its two ends (the exact flap-extreme angles, which
+    // belong to both strokes) or at an interior extreme of the fold, refined from the samples.
     let top = flap_range.max.angle;
     let downstroke = (flap_range.min.angle - top).rem_euclid(TAU);
     let in_downstroke = |angle: f64| (angle - top).rem_euclid(TAU) <= downstroke;
-    let (mut fold_up, mut fold_down) = (0.0f64, 0.0f64);
-    let samples = angles.iter().zip(&fold).map(|(&a, &f)| (a, f));
-    let refined = [fold_range.min, fold_range.max].map(|e| (e.angle, e.value));
-    for (angle, f) in samples.chain(refined) {
-        if in_downstroke(angle) {
-            fold_down = fold_down.max(f.abs());
+    let fold_at = |angle: f64| solved(angle).map(|p| signals.fold.signal(&p));
+    let ends = [flap_range.max.angle, flap_range.min.angle]
+        .map(|a| fold_at(a).map_or(0.0, |s| s.value.abs()));
+    let (mut fold_up, mut fold_down) = (ends[0].max(ends[1]), ends[0].max(ends[1]));
+    let n = fold.len();
+    let step = TAU / n as f64;
+    for k in 0..n {
+        let (prev, here, next) = (fold[(k + n - 1) % n], fold[k], fold[(k + 1) % n]);
+        let extreme = (here >= prev && here >= next) || (here <= prev && here <= next);
+        if !extreme {
+            continue;
+        }
+        // Newton on the fold's rate, kept within the neighbouring samples.
+        let (lo, hi) = (angles[k] - step, angles[k] + step);
+        let mut x = angles[k];
+        for _ in 0..8 {
+            let Some(s) = fold_at(x) else { break };
+            let next = x - s.rate / s.curvature;
+            if !(next.is_finite() && next > lo && next < hi) || (next - x).abs() < 1e-13 {
+                break;
+            }
+            x = next;
+        }
+        let value = fold_at(x).map_or(here, |s| s.value).abs().max(here.abs());
+        if in_downstroke(x) {
+            fold_down = fold_down.max(value);
         } else {
-            fold_up = fold_up.max(f.abs());
+            fold_up = fold_up.max(value);
+        }
+    }
+    for e in [fold_range.min, fold_range.max] {
+        if in_downstroke(e.angle) {
+            fold_down = fold_down.max(e.value.abs());
+        } else {
+            fold_up = fold_up.max(e.value.abs());
         }
     }
     let upstroke = TAU - downstroke;
