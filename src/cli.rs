@@ -94,6 +94,7 @@ pub fn summary(study: &Study) -> String {
             s.push_str(&fold_wing_lines(f));
             &f.constraints
         }
+        Figures::BatWing(f) => &f.constraints,
     };
     s.push('\n');
     s.push_str(&constraint_lines(constraints));

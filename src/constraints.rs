@@ -2,6 +2,7 @@
 //! the constraint's own unit (degrees, millimetres, or a plain ratio), so that a report can
 //! say how far a design is from every limit and an optimiser can tell which ones are active.
 
+use crate::analysis::bat::BatWingAnalysis;
 use crate::analysis::figure_eight::PathShape;
 use crate::analysis::fold::FoldWingAnalysis;
 use crate::analysis::{FourBarAnalysis, GrashofClass};
@@ -149,10 +150,11 @@ impl Constraint {
     /// Whether the constraint means anything for a mechanism of this kind.
     pub fn applies_to(&self, kind: &str) -> bool {
         match self {
-            Constraint::TransmissionAngle { .. }
-            | Constraint::FlapUp { .. }
+            Constraint::TransmissionAngle { .. } => true,
+            // The bat wing's flapping is prescribed, not a linkage output.
+            Constraint::FlapUp { .. }
             | Constraint::FlapDown { .. }
-            | Constraint::MinFlapRange { .. } => true,
+            | Constraint::MinFlapRange { .. } => kind != "bat_wing",
             Constraint::Grashof { .. }
             | Constraint::ShortestLink { .. }
             | Constraint::LongestLink { .. }
@@ -170,6 +172,23 @@ impl Constraint {
         match detail {
             Detail::FourBar(e) => self.four_bar_margins(&e.bar, &e.analysis),
             Detail::FoldWing(e) => self.fold_wing_margins(&e.analysis),
+            Detail::BatWing(e) => self.bat_wing_margins(&e.analysis),
+        }
+    }
+
+    /// The margins of this constraint for a bat wing: the transmission window over both
+    /// loops (the others do not apply).
+    pub fn bat_wing_margins(&self, a: &BatWingAnalysis) -> Vec<Margin> {
+        let deg = f64::to_degrees;
+        match *self {
+            Constraint::TransmissionAngle { min_deg, max_deg } => {
+                let (lo, hi) = a.transmission_extremes();
+                vec![
+                    Margin::new("transmission_angle_min", deg(lo) - min_deg, "deg"),
+                    Margin::new("transmission_angle_max", max_deg - deg(hi), "deg"),
+                ]
+            }
+            _ => Vec::new(),
         }
     }
 

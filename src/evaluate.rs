@@ -2,10 +2,12 @@
 //! figures, every constraint margin, and the objective value. The JSON contract of
 //! `analyze --json` and `design.json` is [`Figures`].
 
+use crate::analysis::bat::{analyze_bat_wing, BatWingAnalysis};
 use crate::analysis::figure_eight::{PathShape, Sense};
 use crate::analysis::fold::{analyze_fold_wing, FoldWingAnalysis};
 use crate::analysis::{analyze_four_bar, mobility::mobility, FourBarAnalysis};
 use crate::constraints::{Constraint, Margin};
+use crate::linkage::bat_wing::{BatWing, BatWingLinkage};
 use crate::linkage::fold_wing::{FoldWing, FoldWingLinkage};
 use crate::linkage::fourbar::{FourBar, FourBarLinkage};
 use crate::linkage::Mechanism;
@@ -25,6 +27,7 @@ pub struct Evaluation {
 pub enum Detail {
     FourBar(FourBarEvaluation),
     FoldWing(FoldWingEvaluation),
+    BatWing(BatWingEvaluation),
 }
 
 /// A four-bar, solved and analysed.
@@ -43,11 +46,20 @@ pub struct FoldWingEvaluation {
     pub analysis: FoldWingAnalysis,
 }
 
+/// A bat wing, solved and analysed.
+#[derive(Debug, Clone)]
+pub struct BatWingEvaluation {
+    pub wing: BatWing,
+    pub linkage: BatWingLinkage,
+    pub analysis: BatWingAnalysis,
+}
+
 impl Detail {
     pub fn mechanism(&self) -> &Mechanism {
         match self {
             Detail::FourBar(e) => &e.linkage.mechanism,
             Detail::FoldWing(e) => &e.linkage.mechanism,
+            Detail::BatWing(e) => &e.linkage.mechanism,
         }
     }
 }
@@ -93,6 +105,17 @@ pub fn evaluate(
                 analysis,
             })
         }
+        MechanismSpec::BatWing(bat) => {
+            let wing = bat.to_bat_wing();
+            let linkage = wing.linkage().map_err(definition)?;
+            let analysis = analyze_bat_wing(&wing, &linkage, settings.steps)
+                .map_err(EvaluationError::Analysis)?;
+            Detail::BatWing(BatWingEvaluation {
+                wing,
+                linkage,
+                analysis,
+            })
+        }
     };
     let margins = constraints
         .iter()
@@ -123,6 +146,13 @@ pub fn assembly_slack_mm(spec: &MechanismSpec, steps: usize) -> f64 {
             Ok(linkage) => (linkage.mechanism, None),
             Err(_) => return f64::NEG_INFINITY,
         },
+        MechanismSpec::BatWing(bat) => {
+            let wing = bat.to_bat_wing();
+            match wing.linkage() {
+                Ok(linkage) => (linkage.mechanism, Some(wing.drive_loop())),
+                Err(_) => return f64::NEG_INFINITY,
+            }
+        }
     };
     let mut position = vec![crate::linkage::Vec2::zeros(); mechanism.point_count()];
     let mut slack = (0..steps)
@@ -184,6 +214,15 @@ impl Evaluation {
                 .iter()
                 .flat_map(|t| deviation(t.range.min.value, t.range.max.value))
                 .collect(),
+            // The bat wing's flapping is prescribed (theta = A sin 2 pi f t), not a linkage
+            // output: the objective does not apply (validation refuses it).
+            (Detail::BatWing(_), Objective::MaximizeFlapRange) => Vec::new(),
+            (Detail::BatWing(e), Objective::MinimizeTransmissionDeviation) => e
+                .analysis
+                .transmission
+                .iter()
+                .flat_map(|t| deviation(t.range.min.value, t.range.max.value))
+                .collect(),
         }
     }
 
@@ -199,6 +238,14 @@ impl Evaluation {
     pub fn fold_wing(&self) -> Option<&FoldWingEvaluation> {
         match &self.detail {
             Detail::FoldWing(e) => Some(e),
+            _ => None,
+        }
+    }
+
+    /// The bat-wing part, when the design is a bat wing.
+    pub fn bat_wing(&self) -> Option<&BatWingEvaluation> {
+        match &self.detail {
+            Detail::BatWing(e) => Some(e),
             _ => None,
         }
     }
@@ -260,6 +307,64 @@ impl Evaluation {
                     constraints,
                 })
             }
+            Detail::BatWing(e) => {
+                let a = &e.analysis;
+                let (lo, hi) = a.transmission_extremes();
+                let mm = |v: f64| v * 1e3;
+                let mm2 = |v: f64| v * 1e6;
+                let mechanism = &e.linkage.mechanism;
+                // In file units as written, where the spec has them.
+                let (beat_amplitude_deg, crank_phase_deg) = match &self.spec {
+                    MechanismSpec::BatWing(s) => (s.beat_amplitude_deg, s.crank_phase_deg),
+                    _ => (deg(e.wing.beat_amplitude), deg(e.wing.crank_phase)),
+                };
+                Figures::BatWing(BatWingFigures {
+                    mechanism: self.spec.kind().to_string(),
+                    span_min_mm: mm(a.span_min.value),
+                    span_max_mm: mm(a.span_max.value),
+                    span_ratio: a.span_ratio,
+                    span_min_crank_angle_deg: deg(a.span_min.angle),
+                    span_max_crank_angle_deg: deg(a.span_max.angle),
+                    span_point: a.span_max_point.clone(),
+                    area_min_mm2: mm2(a.area_min.value),
+                    area_max_mm2: mm2(a.area_max.value),
+                    area_ratio: a.area_ratio,
+                    area_min_crank_angle_deg: deg(a.area_min.angle),
+                    area_max_crank_angle_deg: deg(a.area_max.angle),
+                    membrane_outline: e
+                        .linkage
+                        .outline
+                        .iter()
+                        .map(|&p| mechanism.name(p).to_string())
+                        .collect(),
+                    y_p2_min_mm: mm(a.y_p2.min.value),
+                    y_p2_max_mm: mm(a.y_p2.max.value),
+                    y_p2_range_mm: mm(a.y_p2.max.value - a.y_p2.min.value),
+                    transmission_angle_min_deg: deg(lo),
+                    transmission_angle_max_deg: deg(hi),
+                    transmission_by_loop: a
+                        .transmission
+                        .iter()
+                        .map(|t| LoopJson {
+                            point: t.point.clone(),
+                            min_deg: deg(t.range.min.value),
+                            max_deg: deg(t.range.max.value),
+                        })
+                        .collect(),
+                    beat_amplitude_deg,
+                    crank_phase_deg,
+                    crank_angle_mid_downstroke_deg: deg(a.mid_downstroke.crank_angle),
+                    crank_angle_mid_upstroke_deg: deg(a.mid_upstroke.crank_angle),
+                    span_mid_downstroke_mm: mm(a.mid_downstroke.span),
+                    span_mid_upstroke_mm: mm(a.mid_upstroke.span),
+                    area_mid_downstroke_mm2: mm2(a.mid_downstroke.area),
+                    area_mid_upstroke_mm2: mm2(a.mid_upstroke.area),
+                    flap_angle_at_span_max_deg: deg(e.wing.flap_angle(a.span_max.angle)),
+                    flap_angle_at_span_min_deg: deg(e.wing.flap_angle(a.span_min.angle)),
+                    mobility,
+                    constraints,
+                })
+            }
         }
     }
 }
@@ -270,6 +375,7 @@ impl Evaluation {
 pub enum Figures {
     FourBar(FourBarFigures),
     FoldWing(FoldWingFigures),
+    BatWing(BatWingFigures),
 }
 
 impl Figures {
@@ -287,10 +393,18 @@ impl Figures {
         }
     }
 
+    pub fn bat_wing(&self) -> Option<&BatWingFigures> {
+        match self {
+            Figures::BatWing(f) => Some(f),
+            _ => None,
+        }
+    }
+
     pub fn mobility(&self) -> i64 {
         match self {
             Figures::FourBar(f) => f.mobility,
             Figures::FoldWing(f) => f.mobility,
+            Figures::BatWing(f) => f.mobility,
         }
     }
 }
@@ -335,6 +449,50 @@ pub struct FoldWingFigures {
     pub mirror_error_mm: f64,
     pub mobility: i64,
     pub figure_eight: FigureEightJson,
+    pub constraints: Vec<MarginJson>,
+}
+
+/// Figures of a bat wing (the right wing, in its own plane). Span: the largest x of any
+/// skeleton point; area: the membrane outline's shoelace; both ratios max / min.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BatWingFigures {
+    pub mechanism: String,
+    pub span_min_mm: f64,
+    pub span_max_mm: f64,
+    pub span_ratio: f64,
+    pub span_min_crank_angle_deg: f64,
+    pub span_max_crank_angle_deg: f64,
+    /// The outermost point at the largest span.
+    pub span_point: String,
+    pub area_min_mm2: f64,
+    pub area_max_mm2: f64,
+    pub area_ratio: f64,
+    pub area_min_crank_angle_deg: f64,
+    pub area_max_crank_angle_deg: f64,
+    /// The outline's points, in order.
+    pub membrane_outline: Vec<String>,
+    /// The morphing displacement y_P2 (the elbow's chordwise coordinate).
+    pub y_p2_min_mm: f64,
+    pub y_p2_max_mm: f64,
+    pub y_p2_range_mm: f64,
+    /// Over both loops.
+    pub transmission_angle_min_deg: f64,
+    pub transmission_angle_max_deg: f64,
+    pub transmission_by_loop: Vec<LoopJson>,
+    /// The beat theta = A sin(2 pi f t) and the crank angle 2 pi f t + phase it is geared to.
+    pub beat_amplitude_deg: f64,
+    pub crank_phase_deg: f64,
+    /// Mid-downstroke (theta falling through zero) and mid-upstroke (rising through zero).
+    pub crank_angle_mid_downstroke_deg: f64,
+    pub crank_angle_mid_upstroke_deg: f64,
+    pub span_mid_downstroke_mm: f64,
+    pub span_mid_upstroke_mm: f64,
+    pub area_mid_downstroke_mm2: f64,
+    pub area_mid_upstroke_mm2: f64,
+    /// Flapping angle where the span is largest and smallest.
+    pub flap_angle_at_span_max_deg: f64,
+    pub flap_angle_at_span_min_deg: f64,
+    pub mobility: i64,
     pub constraints: Vec<MarginJson>,
 }
 

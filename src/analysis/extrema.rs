@@ -90,6 +90,18 @@ where
     })
 }
 
+/// The local extreme of a signal near sample `k` of `angles` (equally spaced over one turn),
+/// refined as [`periodic_range`] refines each candidate: the root of the signal's rate between
+/// the neighbouring samples, or the sample itself when the rate does not change sign there.
+/// For a signal whose global extreme is not a plain maximum or minimum of one smooth signal
+/// (the largest of several, say), where the caller picks the sample and the smooth piece.
+pub fn local_extremum<F>(angles: &[f64], k: usize, signal: F) -> Option<Extremum>
+where
+    F: Fn(f64) -> Option<Signal>,
+{
+    refine(angles, k, &signal)
+}
+
 /// Global maximum and minimum of a periodic signal sampled at `angles` (equally spaced over
 /// one turn), refined with `signal(angle)`. `samples` may be any increasing function of the
 /// signal's value (they only choose which samples to refine); the values returned come from

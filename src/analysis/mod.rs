@@ -2,6 +2,7 @@
 //! ratio, transmission angle extremes, mobility. Everything here reads a mechanism or a
 //! [`crate::linkage::Cycle`]; nothing here changes one.
 
+pub mod bat;
 pub mod extrema;
 pub mod figure_eight;
 pub mod flapping;

@@ -4,6 +4,7 @@
 //! [`Mechanism`] is the one solver; [`fourbar::FourBar`] is an instance of it. [`Cycle`]
 //! samples a mechanism over a full crank turn.
 
+pub mod bat_wing;
 pub mod cycle;
 pub mod dyad;
 pub mod fold_wing;

@@ -2,9 +2,11 @@
 //! name the field and its line, and the conversion from file units (mm, deg, Hz) to SI, done
 //! once, here.
 
+pub mod bat_wing;
 pub mod fold_wing;
 pub mod location;
 
+pub use bat_wing::BatWingSpec;
 pub use fold_wing::FoldWingSpec;
 
 use crate::constraints::Constraint;
@@ -47,6 +49,7 @@ struct ProblemFile {
 pub enum MechanismSpec {
     FourBar(FourBarSpec),
     FoldWing(FoldWingSpec),
+    BatWing(BatWingSpec),
 }
 
 /// A four-bar flapping linkage, file units.
@@ -141,6 +144,12 @@ pub enum Objective {
 impl Objective {
     pub fn maximizes(self) -> bool {
         matches!(self, Objective::MaximizeFlapRange)
+    }
+
+    /// Whether the objective means anything for a mechanism of this kind (the bat wing's
+    /// flapping is prescribed, so it has no flap range to maximise).
+    pub fn applies_to(self, kind: &str) -> bool {
+        !matches!((self, kind), (Objective::MaximizeFlapRange, "bat_wing"))
     }
 
     pub fn describe(self) -> &'static str {
@@ -403,6 +412,7 @@ impl MechanismSpec {
         match self {
             MechanismSpec::FourBar(spec) => spec.validate(),
             MechanismSpec::FoldWing(spec) => spec.validate(),
+            MechanismSpec::BatWing(spec) => spec.validate(),
         }
     }
 
@@ -411,6 +421,7 @@ impl MechanismSpec {
         match self {
             MechanismSpec::FourBar(_) => &FourBarSpec::PARAMETERS,
             MechanismSpec::FoldWing(_) => &FoldWingSpec::PARAMETERS,
+            MechanismSpec::BatWing(_) => &BatWingSpec::PARAMETERS,
         }
     }
 
@@ -419,6 +430,7 @@ impl MechanismSpec {
         match self {
             MechanismSpec::FourBar(spec) => spec.parameter(name),
             MechanismSpec::FoldWing(spec) => spec.parameter(name),
+            MechanismSpec::BatWing(spec) => spec.parameter(name),
         }
     }
 
@@ -435,6 +447,11 @@ impl MechanismSpec {
                 *s.parameter_mut(name)? = value;
                 Some(MechanismSpec::FoldWing(s))
             }
+            MechanismSpec::BatWing(spec) => {
+                let mut s = spec.clone();
+                *s.parameter_mut(name)? = value;
+                Some(MechanismSpec::BatWing(s))
+            }
         }
     }
 
@@ -442,6 +459,7 @@ impl MechanismSpec {
         match self {
             MechanismSpec::FourBar(_) => "four_bar",
             MechanismSpec::FoldWing(_) => "fold_wing",
+            MechanismSpec::BatWing(_) => "bat_wing",
         }
     }
 }
@@ -553,6 +571,15 @@ impl FourBarSpec {
 
 impl OptimizeSpec {
     fn validate(&self, mechanism: &MechanismSpec) -> Result<(), FieldError> {
+        if !self.objective.applies_to(mechanism.kind()) {
+            return Err(field(
+                "optimize.objective",
+                format!(
+                    "does not apply to a {} mechanism (its flapping is prescribed)",
+                    mechanism.kind()
+                ),
+            ));
+        }
         if self.variables.is_empty() {
             return Err(field(
                 "optimize.variables",

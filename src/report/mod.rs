@@ -77,6 +77,12 @@ pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
         Detail::FoldWing(nominal) => {
             fold_wing_files(study, nominal, best_part(study, Evaluation::fold_wing)?)?
         }
+        Detail::BatWing(_) => {
+            return Err(ReportError::Plot {
+                name: "report".into(),
+                message: "no report layout yet for a bat_wing mechanism".into(),
+            })
+        }
     };
     if let Some(file) = convergence(study)? {
         files.push(file);
@@ -93,6 +99,12 @@ pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
         }
         Detail::FoldWing(nominal) => {
             fold_markdown::render(study, nominal, best_part(study, Evaluation::fold_wing)?)
+        }
+        Detail::BatWing(_) => {
+            return Err(ReportError::Plot {
+                name: "report.md".into(),
+                message: "no report layout yet for a bat_wing mechanism".into(),
+            })
         }
     };
     files.push(("report.md", report));
