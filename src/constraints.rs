@@ -259,6 +259,9 @@ impl Constraint {
             }
         };
         let ordered = |lo: Option<f64>, hi: Option<f64>, what: &str| match (lo, hi) {
+            (Some(v), _) | (_, Some(v)) if !v.is_finite() => {
+                Err(format!("{what}: bounds must be finite, got {v}"))
+            }
             (Some(l), Some(h)) if l > h => Err(format!("{what}: min {l} is above max {h}")),
             (None, None) => Err(format!("{what}: give min, max or both")),
             _ => Ok(()),
@@ -305,11 +308,15 @@ impl Constraint {
             Constraint::FoldUpstroke { min_deg } => finite(min_deg, "min_deg"),
             Constraint::FoldDownstroke { max_deg } => finite(max_deg, "max_deg"),
             Constraint::FigureEight { min_lobe_fraction } => {
-                if min_lobe_fraction.is_finite() && (0.0..1.0).contains(&min_lobe_fraction) {
+                // Zero would let a path that winds one way only pass: the margin is then 0.
+                if min_lobe_fraction.is_finite()
+                    && min_lobe_fraction > 0.0
+                    && min_lobe_fraction < 1.0
+                {
                     Ok(())
                 } else {
                     Err(format!(
-                        "min_lobe_fraction must be in [0, 1), got {min_lobe_fraction}"
+                        "min_lobe_fraction must be in (0, 1), got {min_lobe_fraction}"
                     ))
                 }
             }

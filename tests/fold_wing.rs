@@ -221,3 +221,33 @@ fn a_fold_wing_that_cannot_close_names_the_point_and_the_crank_angle() {
     assert!(stderr.contains(&format!("bad.toml:{line}:")), "{stderr}");
     assert!(!out.join("seed001_fold_wing").exists());
 }
+
+#[test]
+fn a_four_bar_constraint_on_a_fold_wing_is_refused() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/problems/seed001_fold_wing.toml"
+    ))
+    .unwrap()
+        + "\n[[constraints]]\nkind = \"grashof\"\nclass = \"crank_rocker\"\n";
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("bad.toml");
+    std::fs::write(&file, &text).unwrap();
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_flapsynth"))
+        .args(["analyze", file.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8(output.stderr).unwrap();
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("constraints[2].kind") && stderr.contains("does not apply"),
+        "{stderr}"
+    );
+    let line = text
+        .lines()
+        .position(|l| l.trim() == "kind = \"grashof\"")
+        .unwrap()
+        + 1;
+    assert!(stderr.contains(&format!("bad.toml:{line}:")), "{stderr}");
+}

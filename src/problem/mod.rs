@@ -373,6 +373,16 @@ impl Problem {
         for (i, c) in self.constraints.iter().enumerate() {
             c.validate()
                 .map_err(|m| field(format!("constraints[{i}]"), m))?;
+            if !c.applies_to(self.mechanism.kind()) {
+                return Err(field(
+                    format!("constraints[{i}].kind"),
+                    format!(
+                        "'{}' does not apply to a {} mechanism",
+                        c.label(),
+                        self.mechanism.kind()
+                    ),
+                ));
+            }
         }
         if let Some(opt) = &self.optimize {
             opt.validate(&self.mechanism)?;
