@@ -67,7 +67,11 @@ fn link_color(name: &str, index: usize, monochrome: bool) -> RGBColor {
 /// Equal-scale ranges for a plot area of `w` by `h` pixels (minus the label areas) showing
 /// `x` by `y` (mm): whichever axis has fewer mm per pixel is widened. Returns the ranges and
 /// the scale, mm per pixel.
-fn equal_scale(area: (u32, u32), x: (f64, f64), y: (f64, f64)) -> ((f64, f64), (f64, f64), f64) {
+pub(super) fn equal_scale(
+    area: (u32, u32),
+    x: (f64, f64),
+    y: (f64, f64),
+) -> ((f64, f64), (f64, f64), f64) {
     let pw = f64::from(area.0.saturating_sub(Y_LABEL_AREA).max(1));
     let ph = f64::from(area.1.saturating_sub(X_LABEL_AREA).max(1));
     let scale = ((x.1 - x.0) / pw).max((y.1 - y.0) / ph);
@@ -80,12 +84,12 @@ fn equal_scale(area: (u32, u32), x: (f64, f64), y: (f64, f64)) -> ((f64, f64), (
 }
 
 /// A figure height that shows `x` by `y` (mm) at equal scale across the standard width.
-fn equal_height(x: (f64, f64), y: (f64, f64), overhead: f64) -> u32 {
+pub(super) fn equal_height(x: (f64, f64), y: (f64, f64), overhead: f64) -> u32 {
     let plot_w = f64::from(WIDTH - 2 * MARGIN - Y_LABEL_AREA);
     (plot_w * (y.1 - y.0) / (x.1 - x.0) + overhead).clamp(420.0, 1100.0) as u32
 }
 
-fn mm_mesh(chart: &mut Chart<RangedCoordf64>) -> DrawResult {
+pub(super) fn mm_mesh(chart: &mut Chart<RangedCoordf64>) -> DrawResult {
     chart
         .configure_mesh()
         .x_desc("x (mm)")
@@ -375,7 +379,7 @@ fn time_label(period: f64) -> impl Fn(&f64) -> String {
 }
 
 /// Where to anchor a note beside a point at `x` of an axis running 0 to `end`.
-fn hpos_in(x: f64, end: f64) -> (HPos, i32) {
+pub(super) fn hpos_in(x: f64, end: f64) -> (HPos, i32) {
     let t = if end > 0.0 { x / end } else { 0.5 };
     if t < 0.14 {
         (HPos::Left, 6)
@@ -396,7 +400,7 @@ where
     Ok(())
 }
 
-fn draw_line<X>(
+pub(super) fn draw_line<X>(
     chart: &mut Chart<X>,
     runs: &[Run],
     style: ShapeStyle,

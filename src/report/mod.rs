@@ -4,7 +4,8 @@
 //! Everything is rendered in memory first, in the layout of the study's mechanism ([`render`]
 //! dispatches on the nominal design's [`Detail`]): for a four-bar, [`curves`] samples the
 //! designs, [`svg`] draws and [`markdown`] writes the review; for a folding wing,
-//! [`fold_curves`], [`fold_svg`] and [`fold_markdown`]. Every layout shares [`plot`]'s
+//! [`fold_curves`], [`fold_svg`] and [`fold_markdown`]; for a bat wing, [`bat_curves`],
+//! [`bat_svg`] and [`bat_markdown`]. Every layout shares [`plot`]'s
 //! drawing primitives, [`review`]'s sections, the animated cycle of [`animation`], the
 //! convergence plot and [`json`]'s `design.json`. The files then go into a hidden sibling
 //! folder `out_root/.<name>.partial-<pid>-<n>` that is renamed to `out_root/<name>` only once
@@ -12,6 +13,9 @@
 //! either the old report whole or the new one whole, and a failed run leaves no partial folder.
 
 pub mod animation;
+pub mod bat_curves;
+pub mod bat_markdown;
+pub mod bat_svg;
 pub mod curves;
 pub mod fold_curves;
 pub mod fold_markdown;
@@ -25,7 +29,9 @@ pub mod svg;
 pub use json::design_json;
 
 use crate::constraints::Constraint;
-use crate::evaluate::{Detail, Evaluation, FoldWingEvaluation, FourBarEvaluation};
+use crate::evaluate::{
+    BatWingEvaluation, Detail, Evaluation, FoldWingEvaluation, FourBarEvaluation,
+};
 use crate::linkage::{Mechanism, PointId};
 use crate::optimize::Study;
 use std::fs;
@@ -77,11 +83,8 @@ pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
         Detail::FoldWing(nominal) => {
             fold_wing_files(study, nominal, best_part(study, Evaluation::fold_wing)?)?
         }
-        Detail::BatWing(_) => {
-            return Err(ReportError::Plot {
-                name: "report".into(),
-                message: "no report layout yet for a bat_wing mechanism".into(),
-            })
+        Detail::BatWing(nominal) => {
+            bat_wing_files(study, nominal, best_part(study, Evaluation::bat_wing)?)?
         }
     };
     if let Some(file) = convergence(study)? {
@@ -100,11 +103,8 @@ pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
         Detail::FoldWing(nominal) => {
             fold_markdown::render(study, nominal, best_part(study, Evaluation::fold_wing)?)
         }
-        Detail::BatWing(_) => {
-            return Err(ReportError::Plot {
-                name: "report.md".into(),
-                message: "no report layout yet for a bat_wing mechanism".into(),
-            })
+        Detail::BatWing(nominal) => {
+            bat_markdown::render(study, nominal, best_part(study, Evaluation::bat_wing)?)
         }
     };
     files.push(("report.md", report));
@@ -354,6 +354,76 @@ fn fold_wing_files(
     Ok(files)
 }
 
+/// The bat wing's drawings: skeleton with the membrane, span and area, transmission
+/// angles, animation.
+fn bat_wing_files(
+    study: &Study,
+    nominal: &BatWingEvaluation,
+    best: Option<&BatWingEvaluation>,
+) -> Result<Vec<File>, ReportError> {
+    let name = &study.problem.name;
+    let nominal_curves = bat_curves::sample(nominal);
+    let best_curves = best.map(|b| (b, bat_curves::sample(b)));
+    let mut files = Vec::new();
+    let draw = |file: &'static str, e: &BatWingEvaluation, c, title: &str| {
+        bat_svg::mechanism(file, e, c, title).map(|svg| (file, svg))
+    };
+    let (shown, curves) = match &best_curves {
+        Some((b, c)) => {
+            files.push(draw("mechanism.svg", b, c, &format!("{name}: optimum"))?);
+            files.push(draw(
+                "mechanism_nominal.svg",
+                nominal,
+                &nominal_curves,
+                &format!("{name}: nominal design"),
+            )?);
+            (*b, c)
+        }
+        None => {
+            files.push(draw(
+                "mechanism.svg",
+                nominal,
+                &nominal_curves,
+                &format!("{name}: nominal design"),
+            )?);
+            (nominal, &nominal_curves)
+        }
+    };
+    let design = design_name(study);
+    files.push((
+        "span_area.svg",
+        bat_svg::span_area(
+            "span_area.svg",
+            &format!("{name}: span and membrane area over one crank turn ({design})"),
+            shown,
+            curves,
+        )?,
+    ));
+    files.push((
+        "transmission_angle.svg",
+        bat_svg::transmission_angle(
+            "transmission_angle.svg",
+            &format!("{name}: transmission angle of both loops over one crank turn ({design})"),
+            shown,
+            curves,
+            transmission_window(study),
+        )?,
+    ));
+    let l = &shown.linkage;
+    files.push(animation_file(
+        study,
+        &l.mechanism,
+        &[
+            (l.p2, INNER_TIP_COLOUR),
+            (l.tips[0], TIP_COLOUR),
+            (l.tips[1], TIP_COLOUR),
+            (l.tips[2], TIP_COLOUR),
+        ],
+        design,
+    ));
+    Ok(files)
+}
+
 /// The convergence plot of a search (`None` without one).
 fn convergence(study: &Study) -> Result<Option<File>, ReportError> {
     let (Some(s), Some(spec)) = (&study.search, &study.problem.optimize) else {
@@ -477,3 +547,6 @@ mod tests;
 
 #[cfg(test)]
 mod fold_tests;
+
+#[cfg(test)]
+mod bat_tests;
