@@ -138,14 +138,9 @@ impl BatWingSpec {
             ("finger3_mm", self.finger3_mm),
         ];
         for (name, v) in lengths {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(field(
-                    format!("mechanism.{name}"),
-                    format!("must be a positive length in mm, got {v}"),
-                ));
-            }
+            super::positive(name, v)?;
         }
-        let finite = [
+        let numbers = [
             ("shoulder_x_mm", self.shoulder_x_mm),
             ("shoulder_y_mm", self.shoulder_y_mm),
             ("radius_pivot_x_mm", self.radius_pivot_x_mm),
@@ -161,13 +156,8 @@ impl BatWingSpec {
             ("body_rear_y_mm", self.body_rear_y_mm),
             ("crank_phase_deg", self.crank_phase_deg),
         ];
-        for (name, v) in finite {
-            if !v.is_finite() {
-                return Err(field(
-                    format!("mechanism.{name}"),
-                    format!("must be a finite number, got {v}"),
-                ));
-            }
+        for (name, v) in numbers {
+            super::finite(name, v)?;
         }
         let a = self.beat_amplitude_deg;
         if !(a.is_finite() && (0.0..=90.0).contains(&a)) {

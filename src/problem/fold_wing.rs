@@ -118,14 +118,9 @@ impl FoldWingSpec {
             ("outer_wing_mm", self.outer_wing_mm),
         ];
         for (name, v) in lengths {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(field(
-                    format!("mechanism.{name}"),
-                    format!("must be a positive length in mm, got {v}"),
-                ));
-            }
+            super::positive(name, v)?;
         }
-        let finite = [
+        let numbers = [
             ("half_spacing_mm", self.half_spacing_mm),
             ("ground_angle_deg", self.ground_angle_deg),
             ("inner_offset_deg", self.inner_offset_deg),
@@ -136,13 +131,8 @@ impl FoldWingSpec {
             ("outer_angle_deg", self.outer_angle_deg),
             ("crank_phase_deg", self.crank_phase_deg),
         ];
-        for (name, v) in finite {
-            if !v.is_finite() {
-                return Err(field(
-                    format!("mechanism.{name}"),
-                    format!("must be a finite number, got {v}"),
-                ));
-            }
+        for (name, v) in numbers {
+            super::finite(name, v)?;
         }
         if self.half_spacing_mm < 0.0 {
             return Err(field(
