@@ -3,13 +3,10 @@
 //! crank angle, the path of every point, and the membrane outline at any crank angle. Report
 //! units (deg, mm, mm²); unassembled samples are left out, so no value is ever non-finite.
 
-use super::curves::{mm, positions, push_last, Run, PLOT_STEPS};
-use super::fold_curves::LoopCurve;
+use super::curves::{mm, positions, push_last, sample_turn, LoopCurve, Run};
 use crate::analysis::bat::{membrane_area, span};
-use crate::analysis::signals::dyad_transmission;
 use crate::evaluate::BatWingEvaluation;
 use crate::linkage::PointId;
-use std::f64::consts::TAU;
 
 /// One bat wing's curves over a crank turn.
 #[derive(Debug, Clone, Default)]
@@ -35,66 +32,33 @@ impl BatCurves {
 pub fn sample(eval: &BatWingEvaluation) -> BatCurves {
     let linkage = &eval.linkage;
     let mechanism = &linkage.mechanism;
-    let loops: Vec<(String, Option<PointId>)> = eval
+    let loops: Vec<String> = eval
         .analysis
         .transmission
         .iter()
-        .map(|t| (t.point.clone(), mechanism.id(&t.point)))
+        .map(|t| t.point.clone())
         .collect();
-    let mut curves = BatCurves {
-        paths: vec![Vec::new(); mechanism.point_count()],
-        transmission: loops
-            .iter()
-            .map(|(point, _)| LoopCurve {
-                point: point.clone(),
-                runs: Vec::new(),
-            })
-            .collect(),
-        ..BatCurves::default()
-    };
-    let mut open = false;
-    for k in 0..=PLOT_STEPS {
-        let crank = TAU * k as f64 / PLOT_STEPS as f64;
-        let Some(position) = positions(mechanism, crank) else {
-            open = false;
-            continue;
-        };
-        let s = span(linkage, &position).0 * 1e3;
-        let a = membrane_area(linkage, &position) * 1e6;
-        if !(s.is_finite() && a.is_finite()) {
-            open = false;
-            continue;
-        }
-        if !open {
-            curves.span.push(Vec::new());
-            curves.area.push(Vec::new());
-            for l in &mut curves.transmission {
-                l.runs.push(Vec::new());
+    let mut curves = BatCurves::default();
+    let (transmission, paths) = sample_turn(
+        mechanism,
+        &loops,
+        |_, position| {
+            let s = span(linkage, position).0 * 1e3;
+            let a = membrane_area(linkage, position) * 1e6;
+            (s.is_finite() && a.is_finite()).then_some((s, a))
+        },
+        |_, crank, opens, (s, a)| {
+            if opens {
+                curves.span.push(Vec::new());
+                curves.area.push(Vec::new());
             }
-            for path in &mut curves.paths {
-                path.push(Vec::new());
-            }
-            open = true;
-        }
-        let x = crank.to_degrees();
-        push_last(&mut curves.span, (x, s));
-        push_last(&mut curves.area, (x, a));
-        for (l, (_, id)) in curves.transmission.iter_mut().zip(&loops) {
-            let mu = id
-                .and_then(|p| dyad_transmission(mechanism, p, &position))
-                .map(f64::to_degrees)
-                .filter(|v| v.is_finite());
-            if let Some(mu) = mu {
-                push_last(&mut l.runs, (x, mu));
-            }
-        }
-        for (path, p) in curves.paths.iter_mut().zip(&position) {
-            push_last(path, mm(p));
-        }
-    }
-    for l in &mut curves.transmission {
-        l.runs.retain(|r| !r.is_empty());
-    }
+            let x = crank.to_degrees();
+            push_last(&mut curves.span, (x, s));
+            push_last(&mut curves.area, (x, a));
+        },
+    );
+    curves.transmission = transmission;
+    curves.paths = paths;
     curves
 }
 

@@ -7,31 +7,13 @@
 use super::review::{self, deg, num};
 use crate::analysis::extrema::Extremum;
 use crate::evaluate::{BatWingEvaluation, Evaluation};
-use crate::linkage::Branch;
 use crate::optimize::Study;
 use std::fmt::Write;
 
 /// Plots of the report's last section, in order: (file, caption). The nominal mechanism and
 /// the convergence only with a search.
 pub fn plots(has_search: bool) -> Vec<(&'static str, &'static str)> {
-    let mut v = vec![("mechanism.svg", "Mechanism")];
-    if has_search {
-        v.push(("mechanism_nominal.svg", "Nominal mechanism"));
-    }
-    v.push(("span_area.svg", "Span and membrane area"));
-    v.push(("transmission_angle.svg", "Transmission angle"));
-    v.push(("animation.svg", "Animation of one cycle"));
-    if has_search {
-        v.push(("convergence.svg", "Convergence"));
-    }
-    v
-}
-
-fn branch(b: Branch) -> &'static str {
-    match b {
-        Branch::Left => "left",
-        Branch::Right => "right",
-    }
+    review::plot_list(has_search, ("span_area.svg", "Span and membrane area"))
 }
 
 /// A length (m) in mm to three places.
@@ -51,10 +33,7 @@ pub fn render(
     nominal: &BatWingEvaluation,
     best: Option<&BatWingEvaluation>,
 ) -> String {
-    let mut out = String::new();
-    // Writing to a String cannot fail.
-    let _ = write_report(&mut out, study, nominal, best);
-    out
+    review::written(|out| write_report(out, study, nominal, best))
 }
 
 fn write_report(
@@ -76,8 +55,8 @@ fn write_report(
          radius link P6-P4 and forearm with hand P2-P4-P3-T1-T2-T3; branches: humerus {}, \
          radius {}) with the membrane outline {}",
         study.problem.mechanism.kind(),
-        branch(wing.humerus_branch),
-        branch(wing.radius_branch),
+        review::branch(wing.humerus_branch),
+        review::branch(wing.radius_branch),
         outline.join(", "),
     );
     review::problem(out, study, &mechanism)?;
@@ -95,11 +74,11 @@ fn write_report(
         &[
             (
                 "humerus branch",
-                per(&|e| branch(e.wing.humerus_branch).into()),
+                per(&|e| review::branch(e.wing.humerus_branch).into()),
             ),
             (
                 "radius branch",
-                per(&|e| branch(e.wing.radius_branch).into()),
+                per(&|e| review::branch(e.wing.radius_branch).into()),
             ),
         ],
     )?;

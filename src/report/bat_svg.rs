@@ -6,11 +6,14 @@
 
 use super::bat_curves::{membrane, BatCurves};
 use super::curves::{self, bounds, padded, Run};
-use super::fold_svg::{draw_line, equal_height, equal_scale, hpos_in, mm_mesh};
 use super::plot::{
-    annotate, clip, clip_polygon, draw_ground_pivot, draw_joint_labels, font, is_fixed, legend,
-    mesh, outline, render, titled, Chart, CrankAxis, DrawResult, BAND, BEST, COUPLER, CRANK, GREY,
-    INK, LIGHT_GREY, MARGIN, OTHER_LINKS, ROCKER, TIP_PATH, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
+    annotate, clip_polygon, draw_joint_labels, font, is_fixed, legend, mesh, outline, render,
+    titled, Chart, CrankAxis, DrawResult, BEST, COUPLER, CRANK, GREY, INK, LIGHT_GREY, MARGIN,
+    OTHER_LINKS, ROCKER, TIP_PATH, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
+};
+use super::plot::{
+    draw_bold_pose, draw_clipped, draw_faint_poses, draw_joints, draw_line, equal_height,
+    equal_scale, hpos_in, in_window, mm_mesh, transmission_chart,
 };
 use super::ReportError;
 use crate::evaluate::BatWingEvaluation;
@@ -120,13 +123,9 @@ pub fn mechanism(
             .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
         mm_mesh(&mut chart)?;
         let plot = chart.plotting_area();
-        let inside = |p: (f64, f64)| p.0 >= x.0 && p.0 <= x.1 && p.1 >= y.0 && p.1 <= y.1;
-        let line = |pts: &[(f64, f64)], style: ShapeStyle| -> DrawResult {
-            for piece in clip(pts, x, y) {
-                plot.draw(&PathElement::new(piece, style))?;
-            }
-            Ok(())
-        };
+        let window = (x, y);
+        let inside = |p: (f64, f64)| in_window(window, p);
+        let line = |pts: &[(f64, f64)], style: ShapeStyle| draw_clipped(plot, pts, window, style);
         // Membranes, behind everything.
         for (ring, color) in [(&folded, FOLDED), (&extended, EXTENDED)] {
             let Some(ring) = ring else { continue };
@@ -150,59 +149,13 @@ pub fn mechanism(
                 line(run, color.stroke_width(2))?;
             }
         }
-        // Faint poses.
-        for pose in &faint {
-            for (index, link) in m.links().iter().enumerate() {
-                if link.name == "ground" {
-                    continue;
-                }
-                let pts: Vec<_> = link
-                    .points
-                    .iter()
-                    .filter_map(|p| pose.get(p.0).copied())
-                    .collect();
-                line(
-                    &outline(&pts),
-                    link_color(&link.name, index).mix(0.3).stroke_width(1),
-                )?;
-            }
-        }
+        draw_faint_poses(plot, m, &faint, window, link_color)?;
         let Some(pose) = &bold else {
             return Ok(());
         };
         // Bold pose: ground dashed, multi-point links as light polygons.
-        for (index, link) in m.links().iter().enumerate() {
-            let pts: Vec<_> = link
-                .points
-                .iter()
-                .filter_map(|p| pose.get(p.0).copied())
-                .collect();
-            let color = link_color(&link.name, index);
-            if link.name == "ground" {
-                for piece in clip(&outline(&pts), x, y) {
-                    plot.draw(&DashedPathElement::new(piece, 6, 4, GREY.stroke_width(1)))?;
-                }
-                continue;
-            }
-            if pts.len() > 2 {
-                let mut ring = outline(&pts);
-                ring.pop();
-                let cut = clip_polygon(&ring, x, y);
-                if cut.len() > 2 {
-                    plot.draw(&Polygon::new(cut, color.mix(0.08).filled()))?;
-                }
-            }
-            line(&outline(&pts), color.stroke_width(3))?;
-        }
-        for i in (0..m.point_count()).filter(|&i| is_fixed(m, i)) {
-            if let Some(&p) = pose.get(i).filter(|&&p| inside(p)) {
-                draw_ground_pivot(plot, p)?;
-            }
-        }
-        for &p in pose.iter().filter(|&&p| inside(p)) {
-            plot.draw(&(EmptyElement::at(p) + Circle::new((0, 0), 4, WHITE.filled())))?;
-            plot.draw(&(EmptyElement::at(p) + Circle::new((0, 0), 4, INK.stroke_width(2))))?;
-        }
+        draw_bold_pose(plot, m, pose, window, 0.08, link_color)?;
+        draw_joints(plot, pose, inside)?;
         draw_joint_labels(plot, m, pose, scale, inside)?;
         for (k, (text, color)) in notes.iter().enumerate() {
             note(plot, text, *color, k)?;
@@ -364,26 +317,7 @@ pub fn transmission_angle(
     );
     render(file, (WIDTH, 540), |root| {
         let area = titled(root, title, &subtitle)?;
-        let mut chart = ChartBuilder::on(&area)
-            .x_label_area_size(X_LABEL_AREA)
-            .y_label_area_size(Y_LABEL_AREA)
-            .build_cartesian_2d(CrankAxis, y.0..y.1)?;
-        mesh(&mut chart, "crank angle (deg)", "transmission angle (deg)")?;
-        let band = (window.0.max(y.0), window.1.min(y.1));
-        if band.0 < band.1 {
-            chart.draw_series([Rectangle::new(
-                [(0.0, band.0), (360.0, band.1)],
-                BAND.mix(0.12).filled(),
-            )])?;
-        }
-        for limit in [window.0, window.1] {
-            if limit >= y.0 && limit <= y.1 {
-                chart.draw_series(LineSeries::new(
-                    [(0.0, limit), (360.0, limit)],
-                    BAND.stroke_width(2),
-                ))?;
-            }
-        }
+        let mut chart = transmission_chart(&area, y, window)?;
         for (k, l) in curves.transmission.iter().enumerate() {
             let color = LOOP_COLOURS[k % LOOP_COLOURS.len()];
             draw_line(

@@ -4,6 +4,7 @@
 //! plot uses. Samples where the mechanism cannot be assembled are left out, so every curve is
 //! a list of unbroken runs and no value is ever non-finite.
 
+use crate::analysis::signals::dyad_transmission;
 use crate::evaluate::FourBarEvaluation;
 use crate::linkage::{Mechanism, PointId, Vec2};
 use std::f64::consts::{PI, TAU};
@@ -149,4 +150,73 @@ pub fn padded(bounds: Option<(f64, f64)>, pad: f64) -> (f64, f64) {
     let mid = 0.5 * (lo + hi);
     let half = 0.5 * span * (1.0 + 2.0 * pad);
     (mid - half, mid + half)
+}
+
+/// One loop's transmission angle over the turn.
+#[derive(Debug, Clone, Default)]
+pub struct LoopCurve {
+    /// The loop's dyad point ("C1", "F2", ...).
+    pub point: String,
+    /// Transmission angle (deg) against crank angle (deg).
+    pub runs: Vec<Run>,
+}
+
+/// Every point's path and each loop's transmission angle over one crank turn of
+/// `mechanism`, sampled at [`PLOT_STEPS`]; where it fails to assemble, or `signal` (of the
+/// crank angle and the positions) gives `None`, the sample is left out and the runs end.
+/// `record` gets each kept sample (step, crank angle, whether it opens new runs, the value).
+pub(super) fn sample_turn<S>(
+    mechanism: &Mechanism,
+    loops: &[String],
+    mut signal: impl FnMut(f64, &[Vec2]) -> Option<S>,
+    mut record: impl FnMut(usize, f64, bool, S),
+) -> (Vec<LoopCurve>, Vec<Vec<Run>>) {
+    let ids: Vec<Option<PointId>> = loops.iter().map(|p| mechanism.id(p)).collect();
+    let mut transmission: Vec<LoopCurve> = loops
+        .iter()
+        .map(|point| LoopCurve {
+            point: point.clone(),
+            runs: Vec::new(),
+        })
+        .collect();
+    let mut paths: Vec<Vec<Run>> = vec![Vec::new(); mechanism.point_count()];
+    let mut open = false;
+    for k in 0..=PLOT_STEPS {
+        let crank = TAU * k as f64 / PLOT_STEPS as f64;
+        let Some(position) = positions(mechanism, crank) else {
+            open = false;
+            continue;
+        };
+        let Some(value) = signal(crank, &position) else {
+            open = false;
+            continue;
+        };
+        let opens = !open;
+        if opens {
+            for l in &mut transmission {
+                l.runs.push(Vec::new());
+            }
+            for path in &mut paths {
+                path.push(Vec::new());
+            }
+            open = true;
+        }
+        record(k, crank, opens, value);
+        for (l, id) in transmission.iter_mut().zip(&ids) {
+            let mu = id
+                .and_then(|p| dyad_transmission(mechanism, p, &position))
+                .map(f64::to_degrees)
+                .filter(|v| v.is_finite());
+            if let Some(mu) = mu {
+                push_last(&mut l.runs, (crank.to_degrees(), mu));
+            }
+        }
+        for (path, p) in paths.iter_mut().zip(&position) {
+            push_last(path, mm(p));
+        }
+    }
+    for l in &mut transmission {
+        l.runs.retain(|r| !r.is_empty());
+    }
+    (transmission, paths)
 }

@@ -5,22 +5,13 @@
 //! lobes. Report units (deg, mm, s); unassembled samples are left out, so no value is ever
 //! non-finite.
 
-use super::curves::{mm, positions, push_last, Run, PLOT_STEPS};
+pub use super::curves::LoopCurve;
+use super::curves::{mm, positions, push_last, sample_turn, Run, PLOT_STEPS};
 use crate::analysis::figure_eight::{Lobe, PathSpan};
 use crate::analysis::fold::FoldSignals;
-use crate::analysis::signals::dyad_transmission;
 use crate::evaluate::FoldWingEvaluation;
 use crate::linkage::{PointId, Vec2};
 use std::f64::consts::{PI, TAU};
-
-/// One loop's transmission angle over the turn.
-#[derive(Debug, Clone, Default)]
-pub struct LoopCurve {
-    /// The loop's dyad point ("C1", "F2", ...).
-    pub point: String,
-    /// Transmission angle (deg) against crank angle (deg).
-    pub runs: Vec<Run>,
-}
 
 /// One folding wing's curves over a crank turn.
 #[derive(Debug, Clone, Default)]
@@ -67,74 +58,43 @@ pub fn sample(eval: &FoldWingEvaluation, frequency_hz: f64) -> FoldCurves {
     let linkage = &eval.linkage;
     let mechanism = &linkage.mechanism;
     let period_s = period(frequency_hz);
-    let loops: Vec<(String, Option<PointId>)> = eval
+    let loops: Vec<String> = eval
         .analysis
         .transmission
         .iter()
-        .map(|t| (t.point.clone(), mechanism.id(&t.point)))
+        .map(|t| t.point.clone())
         .collect();
     let mut curves = FoldCurves {
         period_s,
-        paths: vec![Vec::new(); mechanism.point_count()],
-        transmission: loops
-            .iter()
-            .map(|(point, _)| LoopCurve {
-                point: point.clone(),
-                runs: Vec::new(),
-            })
-            .collect(),
         ..FoldCurves::default()
     };
     let mut signals: Option<FoldSignals> = None;
-    let (mut open, mut last_flap, mut last_fold) = (false, None, None);
-    for k in 0..=PLOT_STEPS {
-        let crank = TAU * k as f64 / PLOT_STEPS as f64;
-        let Some(position) = positions(mechanism, crank) else {
-            open = false;
-            continue;
-        };
-        let s = *signals.get_or_insert_with(|| FoldSignals::new(linkage, &position));
-        let flap = continued(s.inner.value(&position), last_flap);
-        let fold = continued(s.fold.value(&position), last_fold);
-        let mu: Vec<Option<f64>> = loops
-            .iter()
-            .map(|(_, id)| {
-                id.and_then(|p| dyad_transmission(mechanism, p, &position))
-                    .map(f64::to_degrees)
-                    .filter(|v| v.is_finite())
-            })
-            .collect();
-        if !(flap.is_finite() && fold.is_finite()) {
-            open = false;
-            continue;
-        }
-        (last_flap, last_fold) = (Some(flap), Some(fold));
-        if !open {
-            curves.flap.push(Vec::new());
-            curves.fold.push(Vec::new());
-            for l in &mut curves.transmission {
-                l.runs.push(Vec::new());
+    let (mut last_flap, mut last_fold) = (None, None);
+    let (transmission, paths) = sample_turn(
+        mechanism,
+        &loops,
+        |_, position| {
+            let s = *signals.get_or_insert_with(|| FoldSignals::new(linkage, position));
+            let flap = continued(s.inner.value(position), last_flap);
+            let fold = continued(s.fold.value(position), last_fold);
+            if !(flap.is_finite() && fold.is_finite()) {
+                return None;
             }
-            for path in &mut curves.paths {
-                path.push(Vec::new());
+            (last_flap, last_fold) = (Some(flap), Some(fold));
+            Some((flap, fold))
+        },
+        |k, _, opens, (flap, fold)| {
+            if opens {
+                curves.flap.push(Vec::new());
+                curves.fold.push(Vec::new());
             }
-            open = true;
-        }
-        let t = period_s * k as f64 / PLOT_STEPS as f64;
-        push_last(&mut curves.flap, (t, flap.to_degrees()));
-        push_last(&mut curves.fold, (t, fold.to_degrees()));
-        for (l, value) in curves.transmission.iter_mut().zip(mu) {
-            if let Some(value) = value {
-                push_last(&mut l.runs, (crank.to_degrees(), value));
-            }
-        }
-        for (path, p) in curves.paths.iter_mut().zip(&position) {
-            push_last(path, mm(p));
-        }
-    }
-    for l in &mut curves.transmission {
-        l.runs.retain(|r| !r.is_empty());
-    }
+            let t = period_s * k as f64 / PLOT_STEPS as f64;
+            push_last(&mut curves.flap, (t, flap.to_degrees()));
+            push_last(&mut curves.fold, (t, fold.to_degrees()));
+        },
+    );
+    curves.transmission = transmission;
+    curves.paths = paths;
     curves
 }
 

@@ -8,7 +8,6 @@ use super::review::{self, deg, num};
 use crate::analysis::figure_eight::{PathShape, Sense};
 use crate::evaluate::{Evaluation, FoldWingEvaluation};
 use crate::linkage::fold_wing::FoldAnchor;
-use crate::linkage::Branch;
 use crate::optimize::Study;
 use std::fmt::Write;
 
@@ -16,24 +15,7 @@ use std::fmt::Write;
 /// the convergence only with a search; the wing-tip path is shown in the figure-eight
 /// section.
 pub fn plots(has_search: bool) -> Vec<(&'static str, &'static str)> {
-    let mut v = vec![("mechanism.svg", "Mechanism")];
-    if has_search {
-        v.push(("mechanism_nominal.svg", "Nominal mechanism"));
-    }
-    v.push(("flap_fold.svg", "Flap and fold angles"));
-    v.push(("transmission_angle.svg", "Transmission angle"));
-    v.push(("animation.svg", "Animation of one cycle"));
-    if has_search {
-        v.push(("convergence.svg", "Convergence"));
-    }
-    v
-}
-
-fn branch(b: Branch) -> &'static str {
-    match b {
-        Branch::Left => "left",
-        Branch::Right => "right",
-    }
+    review::plot_list(has_search, ("flap_fold.svg", "Flap and fold angles"))
 }
 
 fn anchor(a: &FoldAnchor) -> String {
@@ -65,10 +47,7 @@ pub fn render(
     nominal: &FoldWingEvaluation,
     best: Option<&FoldWingEvaluation>,
 ) -> String {
-    let mut out = String::new();
-    // Writing to a String cannot fail.
-    let _ = write_report(&mut out, study, nominal, best);
-    out
+    review::written(|out| write_report(out, study, nominal, best))
 }
 
 fn write_report(
@@ -88,8 +67,8 @@ fn write_report(
             FoldAnchor::Ground { .. } => "ground",
             FoldAnchor::Coupler { .. } => "coupler",
         },
-        branch(wing.coupler_branch),
-        branch(wing.fold_branch),
+        review::branch(wing.coupler_branch),
+        review::branch(wing.fold_branch),
     );
     review::problem(out, study, &mechanism)?;
     review::outcome(out, study)?;
@@ -107,9 +86,12 @@ fn write_report(
             ("fold anchor", per(|e| anchor(&e.wing.fold_anchor))),
             (
                 "coupler branch",
-                per(|e| branch(e.wing.coupler_branch).into()),
+                per(|e| review::branch(e.wing.coupler_branch).into()),
             ),
-            ("fold branch", per(|e| branch(e.wing.fold_branch).into())),
+            (
+                "fold branch",
+                per(|e| review::branch(e.wing.fold_branch).into()),
+            ),
         ],
     )?;
 

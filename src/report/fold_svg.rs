@@ -7,15 +7,17 @@
 use super::curves::{self, bounds, padded, Run};
 use super::fold_curves::{complement, downstroke, lobe_outline, tip_samples, FoldCurves};
 use super::plot::{
-    annotate, clip, clip_polygon, draw_ground_pivot, draw_joint_labels, font, is_fixed, legend,
-    mesh, mesh_with, outline, render, titled, Chart, CrankAxis, DrawResult, BAND, BEST, COUPLER,
-    CRANK, GREY, INK, LIGHT_GREY, MARGIN, NOMINAL, OTHER_LINKS, ROCKER, TIP_PATH, WIDTH,
-    X_LABEL_AREA, Y_LABEL_AREA,
+    annotate, draw_joint_labels, font, is_fixed, legend, mesh_with, render, titled, DrawResult,
+    BEST, COUPLER, CRANK, GREY, INK, LIGHT_GREY, MARGIN, NOMINAL, OTHER_LINKS, ROCKER, TIP_PATH,
+    WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
+};
+use super::plot::{
+    draw_bold_pose, draw_clipped, draw_dashed, draw_faint_poses, draw_joints, draw_line,
+    equal_height, equal_scale, hpos_in, in_window, mm_mesh, transmission_chart,
 };
 use super::ReportError;
 use crate::analysis::figure_eight::Sense;
 use crate::evaluate::FoldWingEvaluation;
-use plotters::coord::types::RangedCoordf64;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -64,44 +66,6 @@ fn link_color(name: &str, index: usize, monochrome: bool) -> RGBColor {
     }
 }
 
-/// Equal-scale ranges for a plot area of `w` by `h` pixels (minus the label areas) showing
-/// `x` by `y` (mm): whichever axis has fewer mm per pixel is widened. Returns the ranges and
-/// the scale, mm per pixel.
-pub(super) fn equal_scale(
-    area: (u32, u32),
-    x: (f64, f64),
-    y: (f64, f64),
-) -> ((f64, f64), (f64, f64), f64) {
-    let pw = f64::from(area.0.saturating_sub(Y_LABEL_AREA).max(1));
-    let ph = f64::from(area.1.saturating_sub(X_LABEL_AREA).max(1));
-    let scale = ((x.1 - x.0) / pw).max((y.1 - y.0) / ph);
-    let (cx, cy) = (0.5 * (x.0 + x.1), 0.5 * (y.0 + y.1));
-    (
-        (cx - 0.5 * scale * pw, cx + 0.5 * scale * pw),
-        (cy - 0.5 * scale * ph, cy + 0.5 * scale * ph),
-        scale,
-    )
-}
-
-/// A figure height that shows `x` by `y` (mm) at equal scale across the standard width.
-pub(super) fn equal_height(x: (f64, f64), y: (f64, f64), overhead: f64) -> u32 {
-    let plot_w = f64::from(WIDTH - 2 * MARGIN - Y_LABEL_AREA);
-    (plot_w * (y.1 - y.0) / (x.1 - x.0) + overhead).clamp(420.0, 1100.0) as u32
-}
-
-pub(super) fn mm_mesh(chart: &mut Chart<RangedCoordf64>) -> DrawResult {
-    chart
-        .configure_mesh()
-        .x_desc("x (mm)")
-        .y_desc("y (mm)")
-        .label_style(font(13.0))
-        .axis_desc_style(font(14.0))
-        .light_line_style(RGBColor(240, 240, 240))
-        .bold_line_style(RGBColor(225, 225, 225))
-        .draw()?;
-    Ok(())
-}
-
 /// What a skeleton panel draws.
 struct Skeleton<'a> {
     m: &'a crate::linkage::Mechanism,
@@ -126,74 +90,29 @@ fn draw_skeleton(
     label: impl Fn((f64, f64)) -> bool,
 ) -> DrawResult {
     let m = k.m;
-    let inside = |p: (f64, f64)| p.0 >= x.0 && p.0 <= x.1 && p.1 >= y.0 && p.1 <= y.1;
-    let line = |pts: &[(f64, f64)], style: ShapeStyle| -> DrawResult {
-        for piece in clip(pts, x, y) {
-            plot.draw(&PathElement::new(piece, style))?;
-        }
-        Ok(())
-    };
+    let window = (x, y);
+    let inside = |p: (f64, f64)| in_window(window, p);
+    let color = |name: &str, index: usize| link_color(name, index, k.monochrome);
     // Paths of the moving points, the wing tips' emphasised (drawn last, on top).
     for (i, runs) in k.curves.paths.iter().enumerate() {
         if is_fixed(m, i) || k.emphasised.iter().any(|&(e, _)| e == i) {
             continue;
         }
         for run in runs {
-            line(run, LIGHT_GREY.stroke_width(1))?;
+            draw_clipped(plot, run, window, LIGHT_GREY.stroke_width(1))?;
         }
     }
     for &(i, color) in &k.emphasised {
         for run in k.curves.path(crate::linkage::PointId(i)) {
-            line(run, color.stroke_width(2))?;
+            draw_clipped(plot, run, window, color.stroke_width(2))?;
         }
     }
-    // Faint poses.
-    for pose in k.faint {
-        for (index, link) in m.links().iter().enumerate() {
-            if link.name == "ground" {
-                continue;
-            }
-            let pts: Vec<_> = link
-                .points
-                .iter()
-                .filter_map(|p| pose.get(p.0).copied())
-                .collect();
-            let color = link_color(&link.name, index, k.monochrome);
-            line(&outline(&pts), color.mix(0.3).stroke_width(1))?;
-        }
-    }
+    draw_faint_poses(plot, m, k.faint, window, color)?;
     let Some(pose) = k.bold else {
         return Ok(());
     };
     // Bold pose: ground outline, links (polygons filled), pivots, joints, labels.
-    for (index, link) in m.links().iter().enumerate() {
-        let pts: Vec<_> = link
-            .points
-            .iter()
-            .filter_map(|p| pose.get(p.0).copied())
-            .collect();
-        let color = link_color(&link.name, index, k.monochrome);
-        if link.name == "ground" {
-            for piece in clip(&outline(&pts), x, y) {
-                plot.draw(&DashedPathElement::new(piece, 6, 4, GREY.stroke_width(1)))?;
-            }
-            continue;
-        }
-        if pts.len() > 2 {
-            let mut ring = outline(&pts);
-            ring.pop();
-            let cut = clip_polygon(&ring, x, y);
-            if cut.len() > 2 {
-                plot.draw(&Polygon::new(cut, color.mix(0.15).filled()))?;
-            }
-        }
-        line(&outline(&pts), color.stroke_width(3))?;
-    }
-    for i in (0..m.point_count()).filter(|&i| is_fixed(m, i)) {
-        if let Some(&p) = pose.get(i).filter(|&&p| inside(p)) {
-            draw_ground_pivot(plot, p)?;
-        }
-    }
+    draw_bold_pose(plot, m, pose, window, 0.15, color)?;
     for (n, &t) in k.down_tips.iter().enumerate().filter(|(_, t)| inside(**t)) {
         plot.draw(
             &(EmptyElement::at(t) + Rectangle::new([(-4, -4), (4, 4)], k.tip_color.filled())),
@@ -205,10 +124,7 @@ fn draw_skeleton(
             )?;
         }
     }
-    for &p in pose.iter().filter(|&&p| inside(p)) {
-        plot.draw(&(EmptyElement::at(p) + Circle::new((0, 0), 4, WHITE.filled())))?;
-        plot.draw(&(EmptyElement::at(p) + Circle::new((0, 0), 4, INK.stroke_width(2))))?;
-    }
+    draw_joints(plot, pose, inside)?;
     draw_joint_labels(plot, m, pose, scale, |p| inside(p) && label(p))
 }
 
@@ -376,50 +292,6 @@ pub fn mechanism(
 fn time_label(period: f64) -> impl Fn(&f64) -> String {
     let decimals = (-(period / 10.0).log10()).ceil().clamp(0.0, 6.0) as usize;
     move |x: &f64| format!("{x:.decimals$}")
-}
-
-/// Where to anchor a note beside a point at `x` of an axis running 0 to `end`.
-pub(super) fn hpos_in(x: f64, end: f64) -> (HPos, i32) {
-    let t = if end > 0.0 { x / end } else { 0.5 };
-    if t < 0.14 {
-        (HPos::Left, 6)
-    } else if t > 0.86 {
-        (HPos::Right, -6)
-    } else {
-        (HPos::Center, 0)
-    }
-}
-
-fn draw_dashed<X>(chart: &mut Chart<X>, runs: &[Run], style: ShapeStyle) -> DrawResult
-where
-    X: Ranged<ValueType = f64>,
-{
-    for run in runs {
-        chart.draw_series([DashedPathElement::new(run.iter().copied(), 7, 4, style)])?;
-    }
-    Ok(())
-}
-
-pub(super) fn draw_line<X>(
-    chart: &mut Chart<X>,
-    runs: &[Run],
-    style: ShapeStyle,
-    label: Option<String>,
-) -> DrawResult
-where
-    X: Ranged<ValueType = f64>,
-{
-    for (k, run) in runs.iter().enumerate() {
-        let series = chart.draw_series(LineSeries::new(run.iter().copied(), style))?;
-        if k == 0 {
-            if let Some(label) = &label {
-                series
-                    .label(label.clone())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
-            }
-        }
-    }
-    Ok(())
 }
 
 /// Inner-wing flap angle and fold angle against time over one cycle, the downstroke and
@@ -607,26 +479,7 @@ pub fn transmission_angle(
             window.0, window.1
         );
         let area = titled(root, title, &subtitle)?;
-        let mut chart = ChartBuilder::on(&area)
-            .x_label_area_size(X_LABEL_AREA)
-            .y_label_area_size(Y_LABEL_AREA)
-            .build_cartesian_2d(CrankAxis, y.0..y.1)?;
-        mesh(&mut chart, "crank angle (deg)", "transmission angle (deg)")?;
-        let band = (window.0.max(y.0), window.1.min(y.1));
-        if band.0 < band.1 {
-            chart.draw_series([Rectangle::new(
-                [(0.0, band.0), (360.0, band.1)],
-                BAND.mix(0.12).filled(),
-            )])?;
-        }
-        for limit in [window.0, window.1] {
-            if limit >= y.0 && limit <= y.1 {
-                chart.draw_series(LineSeries::new(
-                    [(0.0, limit), (360.0, limit)],
-                    BAND.stroke_width(2),
-                ))?;
-            }
-        }
+        let mut chart = transmission_chart(&area, y, window)?;
         for s in shown.iter().filter(|s| !s.highlight) {
             for (k, l) in s
                 .curves

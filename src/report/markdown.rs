@@ -13,17 +13,7 @@ use std::fmt::Write;
 /// Plots of the report, in order: (file, caption). `nominal_mechanism` and `convergence` only
 /// with a search.
 pub fn plots(has_search: bool) -> Vec<(&'static str, &'static str)> {
-    let mut v = vec![("mechanism.svg", "Mechanism")];
-    if has_search {
-        v.push(("mechanism_nominal.svg", "Nominal mechanism"));
-    }
-    v.push(("flap_angle.svg", "Flap angle"));
-    v.push(("transmission_angle.svg", "Transmission angle"));
-    v.push(("animation.svg", "Animation of one cycle"));
-    if has_search {
-        v.push(("convergence.svg", "Convergence"));
-    }
-    v
+    review::plot_list(has_search, ("flap_angle.svg", "Flap angle"))
 }
 
 fn circuit(c: Circuit) -> &'static str {
@@ -40,10 +30,7 @@ pub fn render(
     nominal: &FourBarEvaluation,
     best: Option<&FourBarEvaluation>,
 ) -> String {
-    let mut out = String::new();
-    // Writing to a String cannot fail.
-    let _ = write_report(&mut out, study, nominal, best);
-    out
+    review::written(|out| write_report(out, study, nominal, best))
 }
 
 fn write_report(

@@ -172,6 +172,39 @@ fn design_name(study: &Study) -> &'static str {
     }
 }
 
+/// `mechanism.svg` of the design shown (the optimum with a search, else the nominal design)
+/// and, with a search, `mechanism_nominal.svg`; `draw` renders one (file, design, curves,
+/// title, monochrome).
+fn mechanism_files<E, C>(
+    name: &str,
+    nominal: (&E, &C),
+    best: Option<(&E, &C)>,
+    draw: impl Fn(&'static str, &E, &C, &str, bool) -> Result<String, ReportError>,
+) -> Result<Vec<File>, ReportError> {
+    let mut files = Vec::new();
+    let mut push = |file: &'static str, (e, c): (&E, &C), title: String, mono: bool| {
+        draw(file, e, c, &title, mono).map(|svg| files.push((file, svg)))
+    };
+    match best {
+        Some(b) => {
+            push("mechanism.svg", b, format!("{name}: optimum"), false)?;
+            push(
+                "mechanism_nominal.svg",
+                nominal,
+                format!("{name}: nominal design"),
+                true,
+            )?;
+        }
+        None => push(
+            "mechanism.svg",
+            nominal,
+            format!("{name}: nominal design"),
+            false,
+        )?,
+    }
+    Ok(files)
+}
+
 /// The four-bar's drawings: mechanism, flap angle, transmission angle, animation.
 fn four_bar_files(
     study: &Study,
@@ -181,35 +214,12 @@ fn four_bar_files(
     let name = &study.problem.name;
     let nominal_curves = curves::sample(nominal);
     let best_curves = best.map(|b| (b, curves::sample(b)));
-    let mut files = Vec::new();
-    let draw = |file: &'static str, e: &FourBarEvaluation, c, title: &str, mono| {
-        svg::mechanism(file, e, c, title, mono).map(|svg| (file, svg))
-    };
-    match &best_curves {
-        Some((b, c)) => {
-            files.push(draw(
-                "mechanism.svg",
-                b,
-                c,
-                &format!("{name}: optimum"),
-                false,
-            )?);
-            files.push(draw(
-                "mechanism_nominal.svg",
-                nominal,
-                &nominal_curves,
-                &format!("{name}: nominal design"),
-                true,
-            )?);
-        }
-        None => files.push(draw(
-            "mechanism.svg",
-            nominal,
-            &nominal_curves,
-            &format!("{name}: nominal design"),
-            false,
-        )?),
-    }
+    let mut files = mechanism_files(
+        name,
+        (nominal, &nominal_curves),
+        best_curves.as_ref().map(|(b, c)| (*b, c)),
+        svg::mechanism,
+    )?;
 
     // Angles over the cycle: the nominal in grey behind the optimum.
     let mut shown = vec![svg::Shown {
@@ -264,35 +274,12 @@ fn fold_wing_files(
     let frequency = study.problem.analysis.frequency_hz;
     let nominal_curves = fold_curves::sample(nominal, frequency);
     let best_curves = best.map(|b| (b, fold_curves::sample(b, frequency)));
-    let mut files = Vec::new();
-    let draw = |file: &'static str, e: &FoldWingEvaluation, c, title: &str, mono| {
-        fold_svg::mechanism(file, e, c, title, mono).map(|svg| (file, svg))
-    };
-    match &best_curves {
-        Some((b, c)) => {
-            files.push(draw(
-                "mechanism.svg",
-                b,
-                c,
-                &format!("{name}: optimum"),
-                false,
-            )?);
-            files.push(draw(
-                "mechanism_nominal.svg",
-                nominal,
-                &nominal_curves,
-                &format!("{name}: nominal design"),
-                true,
-            )?);
-        }
-        None => files.push(draw(
-            "mechanism.svg",
-            nominal,
-            &nominal_curves,
-            &format!("{name}: nominal design"),
-            false,
-        )?),
-    }
+    let mut files = mechanism_files(
+        name,
+        (nominal, &nominal_curves),
+        best_curves.as_ref().map(|(b, c)| (*b, c)),
+        fold_svg::mechanism,
+    )?;
     let mut shown = vec![fold_svg::FoldShown {
         label: "nominal",
         eval: nominal,
@@ -364,30 +351,15 @@ fn bat_wing_files(
     let name = &study.problem.name;
     let nominal_curves = bat_curves::sample(nominal);
     let best_curves = best.map(|b| (b, bat_curves::sample(b)));
-    let mut files = Vec::new();
-    let draw = |file: &'static str, e: &BatWingEvaluation, c, title: &str| {
-        bat_svg::mechanism(file, e, c, title).map(|svg| (file, svg))
-    };
+    let mut files = mechanism_files(
+        name,
+        (nominal, &nominal_curves),
+        best_curves.as_ref().map(|(b, c)| (*b, c)),
+        |file, e, c, title, _| bat_svg::mechanism(file, e, c, title),
+    )?;
     let (shown, curves) = match &best_curves {
-        Some((b, c)) => {
-            files.push(draw("mechanism.svg", b, c, &format!("{name}: optimum"))?);
-            files.push(draw(
-                "mechanism_nominal.svg",
-                nominal,
-                &nominal_curves,
-                &format!("{name}: nominal design"),
-            )?);
-            (*b, c)
-        }
-        None => {
-            files.push(draw(
-                "mechanism.svg",
-                nominal,
-                &nominal_curves,
-                &format!("{name}: nominal design"),
-            )?);
-            (nominal, &nominal_curves)
-        }
+        Some((b, c)) => (*b, c),
+        None => (nominal, &nominal_curves),
     };
     let design = design_name(study);
     files.push((

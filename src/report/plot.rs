@@ -5,10 +5,12 @@
 
 use super::curves::{bounds, padded, Run};
 use super::ReportError;
+use crate::linkage::mechanism::Link;
 use crate::linkage::{Mechanism, Placement};
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -233,6 +235,146 @@ pub(super) fn draw_ground_pivot(plot: &Plot, p: (f64, f64)) -> DrawResult {
     Ok(())
 }
 
+/// Equal-scale ranges for a plot area of `w` by `h` pixels (minus the label areas) showing
+/// `x` by `y` (mm): whichever axis has fewer mm per pixel is widened. Returns the ranges and
+/// the scale, mm per pixel.
+pub(super) fn equal_scale(
+    area: (u32, u32),
+    x: (f64, f64),
+    y: (f64, f64),
+) -> ((f64, f64), (f64, f64), f64) {
+    let pw = f64::from(area.0.saturating_sub(Y_LABEL_AREA).max(1));
+    let ph = f64::from(area.1.saturating_sub(X_LABEL_AREA).max(1));
+    let scale = ((x.1 - x.0) / pw).max((y.1 - y.0) / ph);
+    let (cx, cy) = (0.5 * (x.0 + x.1), 0.5 * (y.0 + y.1));
+    (
+        (cx - 0.5 * scale * pw, cx + 0.5 * scale * pw),
+        (cy - 0.5 * scale * ph, cy + 0.5 * scale * ph),
+        scale,
+    )
+}
+
+/// A figure height that shows `x` by `y` (mm) at equal scale across the standard width.
+pub(super) fn equal_height(x: (f64, f64), y: (f64, f64), overhead: f64) -> u32 {
+    let plot_w = f64::from(WIDTH - 2 * MARGIN - Y_LABEL_AREA);
+    (plot_w * (y.1 - y.0) / (x.1 - x.0) + overhead).clamp(420.0, 1100.0) as u32
+}
+
+/// Grid, tick labels and axis titles of a drawing in mm.
+pub(super) fn mm_mesh(chart: &mut Chart<RangedCoordf64>) -> DrawResult {
+    chart
+        .configure_mesh()
+        .x_desc("x (mm)")
+        .y_desc("y (mm)")
+        .label_style(font(13.0))
+        .axis_desc_style(font(14.0))
+        .light_line_style(RGBColor(240, 240, 240))
+        .bold_line_style(RGBColor(225, 225, 225))
+        .draw()?;
+    Ok(())
+}
+
+/// The ranges `x` by `y` (mm) a drawing is cut to.
+pub(super) type Window = ((f64, f64), (f64, f64));
+
+/// Whether `p` lies in the window.
+pub(super) fn in_window((x, y): Window, p: (f64, f64)) -> bool {
+    p.0 >= x.0 && p.0 <= x.1 && p.1 >= y.0 && p.1 <= y.1
+}
+
+/// A polyline cut to the window.
+pub(super) fn draw_clipped(
+    plot: &Plot,
+    pts: &[(f64, f64)],
+    (x, y): Window,
+    style: ShapeStyle,
+) -> DrawResult {
+    for piece in clip(pts, x, y) {
+        plot.draw(&PathElement::new(piece, style))?;
+    }
+    Ok(())
+}
+
+/// The points of `link` in `pose`.
+fn link_points(link: &Link, pose: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    link.points
+        .iter()
+        .filter_map(|p| pose.get(p.0).copied())
+        .collect()
+}
+
+/// The moving links of each faint pose, thin and pale, cut to the window.
+pub(super) fn draw_faint_poses(
+    plot: &Plot,
+    m: &Mechanism,
+    faint: &[Vec<(f64, f64)>],
+    window: Window,
+    color: impl Fn(&str, usize) -> RGBColor,
+) -> DrawResult {
+    for pose in faint {
+        for (index, link) in m.links().iter().enumerate() {
+            if link.name == "ground" {
+                continue;
+            }
+            let pts = link_points(link, pose);
+            let color = color(&link.name, index);
+            draw_clipped(plot, &outline(&pts), window, color.mix(0.3).stroke_width(1))?;
+        }
+    }
+    Ok(())
+}
+
+/// The links of the bold pose cut to the window (ground dashed, multi-point links as
+/// polygons filled at opacity `fill`), then the ground pivots inside it.
+pub(super) fn draw_bold_pose(
+    plot: &Plot,
+    m: &Mechanism,
+    pose: &[(f64, f64)],
+    window: Window,
+    fill: f64,
+    color: impl Fn(&str, usize) -> RGBColor,
+) -> DrawResult {
+    let (x, y) = window;
+    for (index, link) in m.links().iter().enumerate() {
+        let pts = link_points(link, pose);
+        let color = color(&link.name, index);
+        if link.name == "ground" {
+            for piece in clip(&outline(&pts), x, y) {
+                plot.draw(&DashedPathElement::new(piece, 6, 4, GREY.stroke_width(1)))?;
+            }
+            continue;
+        }
+        if pts.len() > 2 {
+            let mut ring = outline(&pts);
+            ring.pop();
+            let cut = clip_polygon(&ring, x, y);
+            if cut.len() > 2 {
+                plot.draw(&Polygon::new(cut, color.mix(fill).filled()))?;
+            }
+        }
+        draw_clipped(plot, &outline(&pts), window, color.stroke_width(3))?;
+    }
+    for i in (0..m.point_count()).filter(|&i| is_fixed(m, i)) {
+        if let Some(&p) = pose.get(i).filter(|&&p| in_window(window, p)) {
+            draw_ground_pivot(plot, p)?;
+        }
+    }
+    Ok(())
+}
+
+/// The joints of a pose where `show` holds: white discs ringed in ink.
+pub(super) fn draw_joints(
+    plot: &Plot,
+    pose: &[(f64, f64)],
+    show: impl Fn((f64, f64)) -> bool,
+) -> DrawResult {
+    for &p in pose.iter().filter(|&&p| show(p)) {
+        plot.draw(&(EmptyElement::at(p) + Circle::new((0, 0), 4, WHITE.filled())))?;
+        plot.draw(&(EmptyElement::at(p) + Circle::new((0, 0), 4, INK.stroke_width(2))))?;
+    }
+    Ok(())
+}
+
 /// A joint's name (or the names of joints drawn on one spot) and where it goes.
 pub(super) struct JointLabel {
     /// The joint, mm.
@@ -420,6 +562,82 @@ where
         .bold_line_style(RGBColor(225, 225, 225))
         .draw()?;
     Ok(())
+}
+
+/// Where to anchor a note beside a point at `x` of an axis running 0 to `end`.
+pub(super) fn hpos_in(x: f64, end: f64) -> (HPos, i32) {
+    let t = if end > 0.0 { x / end } else { 0.5 };
+    if t < 0.14 {
+        (HPos::Left, 6)
+    } else if t > 0.86 {
+        (HPos::Right, -6)
+    } else {
+        (HPos::Center, 0)
+    }
+}
+
+/// Runs drawn dashed.
+pub(super) fn draw_dashed<X>(chart: &mut Chart<X>, runs: &[Run], style: ShapeStyle) -> DrawResult
+where
+    X: Ranged<ValueType = f64>,
+{
+    for run in runs {
+        chart.draw_series([DashedPathElement::new(run.iter().copied(), 7, 4, style)])?;
+    }
+    Ok(())
+}
+
+/// Runs drawn as lines, the first with `label` in the legend.
+pub(super) fn draw_line<X>(
+    chart: &mut Chart<X>,
+    runs: &[Run],
+    style: ShapeStyle,
+    label: Option<String>,
+) -> DrawResult
+where
+    X: Ranged<ValueType = f64>,
+{
+    for (k, run) in runs.iter().enumerate() {
+        let series = chart.draw_series(LineSeries::new(run.iter().copied(), style))?;
+        if k == 0 {
+            if let Some(label) = &label {
+                series
+                    .label(label.clone())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The chart of a transmission angle against crank angle over `y` (deg), with the allowed
+/// `window` (deg) shaded and its limits drawn.
+pub(super) fn transmission_chart<'a, 'b>(
+    area: &'a Area<'b>,
+    y: (f64, f64),
+    window: (f64, f64),
+) -> Result<Chart<'a, 'b, CrankAxis>, Box<dyn std::error::Error>> {
+    let mut chart = ChartBuilder::on(area)
+        .x_label_area_size(X_LABEL_AREA)
+        .y_label_area_size(Y_LABEL_AREA)
+        .build_cartesian_2d(CrankAxis, y.0..y.1)?;
+    mesh(&mut chart, "crank angle (deg)", "transmission angle (deg)")?;
+    let band = (window.0.max(y.0), window.1.min(y.1));
+    if band.0 < band.1 {
+        chart.draw_series([Rectangle::new(
+            [(0.0, band.0), (360.0, band.1)],
+            BAND.mix(0.12).filled(),
+        )])?;
+    }
+    for limit in [window.0, window.1] {
+        if limit >= y.0 && limit <= y.1 {
+            chart.draw_series(LineSeries::new(
+                [(0.0, limit), (360.0, limit)],
+                BAND.stroke_width(2),
+            ))?;
+        }
+    }
+    Ok(chart)
 }
 
 pub(super) fn draw_runs<X>(

@@ -364,3 +364,38 @@ pub fn plots(out: &mut String, plots: &[(&str, &str)]) -> std::fmt::Result {
     }
     Ok(())
 }
+
+/// Plots of a report's last section, in order: (file, caption). The mechanism, the nominal
+/// mechanism (only with a search), `signals`, the transmission angle, the animation, and the
+/// convergence (only with a search).
+pub fn plot_list(
+    has_search: bool,
+    signals: (&'static str, &'static str),
+) -> Vec<(&'static str, &'static str)> {
+    let mut v = vec![("mechanism.svg", "Mechanism")];
+    if has_search {
+        v.push(("mechanism_nominal.svg", "Nominal mechanism"));
+    }
+    v.push(signals);
+    v.push(("transmission_angle.svg", "Transmission angle"));
+    v.push(("animation.svg", "Animation of one cycle"));
+    if has_search {
+        v.push(("convergence.svg", "Convergence"));
+    }
+    v
+}
+
+/// The name of a dyad's branch.
+pub fn branch(b: crate::linkage::Branch) -> &'static str {
+    match b {
+        crate::linkage::Branch::Left => "left",
+        crate::linkage::Branch::Right => "right",
+    }
+}
+
+/// The text `write` writes (writing to a String cannot fail).
+pub fn written(write: impl FnOnce(&mut String) -> std::fmt::Result) -> String {
+    let mut out = String::new();
+    let _ = write(&mut out);
+    out
+}

@@ -5,10 +5,12 @@
 use super::curves::{self, bounds, padded, Curves};
 use super::plot::{
     annotate, draw_ground_pivot, draw_joint_labels, draw_runs, font, is_fixed, legend, mesh,
-    note_hpos, outline, render, titled, CrankAxis, BAND, BEST, COUPLER, CRANK, GREY, INK,
-    LIGHT_GREY, MARGIN, NOMINAL, OTHER_LINKS, ROCKER, TIP_PATH, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
+    note_hpos, outline, render, titled, CrankAxis, BEST, COUPLER, CRANK, GREY, LIGHT_GREY, MARGIN,
+    NOMINAL, OTHER_LINKS, ROCKER, TIP_PATH, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
 };
-use super::plot::{Chart, DrawResult};
+use super::plot::{
+    draw_joints, equal_height, equal_scale, mm_mesh, transmission_chart, Chart, DrawResult,
+};
 use super::ReportError;
 use crate::evaluate::FourBarEvaluation;
 use plotters::element::DashedPathElement;
@@ -100,11 +102,10 @@ pub fn mechanism(
     let (x0, x1) = padded(xs, 0.1);
     let (y0, y1) = padded(ys, 0.1);
     // Room below for the ground symbols.
-    let (mut x0, mut x1, mut y0, mut y1) = (x0, x1, y0 - 0.04 * (y1 - y0), y1);
+    let (y0, y1) = (y0 - 0.04 * (y1 - y0), y1);
 
-    let plot_w = f64::from(WIDTH - 2 * MARGIN - Y_LABEL_AREA);
     let overhead = 70.0 + f64::from(MARGIN + X_LABEL_AREA);
-    let height = (plot_w * (y1 - y0) / (x1 - x0) + overhead).clamp(420.0, 1100.0) as u32;
+    let height = equal_height((x0, x1), (y0, y1), overhead);
 
     let subtitle = format!(
         "bold: {bold_note}; faint: every 45° of crank; {}: path of the wing-spar point T, \
@@ -113,27 +114,13 @@ pub fn mechanism(
     );
     render(file, (WIDTH, height), |root| {
         let area = titled(root, title, &subtitle)?;
-        let (w, h) = area.dim_in_pixel();
-        let pw = f64::from(w.saturating_sub(Y_LABEL_AREA).max(1));
-        let ph = f64::from(h.saturating_sub(X_LABEL_AREA).max(1));
         // Equal scale: widen whichever axis has fewer mm per pixel.
-        let scale = ((x1 - x0) / pw).max((y1 - y0) / ph);
-        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
-        (x0, x1) = (cx - 0.5 * scale * pw, cx + 0.5 * scale * pw);
-        (y0, y1) = (cy - 0.5 * scale * ph, cy + 0.5 * scale * ph);
+        let (x, y, scale) = equal_scale(area.dim_in_pixel(), (x0, x1), (y0, y1));
         let mut chart = ChartBuilder::on(&area)
             .x_label_area_size(X_LABEL_AREA)
             .y_label_area_size(Y_LABEL_AREA)
-            .build_cartesian_2d(x0..x1, y0..y1)?;
-        chart
-            .configure_mesh()
-            .x_desc("x (mm)")
-            .y_desc("y (mm)")
-            .label_style(font(13.0))
-            .axis_desc_style(font(14.0))
-            .light_line_style(RGBColor(240, 240, 240))
-            .bold_line_style(RGBColor(225, 225, 225))
-            .draw()?;
+            .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
+        mm_mesh(&mut chart)?;
         let plot = chart.plotting_area();
 
         // Paths of the moving points.
@@ -211,10 +198,7 @@ pub fn mechanism(
                 )?;
             }
         }
-        for &p in &pose {
-            plot.draw(&(EmptyElement::at(p) + Circle::new((0, 0), 4, WHITE.filled())))?;
-            plot.draw(&(EmptyElement::at(p) + Circle::new((0, 0), 4, INK.stroke_width(2))))?;
-        }
+        draw_joints(plot, &pose, |_| true)?;
         draw_joint_labels(plot, m, &pose, scale, |_| true)?;
         Ok(())
     })
@@ -303,26 +287,7 @@ pub fn transmission_angle(
             window.0, window.1
         );
         let area = titled(root, title, &subtitle)?;
-        let mut chart = ChartBuilder::on(&area)
-            .x_label_area_size(X_LABEL_AREA)
-            .y_label_area_size(Y_LABEL_AREA)
-            .build_cartesian_2d(CrankAxis, y.0..y.1)?;
-        mesh(&mut chart, "crank angle (deg)", "transmission angle (deg)")?;
-        let band = (window.0.max(y.0), window.1.min(y.1));
-        if band.0 < band.1 {
-            chart.draw_series([Rectangle::new(
-                [(0.0, band.0), (360.0, band.1)],
-                BAND.mix(0.12).filled(),
-            )])?;
-        }
-        for limit in [window.0, window.1] {
-            if limit >= y.0 && limit <= y.1 {
-                chart.draw_series(LineSeries::new(
-                    [(0.0, limit), (360.0, limit)],
-                    BAND.stroke_width(2),
-                ))?;
-            }
-        }
+        let mut chart = transmission_chart(&area, y, window)?;
         for s in shown {
             draw_runs(&mut chart, &s.curves.transmission, s.color(), s.label)?;
         }
