@@ -179,14 +179,10 @@ impl Constraint {
     /// The margins of this constraint for a bat wing: the transmission window over both
     /// loops (the others do not apply).
     pub fn bat_wing_margins(&self, a: &BatWingAnalysis) -> Vec<Margin> {
-        let deg = f64::to_degrees;
         match *self {
             Constraint::TransmissionAngle { min_deg, max_deg } => {
                 let (lo, hi) = a.transmission_extremes();
-                vec![
-                    Margin::new("transmission_angle_min", deg(lo) - min_deg, "deg"),
-                    Margin::new("transmission_angle_max", max_deg - deg(hi), "deg"),
-                ]
+                transmission_margins(lo, hi, min_deg, max_deg)
             }
             _ => Vec::new(),
         }
@@ -198,10 +194,7 @@ impl Constraint {
         match *self {
             Constraint::TransmissionAngle { min_deg, max_deg } => {
                 let (lo, hi) = a.transmission_extremes();
-                vec![
-                    Margin::new("transmission_angle_min", deg(lo) - min_deg, "deg"),
-                    Margin::new("transmission_angle_max", max_deg - deg(hi), "deg"),
-                ]
+                transmission_margins(lo, hi, min_deg, max_deg)
             }
             Constraint::FlapUp {
                 target_deg,
@@ -343,18 +336,10 @@ impl Constraint {
                     "mm",
                 )]
             }
-            Constraint::TransmissionAngle { min_deg, max_deg } => vec![
-                Margin::new(
-                    "transmission_angle_min",
-                    deg(analysis.transmission.min.value) - min_deg,
-                    "deg",
-                ),
-                Margin::new(
-                    "transmission_angle_max",
-                    max_deg - deg(analysis.transmission.max.value),
-                    "deg",
-                ),
-            ],
+            Constraint::TransmissionAngle { min_deg, max_deg } => {
+                let t = &analysis.transmission;
+                transmission_margins(t.min.value, t.max.value, min_deg, max_deg)
+            }
             Constraint::ShortestLink { link } => {
                 let next = others(link).fold(f64::INFINITY, f64::min);
                 vec![Margin::new(
@@ -450,6 +435,14 @@ impl Constraint {
             | Constraint::FigureEight { .. } => Vec::new(),
         }
     }
+}
+
+/// The two margins of a transmission-angle window, for extremes `lo` and `hi` (radians).
+fn transmission_margins(lo: f64, hi: f64, min_deg: f64, max_deg: f64) -> Vec<Margin> {
+    vec![
+        Margin::new("transmission_angle_min", lo.to_degrees() - min_deg, "deg"),
+        Margin::new("transmission_angle_max", max_deg - hi.to_degrees(), "deg"),
+    ]
 }
 
 /// How far a closed path is from being a figure-eight whose smaller lobe covers

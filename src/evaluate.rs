@@ -290,15 +290,7 @@ impl Evaluation {
                     fold_downstroke_deg: deg(a.fold_downstroke),
                     transmission_angle_min_deg: deg(lo),
                     transmission_angle_max_deg: deg(hi),
-                    transmission_by_loop: a
-                        .transmission
-                        .iter()
-                        .map(|t| LoopJson {
-                            point: t.point.clone(),
-                            min_deg: deg(t.range.min.value),
-                            max_deg: deg(t.range.max.value),
-                        })
-                        .collect(),
+                    transmission_by_loop: LoopJson::list(&a.transmission),
                     time_ratio: a.time_ratio,
                     downstroke_fraction: a.downstroke_fraction,
                     mirror_error_mm: a.mirror_error * 1e3,
@@ -342,15 +334,7 @@ impl Evaluation {
                     y_p2_range_mm: mm(a.y_p2.max.value - a.y_p2.min.value),
                     transmission_angle_min_deg: deg(lo),
                     transmission_angle_max_deg: deg(hi),
-                    transmission_by_loop: a
-                        .transmission
-                        .iter()
-                        .map(|t| LoopJson {
-                            point: t.point.clone(),
-                            min_deg: deg(t.range.min.value),
-                            max_deg: deg(t.range.max.value),
-                        })
-                        .collect(),
+                    transmission_by_loop: LoopJson::list(&a.transmission),
                     beat_amplitude_deg,
                     crank_phase_deg,
                     crank_angle_mid_downstroke_deg: deg(a.mid_downstroke.crank_angle),
@@ -502,6 +486,19 @@ pub struct LoopJson {
     pub point: String,
     pub min_deg: f64,
     pub max_deg: f64,
+}
+
+impl LoopJson {
+    pub fn list(loops: &[crate::analysis::signals::LoopTransmission]) -> Vec<LoopJson> {
+        loops
+            .iter()
+            .map(|t| LoopJson {
+                point: t.point.clone(),
+                min_deg: t.range.min.value.to_degrees(),
+                max_deg: t.range.max.value.to_degrees(),
+            })
+            .collect()
+    }
 }
 
 /// The wing-tip path's shape.

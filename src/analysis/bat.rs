@@ -12,9 +12,10 @@
 //! reverses its orientation during the turn (then its absolute value has a kink).
 
 use super::extrema::{local_extremum, periodic_range, Extremum, Range, Signal};
-use super::fold::LoopTransmission;
 use super::mobility::mobility;
-use super::signals::{dyad_transmission_key, dyad_transmission_signal, dyads};
+use super::signals::{
+    dyad_transmission_key, dyads, loop_transmissions, transmission_extremes, LoopTransmission,
+};
 use crate::linkage::bat_wing::{twice_signed_area, BatWing, BatWingLinkage};
 use crate::linkage::{cross, CrankDrive, PointId, Pose, Vec2};
 use std::cell::RefCell;
@@ -63,11 +64,7 @@ pub struct BatWingAnalysis {
 impl BatWingAnalysis {
     /// Smallest and largest transmission angle over both loops.
     pub fn transmission_extremes(&self) -> (f64, f64) {
-        self.transmission
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), t| {
-                (lo.min(t.range.min.value), hi.max(t.range.max.value))
-            })
+        transmission_extremes(&self.transmission)
     }
 }
 
@@ -270,16 +267,7 @@ pub fn analyze_bat_wing(
     let y_p2 = periodic_range(&angles, &y_p2, |a| {
         solved(a).map(|pose| coordinate_signal(linkage.p2, 1, &pose))
     });
-    let transmission = loops
-        .iter()
-        .zip(&keys)
-        .map(|(&p, k)| LoopTransmission {
-            point: mechanism.name(p).to_string(),
-            range: periodic_range(&angles, k, |a| {
-                solved(a).and_then(|pose| dyad_transmission_signal(mechanism, p, &pose))
-            }),
-        })
-        .collect();
+    let transmission = loop_transmissions(mechanism, &loops, &angles, &keys, solved);
 
     let mut shape_at = |flap_phase: f64| -> Result<WingShape, String> {
         let angle = wing.crank_angle_at_phase(flap_phase).rem_euclid(TAU);

@@ -2,24 +2,19 @@
 //! wing's fold angle (relative to the inner wing) over each stroke, the transmission angle of
 //! every loop, the mirror symmetry of the two sides, and the shape of the wing-tip path.
 
-use super::extrema::{periodic_range, Extremum, Range};
+use super::extrema::{periodic_range, Extremum};
 use super::figure_eight::{analyze_path, PathShape};
 use super::grashof::GrashofTerms;
 use super::mobility::mobility;
+pub use super::signals::LoopTransmission;
 use super::signals::{
-    dyad_transmission_key, dyad_transmission_signal, dyads, LineAngle, RelativeAngle,
+    dyad_transmission_key, dyads, loop_transmissions, transmission_extremes, LineAngle,
+    RelativeAngle,
 };
 use crate::linkage::fold_wing::FoldWingLinkage;
 use crate::linkage::{CrankDrive, Mechanism, PointId, Pose, Vec2};
 use std::cell::RefCell;
 use std::f64::consts::TAU;
-
-/// The transmission angle range of one loop, named by its dyad point.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LoopTransmission {
-    pub point: String,
-    pub range: Range,
-}
 
 /// Analysis of a folding wing. Angles in radians, lengths in metres; the right wing (side 1).
 #[derive(Debug, Clone, PartialEq)]
@@ -47,11 +42,7 @@ pub struct FoldWingAnalysis {
 impl FoldWingAnalysis {
     /// Smallest and largest transmission angle over every loop.
     pub fn transmission_extremes(&self) -> (f64, f64) {
-        self.transmission
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), t| {
-                (lo.min(t.range.min.value), hi.max(t.range.max.value))
-            })
+        transmission_extremes(&self.transmission)
     }
 }
 
@@ -181,16 +172,7 @@ pub fn analyze_fold_wing(
     let fold_range = periodic_range(&angles, &fold, |a| {
         solved(a).map(|p| signals.fold.signal(&p))
     });
-    let transmission = loops
-        .iter()
-        .zip(&keys)
-        .map(|(&p, k)| LoopTransmission {
-            point: mechanism.name(p).to_string(),
-            range: periodic_range(&angles, k, |a| {
-                solved(a).and_then(|pose| dyad_transmission_signal(mechanism, p, &pose))
-            }),
-        })
-        .collect();
+    let transmission = loop_transmissions(mechanism, &loops, &angles, &keys, solved);
     // Strokes: the downstroke runs from flap up to flap down in the crank's sense. The largest
     // |fold| over a stroke is at one of its two ends (the exact flap-extreme angles, which
     // belong to both strokes) or at an interior extreme of the fold, refined from the samples.

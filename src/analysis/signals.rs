@@ -2,7 +2,7 @@
 //! the direction of a line between two points, the angle between two lines, and the
 //! transmission angle at a dyad.
 
-use super::extrema::Signal;
+use super::extrema::{periodic_range, Range, Signal};
 use crate::linkage::{
     angle_of, cross, direction, line_acceleration, line_rate, pseudo_angle, Mechanism, Placement,
     PointId, Pose, Vec2,
@@ -140,4 +140,41 @@ pub fn dyads(mechanism: &Mechanism) -> Vec<PointId> {
         .map(PointId)
         .filter(|&p| matches!(mechanism.placement(p), Placement::Dyad { .. }))
         .collect()
+}
+
+/// The transmission angle range of one loop, named by its dyad point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoopTransmission {
+    pub point: String,
+    pub range: Range,
+}
+
+/// Each dyad's transmission-angle range over a turn: `keys[k]` are the samples (any increasing
+/// function of the angle) of `loops[k]` at `angles`, refined with the poses `solved` returns.
+pub fn loop_transmissions(
+    mechanism: &Mechanism,
+    loops: &[PointId],
+    angles: &[f64],
+    keys: &[Vec<f64>],
+    solved: impl Fn(f64) -> Option<Pose>,
+) -> Vec<LoopTransmission> {
+    loops
+        .iter()
+        .zip(keys)
+        .map(|(&p, k)| LoopTransmission {
+            point: mechanism.name(p).to_string(),
+            range: periodic_range(angles, k, |a| {
+                solved(a).and_then(|pose| dyad_transmission_signal(mechanism, p, &pose))
+            }),
+        })
+        .collect()
+}
+
+/// Smallest and largest transmission angle over every loop.
+pub fn transmission_extremes(loops: &[LoopTransmission]) -> (f64, f64) {
+    loops
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), t| {
+            (lo.min(t.range.min.value), hi.max(t.range.max.value))
+        })
 }

@@ -3,7 +3,7 @@
 //! rocker. The crank angle is measured counter-clockwise from the ground line O2 -> O4.
 
 use super::mechanism::{DefinitionError, Mechanism, MechanismBuilder, PointId, Pose};
-use super::{angle_of, cross, direction, line_acceleration, line_rate, pseudo_angle, Branch, Vec2};
+use super::{angle_of, direction, line_acceleration, line_rate, pseudo_angle, Branch, Vec2};
 use crate::analysis::extrema::Signal;
 use serde::{Deserialize, Serialize};
 
@@ -205,18 +205,8 @@ impl FourBarLinkage {
 
     /// Transmission angle with its first and second derivatives (from a solved pose).
     pub fn transmission_signal(&self, pose: &Pose) -> Signal {
-        let (x, v, acc) = (&pose.position, &pose.velocity, &pose.acceleration);
-        let (a, b, o4) = (self.a.0, self.b.0, self.o4.0);
-        // mu = +-(angle(B->O4) - angle(B->A)), the sign fixed by the circuit's orientation.
-        let sign = cross(&(x[a] - x[b]), &(x[o4] - x[b])).signum();
-        let rate = line_rate(&x[b], &x[o4], &v[b], &v[o4]) - line_rate(&x[b], &x[a], &v[b], &v[a]);
-        let curvature = line_acceleration(&x[b], &x[o4], &v[b], &v[o4], &acc[b], &acc[o4])
-            - line_acceleration(&x[b], &x[a], &v[b], &v[a], &acc[b], &acc[a]);
-        Signal {
-            value: self.transmission_angle(x),
-            rate: sign * rate,
-            curvature: sign * curvature,
-        }
+        crate::analysis::signals::dyad_transmission_signal(&self.mechanism, self.b, pose)
+            .expect("B is the four-bar's dyad")
     }
 
     /// The spar O4 -> T in the frame of the reference direction.
