@@ -5,11 +5,14 @@
 //! [`evaluate`] (one design, everything about it) -> [`optimize`] (design search) ->
 //! [`report`] (Markdown, SVG, JSON). See ARCHITECTURE.md.
 
+pub mod aero;
 pub mod analysis;
 pub mod cli;
 pub mod constraints;
+pub mod dynamics;
 pub mod evaluate;
 pub mod linkage;
 pub mod optimize;
 pub mod problem;
 pub mod report;
+pub mod synthesis;

@@ -4,6 +4,7 @@
 //! exactly and an infeasible design is never reported as feasible.
 
 pub mod drivers;
+pub mod gpso;
 pub mod history;
 pub mod landing;
 pub mod merit;
