@@ -116,6 +116,11 @@ pub fn evaluate(
                 analysis,
             })
         }
+        MechanismSpec::Linkage(_) => {
+            return Err(EvaluationError::Definition(
+                "PENDING linkage evaluation".into(),
+            ))
+        }
     };
     let margins = constraints
         .iter()
@@ -146,6 +151,7 @@ pub fn assembly_slack_mm(spec: &MechanismSpec, steps: usize) -> f64 {
             Ok(linkage) => (linkage.mechanism, None),
             Err(_) => return f64::NEG_INFINITY,
         },
+        MechanismSpec::Linkage(_) => return f64::NEG_INFINITY,
         MechanismSpec::BatWing(bat) => {
             let wing = bat.to_bat_wing();
             match wing.linkage() {

@@ -192,7 +192,7 @@ proptest! {
             visited += 1;
             check_lengths(&bar, &linkage, p, &format!("sweep step {k}, crank angle {angle}"));
         })
-        .map_err(|(angle, e)| TestCaseError::fail(m.describe(&e, angle)))?;
+        .map_err(|lock| TestCaseError::fail(m.describe_lock(&lock)))?;
         prop_assert_eq!(visited, STEPS);
         for k in 0..STEPS {
             let angle = TAU * k as f64 / STEPS as f64;

@@ -145,7 +145,7 @@ pub fn analyze_bat_wing(
                 keys[k].push(dyad_transmission_key(mechanism, p, x));
             }
         })
-        .map_err(|(angle, e)| mechanism.describe(&e, angle))?;
+        .map_err(|lock| mechanism.describe_lock(&lock))?;
     // Every sample closing does not rule out a gap between samples: the drive loop's crank
     // must be able to turn fully.
     let drive = wing.drive_loop().class();

@@ -64,7 +64,7 @@ pub fn analyze_four_bar(
             transmission.push(linkage.transmission_key(position));
             joint_x.push(position[b].x);
         })
-        .map_err(|(angle, e)| AnalysisError::NotAssembled(mechanism.describe(&e, angle)))?;
+        .map_err(|lock| AnalysisError::NotAssembled(mechanism.describe_lock(&lock)))?;
     if !grashof.input_turns_fully() {
         // The samples all closed, yet the crank cannot turn fully: the gap lies between samples.
         return Err(AnalysisError::NotAssembled(format!(

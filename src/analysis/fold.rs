@@ -157,7 +157,7 @@ pub fn analyze_fold_wing(
                 mirror_error = mirror_error.max((x[l.0] - m).norm());
             }
         })
-        .map_err(|(angle, e)| mechanism.describe(&e, angle))?;
+        .map_err(|lock| mechanism.describe_lock(&lock))?;
     let pose = RefCell::new(Pose::default());
     let solved = |angle: f64| {
         let mut pose = pose.borrow_mut();

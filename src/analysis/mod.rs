@@ -8,6 +8,7 @@ pub mod figure_eight;
 pub mod flapping;
 pub mod fold;
 pub mod grashof;
+pub mod linkage;
 pub mod mobility;
 pub mod signals;
 

@@ -149,6 +149,29 @@ pub struct LoopTransmission {
     pub range: Range,
 }
 
+/// A transmission angle within this of 0 or pi (radians) is a toggle: the dyad's two links are
+/// collinear, its velocity is undefined there, and the mechanism could switch branch.
+pub const TOGGLE_TOLERANCE: f64 = 1e-6;
+
+impl LoopTransmission {
+    /// The loop's closest approach to a toggle over the turn: how far its transmission angle
+    /// stays from 0 or pi (radians) and at which crank angle it comes closest.
+    pub fn toggle_clearance(&self) -> (f64, f64) {
+        let (low, high) = (&self.range.min, &self.range.max);
+        if low.value <= std::f64::consts::PI - high.value {
+            (low.value, low.angle)
+        } else {
+            (std::f64::consts::PI - high.value, high.angle)
+        }
+    }
+
+    /// The crank angle at which the loop passes through a toggle, if it does.
+    pub fn toggle(&self) -> Option<f64> {
+        let (clearance, angle) = self.toggle_clearance();
+        (clearance <= TOGGLE_TOLERANCE).then_some(angle)
+    }
+}
+
 /// Each dyad's transmission-angle range over a turn: `keys[k]` are the samples (any increasing
 /// function of the angle) of `loops[k]` at `angles`, refined with the poses `solved` returns.
 pub fn loop_transmissions(
@@ -177,4 +200,83 @@ pub fn transmission_extremes(loops: &[LoopTransmission]) -> (f64, f64) {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), t| {
             (lo.min(t.range.min.value), hi.max(t.range.max.value))
         })
+}
+
+/// A dyad closed between a crank pin and a ground point makes a four-bar loop with the crank;
+/// samples that all close can still miss a gap between them when that four-bar's crank cannot
+/// turn fully. Returns a message for the first such loop.
+pub fn crank_loops_turn_fully(mechanism: &Mechanism) -> Option<String> {
+    use crate::linkage::Placement::{Crank, Fixed};
+    for p in dyads(mechanism) {
+        let Placement::Dyad {
+            first,
+            first_length,
+            second,
+            second_length,
+            ..
+        } = *mechanism.placement(p)
+        else {
+            continue;
+        };
+        // The crank pin and its link, then the ground point and its link, in either order.
+        let (pin, pin_link, ground, ground_link) =
+            match (mechanism.placement(first), mechanism.placement(second)) {
+                (Crank { .. }, Fixed(_)) => (first, first_length, second, second_length),
+                (Fixed(_), Crank { .. }) => (second, second_length, first, first_length),
+                _ => continue,
+            };
+        let (
+            Crank {
+                pivot,
+                radius,
+                ratio,
+                phase,
+            },
+            Fixed(ground_at),
+        ) = (mechanism.placement(pin), mechanism.placement(ground))
+        else {
+            continue;
+        };
+        let Fixed(pivot_at) = *mechanism.placement(*pivot) else {
+            continue;
+        };
+        let ground_length = (ground_at - pivot_at).norm();
+        let terms = super::GrashofTerms::new(*radius, pin_link, ground_link, ground_length);
+        if terms.class() == super::GrashofClass::ChangePoint {
+            // The dyad's links fall in line when the pin is farthest from the ground point or
+            // nearest to it, whichever distance equals their sum or difference.
+            let far = ground_length + radius;
+            let near = (ground_length - radius).abs();
+            let collinear = [pin_link + ground_link, (pin_link - ground_link).abs()];
+            let gap = |d: f64| {
+                collinear
+                    .iter()
+                    .map(|c| (c - d).abs())
+                    .fold(f64::MAX, f64::min)
+            };
+            let away = super::super::linkage::angle_of(&(pivot_at - ground_at));
+            let direction = if gap(far) <= gap(near) {
+                away
+            } else {
+                away + std::f64::consts::PI
+            };
+            let crank_angle = ((direction - phase) / ratio).rem_euclid(TAU / ratio.abs());
+            return Some(format!(
+                "the crank {} passes a toggle at crank angle {:.2} deg: the loop closed at {} \
+                 forms a change-point four-bar, whose dyad can switch branch there",
+                mechanism.name(pin),
+                crank_angle.to_degrees(),
+                mechanism.name(p)
+            ));
+        }
+        if !terms.class().input_turns_fully() {
+            return Some(format!(
+                "the crank {} cannot turn fully: the loop closed at {} forms a {} four-bar",
+                mechanism.name(pin),
+                mechanism.name(p),
+                terms.class()
+            ));
+        }
+    }
+    None
 }

@@ -148,6 +148,43 @@ impl Mechanism {
         }
     }
 
+    /// A one-line description of where a sweep stopped: the lock position and the link that
+    /// cannot reach past it when one was bracketed, else the failing sample.
+    pub fn describe_lock(&self, lock: &Lock) -> String {
+        match lock.onset {
+            Some((onset, error)) => format!(
+                "point {} locks at crank angle {:.4} deg and the crank cannot turn past it ({})",
+                self.name(error.point),
+                onset.to_degrees(),
+                self.describe(&lock.error, lock.sample_angle)
+            ),
+            None => self.describe(&lock.error, lock.sample_angle),
+        }
+    }
+
+    /// The lock position between crank angle `assembles` (which does) and `fails` (which does
+    /// not, with `error`), by bisection to [`LOCK_TOLERANCE`]: the last angle that assembles,
+    /// and the error just past it.
+    pub fn lock_onset(
+        &self,
+        mut assembles: f64,
+        mut fails: f64,
+        mut error: AssemblyError,
+    ) -> (f64, AssemblyError) {
+        let mut position = vec![Vec2::zeros(); self.point_count()];
+        while (fails - assembles).abs() > LOCK_TOLERANCE {
+            let middle = 0.5 * (assembles + fails);
+            match self.solve_positions(middle, &mut position) {
+                Ok(()) => assembles = middle,
+                Err(e) => {
+                    fails = middle;
+                    error = e;
+                }
+            }
+        }
+        (assembles, error)
+    }
+
     /// Place every point at `crank_angle`, writing into `position` (length `point_count`).
     #[inline]
     pub fn solve_positions(
@@ -330,7 +367,7 @@ impl Mechanism {
         &self,
         steps: usize,
         mut visit: impl FnMut(usize, f64, &[Vec2]),
-    ) -> Result<(), (f64, AssemblyError)> {
+    ) -> Result<(), Lock> {
         let n = self.point_count();
         let mut position = vec![Vec2::zeros(); n];
         let delta = TAU / steps as f64;
@@ -358,13 +395,16 @@ impl Mechanism {
                 }
                 let here = current[i];
                 position[i] = self.place_with(i, |_, _| here, &position).map_err(|f| {
-                    (
-                        angle,
-                        AssemblyError {
-                            point: PointId(i),
-                            failure: AssemblyFailure::Unreachable(f),
-                        },
-                    )
+                    let error = AssemblyError {
+                        point: PointId(i),
+                        failure: AssemblyFailure::Unreachable(f),
+                    };
+                    let onset = (k > 0).then(|| self.lock_onset(angle - delta, angle, error));
+                    Lock {
+                        sample_angle: angle,
+                        error,
+                        onset,
+                    }
                 })?;
             }
             visit(k, angle, &position);
@@ -372,6 +412,21 @@ impl Mechanism {
         Ok(())
     }
 }
+
+/// Where a sweep over a turn stopped: the first sampled crank angle at which the mechanism
+/// cannot be assembled, why, and, when the sample before it assembled, the crank angle between
+/// the two where it locks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lock {
+    pub sample_angle: f64,
+    pub error: AssemblyError,
+    /// The lock position: the last crank angle that assembles (to [`LOCK_TOLERANCE`]), and why
+    /// the mechanism cannot pass it.
+    pub onset: Option<(f64, AssemblyError)>,
+}
+
+/// How closely [`Mechanism::lock_onset`] brackets a lock position, radians of crank angle.
+pub const LOCK_TOLERANCE: f64 = 1e-12;
 
 /// Steps between exact re-evaluations of crank directions in [`Mechanism::sweep_positions`]
 /// (the rotation recurrence drifts by about 1e-16 per step in between).

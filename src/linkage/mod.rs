@@ -13,7 +13,7 @@ pub mod mechanism;
 
 pub use cycle::{CrankDrive, Cycle};
 pub use dyad::Branch;
-pub use mechanism::{AssemblyError, Mechanism, MechanismBuilder, Placement, PointId, Pose};
+pub use mechanism::{AssemblyError, Lock, Mechanism, MechanismBuilder, Placement, PointId, Pose};
 
 /// Planar vector, metres (or metres per second, per second squared).
 pub type Vec2 = nalgebra::Vector2<f64>;

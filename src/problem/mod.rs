@@ -4,10 +4,12 @@
 
 pub mod bat_wing;
 pub mod fold_wing;
+pub mod linkage;
 pub mod location;
 
 pub use bat_wing::BatWingSpec;
 pub use fold_wing::FoldWingSpec;
+pub use linkage::LinkageSpec;
 
 use crate::constraints::Constraint;
 use crate::linkage::fourbar::{AttachedPoint, Circuit, FourBar};
@@ -50,6 +52,8 @@ pub enum MechanismSpec {
     FourBar(FourBarSpec),
     FoldWing(FoldWingSpec),
     BatWing(BatWingSpec),
+    /// Any linkage, written point by point.
+    Linkage(LinkageSpec),
 }
 
 /// A four-bar flapping linkage, file units.
@@ -423,6 +427,7 @@ impl MechanismSpec {
             MechanismSpec::FourBar(spec) => spec.validate(),
             MechanismSpec::FoldWing(spec) => spec.validate(),
             MechanismSpec::BatWing(spec) => spec.validate(),
+            MechanismSpec::Linkage(spec) => spec.validate(),
         }
     }
 
@@ -432,6 +437,19 @@ impl MechanismSpec {
             MechanismSpec::FourBar(_) => &FourBarSpec::PARAMETERS,
             MechanismSpec::FoldWing(_) => &FoldWingSpec::PARAMETERS,
             MechanismSpec::BatWing(_) => &BatWingSpec::PARAMETERS,
+            MechanismSpec::Linkage(_) => &[],
+        }
+    }
+
+    /// Names of the keys a design variable may set.
+    pub fn parameter_keys(&self) -> Vec<String> {
+        match self {
+            MechanismSpec::Linkage(spec) => spec.parameter_names(),
+            _ => self
+                .parameter_names()
+                .iter()
+                .map(|k| k.to_string())
+                .collect(),
         }
     }
 
@@ -441,6 +459,7 @@ impl MechanismSpec {
             MechanismSpec::FourBar(spec) => spec.parameter(name),
             MechanismSpec::FoldWing(spec) => spec.parameter(name),
             MechanismSpec::BatWing(spec) => spec.parameter(name),
+            MechanismSpec::Linkage(spec) => spec.parameter(name),
         }
     }
 
@@ -462,6 +481,11 @@ impl MechanismSpec {
                 *s.parameter_mut(name)? = value;
                 Some(MechanismSpec::BatWing(s))
             }
+            MechanismSpec::Linkage(spec) => {
+                let mut s = spec.clone();
+                *s.parameter_mut(name)? = value;
+                Some(MechanismSpec::Linkage(s))
+            }
         }
     }
 
@@ -470,6 +494,7 @@ impl MechanismSpec {
             MechanismSpec::FourBar(_) => "four_bar",
             MechanismSpec::FoldWing(_) => "fold_wing",
             MechanismSpec::BatWing(_) => "bat_wing",
+            MechanismSpec::Linkage(_) => "linkage",
         }
     }
 }
@@ -590,6 +615,14 @@ impl OptimizeSpec {
                 ),
             ));
         }
+        if let MechanismSpec::Linkage(linkage) = mechanism {
+            if self.objective == Objective::MaximizeFlapRange && linkage.wing.is_none() {
+                return Err(field(
+                    "optimize.objective",
+                    "a flap range needs a wing line (mechanism.wing = { from = ..., to = ... })",
+                ));
+            }
+        }
         if self.variables.is_empty() {
             return Err(field(
                 "optimize.variables",
@@ -604,7 +637,7 @@ impl OptimizeSpec {
                     format!(
                         "unknown design variable '{}' (one of: {})",
                         v.name,
-                        mechanism.parameter_names().join(", ")
+                        mechanism.parameter_keys().join(", ")
                     ),
                 ));
             }
