@@ -50,10 +50,19 @@ pub enum Mode {
 /// A nominal design that cannot be built or assembled over the full cycle is reported as an
 /// error of the file's `mechanism` table, with that table's line.
 pub fn study(path: &Path, mode: Mode) -> Result<Study, CliError> {
+    study_with_progress(path, mode, None)
+}
+
+/// [`study`], telling `progress` how a design search goes.
+pub fn study_with_progress(
+    path: &Path,
+    mode: Mode,
+    progress: Option<&dyn Fn(&crate::optimize::Progress)>,
+) -> Result<Study, CliError> {
     let (problem, text) = Problem::load_with_source(path)?;
     let result = match mode {
         Mode::Analyze => Study::analyze(&problem),
-        Mode::Run => Study::run(&problem),
+        Mode::Run => Study::run_with_progress(&problem, progress),
     };
     result.map_err(|e| CliError::Problem(nominal_error(path, &text, &e)))
 }
@@ -337,6 +346,46 @@ pub fn install_panic_hook() {
         eprintln!("error: internal error{place}: {}", one_line(&message));
         std::process::exit(2);
     }));
+}
+
+/// A progress line on standard error while a search runs: evaluations, the best feasible
+/// objective so far and the elapsed time. Hidden unless standard error is a terminal.
+pub struct ProgressLine {
+    bar: indicatif::ProgressBar,
+}
+
+impl ProgressLine {
+    /// A line on standard error when it is a terminal, else `None` (nothing is drawn).
+    pub fn on_terminal() -> Option<ProgressLine> {
+        use std::io::IsTerminal;
+        if !std::io::stderr().is_terminal() {
+            return None;
+        }
+        let bar = indicatif::ProgressBar::new_spinner();
+        let style = indicatif::ProgressStyle::with_template("{spinner} {elapsed_precise} {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner());
+        bar.set_style(style);
+        bar.enable_steady_tick(std::time::Duration::from_millis(120));
+        Some(ProgressLine { bar })
+    }
+
+    /// Show how far the search has come.
+    pub fn update(&self, progress: &crate::optimize::Progress) {
+        let best = progress
+            .best_feasible
+            .map_or("no feasible design yet".to_string(), |b| {
+                format!("best feasible objective {b:.4}")
+            });
+        self.bar.set_message(format!(
+            "searching: {} evaluations, {best}",
+            progress.evaluations
+        ));
+    }
+
+    /// Remove the line.
+    pub fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
 }
 
 #[cfg(test)]

@@ -83,7 +83,19 @@ fn execute(command: Command) -> Result<(), CliError> {
             }
         }
         Command::Run { file, out, quiet } => {
-            let study = cli::study(&file, Mode::Run)?;
+            let line = (!quiet).then(cli::ProgressLine::on_terminal).flatten();
+            let update = |p: &flapsynth::optimize::Progress| {
+                if let Some(line) = &line {
+                    line.update(p);
+                }
+            };
+            let progress: Option<&dyn Fn(&flapsynth::optimize::Progress)> =
+                line.as_ref().map(|_| &update as _);
+            let study = cli::study_with_progress(&file, Mode::Run, progress);
+            if let Some(line) = &line {
+                line.finish();
+            }
+            let study = study?;
             let folder = cli::write_report(&study, &out)?;
             if !quiet {
                 writeln!(stdout, "{}", cli::run_line(&study, &folder))?;

@@ -25,6 +25,8 @@ pub struct LinkageSignals {
 /// Flap figures of a linkage's wing line, radians.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WingFlap {
+    /// The spar's direction, measured on a branch cut opposite its direction at crank angle 0.
+    pub line: LineAngle,
     /// Highest direction of the spar above horizontal.
     pub up: Extremum,
     /// Lowest, as a positive depth below horizontal.
@@ -129,6 +131,7 @@ pub fn analyze_linkage(
         let downstroke = (range.min.angle - range.max.angle).rem_euclid(TAU);
         let upstroke = TAU - downstroke;
         WingFlap {
+            line: w,
             up: range.max,
             down: Extremum {
                 angle: range.min.angle,

@@ -1,2 +1,386 @@
 //! Crank torque and power from the loads on the wings, carried through the linkage by virtual
-//! work, and the sizing of a torsion spring at the wing root.
+//! work, and the sizing of a torsion spring at the wing root ([`spring`]).
+//!
+//! Each wing the linkage carries is described over one crank turn, at `N` equally spaced crank
+//! angles and a constant crank speed `omega` (so sample `k` is at time `k / (N f)`), by its
+//! flap angle `theta`, its velocity ratio `d theta / d phi`, its angular acceleration and the
+//! aerodynamic moment about its flap axis. A wing's flap angle is measured positive up about
+//! its own axis, so the mirrored sides of a two-winged linkage are described alike. The crank
+//! torque that keeps the crank at constant speed is, by virtual work,
+//!
+//! ```text
+//! tau_k = sum_w (I_w theta''_w,k - M_aero,w,k - M_g,w,k) (d theta_w / d phi)_k,
+//! M_g = -m g r_cg cos(theta)
+//! ```
+//!
+//! (`m r_cg` is the wing's mass first moment about its axis). Each of the three terms can be
+//! switched off and is reported separately. The crank power is `P_k = tau_k omega`; because
+//! the samples are equally spaced in time over a whole period, a mean over samples is a mean
+//! over time.
+
+pub mod spring;
+
+use crate::analysis::extrema::Signal;
+use std::f64::consts::TAU;
+use thiserror::Error;
+
+/// Standard gravity, m/s^2.
+pub const STANDARD_GRAVITY: f64 = 9.80665;
+
+/// One wing driven by the linkage, sampled at the crank angles of one turn.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WingDrive {
+    /// Flap angle theta, radians, positive up.
+    pub angle: Vec<f64>,
+    /// Velocity ratio d theta / d phi (per radian of crank angle).
+    pub ratio: Vec<f64>,
+    /// Angular acceleration theta'', rad/s^2.
+    pub acceleration: Vec<f64>,
+    /// Aerodynamic moment about the flap axis, N m, positive in +theta.
+    pub aero_moment: Vec<f64>,
+    /// Moment of inertia about the flap axis, kg m^2.
+    pub inertia: f64,
+    /// Mass first moment `m r_cg` about the flap axis, kg m (the centre of mass lies along
+    /// the wing at distance `r_cg` from the axis).
+    pub mass_moment: f64,
+}
+
+impl WingDrive {
+    /// A wing from its flap signal at each sample (value, rate and curvature with respect to
+    /// crank angle, as the linkage's signals give them) at steady crank speed `crank_speed`
+    /// (rad/s): `theta'' = curvature * omega^2`. The aerodynamic moment starts at zero.
+    pub fn from_signals(
+        signals: &[Signal],
+        crank_speed: f64,
+        inertia: f64,
+        mass_moment: f64,
+    ) -> WingDrive {
+        let omega2 = crank_speed * crank_speed;
+        WingDrive {
+            angle: signals.iter().map(|s| s.value).collect(),
+            ratio: signals.iter().map(|s| s.rate).collect(),
+            acceleration: signals.iter().map(|s| s.curvature * omega2).collect(),
+            aero_moment: vec![0.0; signals.len()],
+            inertia,
+            mass_moment,
+        }
+    }
+
+    /// Flap angular velocity `theta' = ratio * omega` at each sample, rad/s.
+    pub fn velocity(&self, crank_speed: f64) -> Vec<f64> {
+        self.ratio.iter().map(|r| r * crank_speed).collect()
+    }
+
+    /// Gravity moment about the flap axis at each sample, `-m g r_cg cos(theta)`, N m.
+    pub fn gravity_moment(&self) -> Vec<f64> {
+        self.angle
+            .iter()
+            .map(|t| -self.mass_moment * STANDARD_GRAVITY * t.cos())
+            .collect()
+    }
+
+    fn validate(&self, wing: usize, expected: usize) -> Result<(), DynamicsError> {
+        let fields: [(&'static str, &[f64]); 4] = [
+            ("angle", &self.angle),
+            ("ratio", &self.ratio),
+            ("acceleration", &self.acceleration),
+            ("aero_moment", &self.aero_moment),
+        ];
+        for (field, values) in fields {
+            if values.len() != expected {
+                return Err(DynamicsError::LengthMismatch {
+                    wing,
+                    field,
+                    found: values.len(),
+                    expected,
+                });
+            }
+            if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+                return Err(DynamicsError::NotFinite {
+                    wing,
+                    field,
+                    index: Some(index),
+                });
+            }
+        }
+        if !self.inertia.is_finite() || !self.mass_moment.is_finite() {
+            let field = if self.inertia.is_finite() {
+                "mass_moment"
+            } else {
+                "inertia"
+            };
+            return Err(DynamicsError::NotFinite {
+                wing,
+                field,
+                index: None,
+            });
+        }
+        if self.inertia < 0.0 {
+            return Err(DynamicsError::NegativeInertia {
+                wing,
+                inertia: self.inertia,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Which load terms enter the crank torque.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Terms {
+    pub aero: bool,
+    pub inertia: bool,
+    pub gravity: bool,
+}
+
+impl Terms {
+    pub const ALL: Terms = Terms {
+        aero: true,
+        inertia: true,
+        gravity: true,
+    };
+    pub const AERO: Terms = Terms {
+        aero: true,
+        inertia: false,
+        gravity: false,
+    };
+    pub const INERTIA: Terms = Terms {
+        aero: false,
+        inertia: true,
+        gravity: false,
+    };
+    pub const GRAVITY: Terms = Terms {
+        aero: false,
+        inertia: false,
+        gravity: true,
+    };
+}
+
+/// Why crank or motor loads cannot be computed.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum DynamicsError {
+    #[error("no samples: at least one wing sampled at one crank angle or more is needed")]
+    NoSamples,
+    #[error("wing {wing}: {field} has {found} samples, expected {expected}")]
+    LengthMismatch {
+        wing: usize,
+        field: &'static str,
+        found: usize,
+        expected: usize,
+    },
+    #[error("wing {wing}: {field} is not finite{}", .index.map(|i| format!(" at sample {i}")).unwrap_or_default())]
+    NotFinite {
+        wing: usize,
+        field: &'static str,
+        index: Option<usize>,
+    },
+    #[error("wing {wing}: moment of inertia {inertia} kg m^2 is negative")]
+    NegativeInertia { wing: usize, inertia: f64 },
+    #[error("crank speed {0} rad/s must be finite and non-zero")]
+    CrankSpeed(f64),
+    #[error("gear ratio {0} must be finite and positive")]
+    GearRatio(f64),
+    #[error("gear efficiency {0} must be in (0, 1]")]
+    Efficiency(f64),
+}
+
+/// Crank torque over one turn, total and by term (N m, positive driving the crank in +phi),
+/// at constant crank speed. A term that was switched off is all zeros.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CrankLoads {
+    /// rad/s, counter-clockwise positive.
+    pub crank_speed: f64,
+    pub terms: Terms,
+    pub aero: Vec<f64>,
+    pub inertia: Vec<f64>,
+    pub gravity: Vec<f64>,
+    pub total: Vec<f64>,
+}
+
+/// Crank torque by virtual work over the samples of one turn (see the module notes).
+pub fn crank_torque(
+    wings: &[WingDrive],
+    crank_speed: f64,
+    terms: Terms,
+) -> Result<CrankLoads, DynamicsError> {
+    if !crank_speed.is_finite() || crank_speed == 0.0 {
+        return Err(DynamicsError::CrankSpeed(crank_speed));
+    }
+    let steps = wings.first().map_or(0, |w| w.angle.len());
+    if steps == 0 {
+        return Err(DynamicsError::NoSamples);
+    }
+    for (i, wing) in wings.iter().enumerate() {
+        wing.validate(i, steps)?;
+    }
+    let mut aero = vec![0.0; steps];
+    let mut inertia = vec![0.0; steps];
+    let mut gravity = vec![0.0; steps];
+    for wing in wings {
+        let weight = wing.mass_moment * STANDARD_GRAVITY;
+        for k in 0..steps {
+            let r = wing.ratio[k];
+            if terms.aero {
+                aero[k] -= wing.aero_moment[k] * r;
+            }
+            if terms.inertia {
+                inertia[k] += wing.inertia * wing.acceleration[k] * r;
+            }
+            if terms.gravity {
+                // -M_g * ratio with M_g = -m g r_cg cos(theta).
+                gravity[k] += weight * wing.angle[k].cos() * r;
+            }
+        }
+    }
+    let total = (0..steps)
+        .map(|k| aero[k] + inertia[k] + gravity[k])
+        .collect();
+    Ok(CrankLoads {
+        crank_speed,
+        terms,
+        aero,
+        inertia,
+        gravity,
+        total,
+    })
+}
+
+fn peak(values: &[f64]) -> f64 {
+    values.iter().fold(0.0, |m, v| m.max(v.abs()))
+}
+
+fn rms(values: &[f64]) -> f64 {
+    (values.iter().map(|v| v * v).sum::<f64>() / values.len() as f64).sqrt()
+}
+
+fn mean(values: impl ExactSizeIterator<Item = f64>) -> f64 {
+    let n = values.len();
+    values.sum::<f64>() / n as f64
+}
+
+impl CrankLoads {
+    pub fn steps(&self) -> usize {
+        self.total.len()
+    }
+
+    /// One crank turn, seconds.
+    pub fn period(&self) -> f64 {
+        TAU / self.crank_speed.abs()
+    }
+
+    /// Time of sample `k` from crank angle 0, seconds.
+    pub fn time(&self, k: usize) -> f64 {
+        self.period() * k as f64 / self.steps() as f64
+    }
+
+    /// Crank power `P_k = tau_k omega`, W.
+    pub fn power(&self) -> Vec<f64> {
+        self.total.iter().map(|t| t * self.crank_speed).collect()
+    }
+
+    /// Largest |tau| over the samples, N m.
+    pub fn peak_torque(&self) -> f64 {
+        peak(&self.total)
+    }
+
+    /// Root mean square torque, N m.
+    pub fn rms_torque(&self) -> f64 {
+        rms(&self.total)
+    }
+
+    /// Mean crank power, W: what the drive supplies when every joule the wings give back is
+    /// stored elastically and returned.
+    pub fn mean_power(&self) -> f64 {
+        mean(self.total.iter().map(|t| t * self.crank_speed))
+    }
+
+    /// Mean of max(P, 0), W: what the drive supplies when the energy the wings give back is
+    /// lost (no storage).
+    pub fn mean_positive_power(&self) -> f64 {
+        mean(self.total.iter().map(|t| (t * self.crank_speed).max(0.0)))
+    }
+
+    /// Work done on the crank over one turn, J (mean power times period).
+    pub fn cycle_work(&self) -> f64 {
+        self.mean_power() * self.period()
+    }
+
+    /// Loads at the motor shaft through a lossless reduction `gear_ratio` (motor turns per
+    /// crank turn; seed 003 uses 27): torque `tau / G`, speed `G omega`.
+    pub fn motor(&self, gear_ratio: f64) -> Result<MotorLoads, DynamicsError> {
+        self.motor_with_efficiency(gear_ratio, 1.0)
+    }
+
+    /// Loads at the motor shaft through a reduction `gear_ratio` with transmission efficiency
+    /// `efficiency` in (0, 1]. Where the motor drives the wings (P > 0) it supplies
+    /// `tau / (G eta)`; where the wings drive the motor back (P < 0), friction takes its share
+    /// of the returned power too and the motor sees `tau eta / G`.
+    pub fn motor_with_efficiency(
+        &self,
+        gear_ratio: f64,
+        efficiency: f64,
+    ) -> Result<MotorLoads, DynamicsError> {
+        if !gear_ratio.is_finite() || gear_ratio <= 0.0 {
+            return Err(DynamicsError::GearRatio(gear_ratio));
+        }
+        if !(efficiency > 0.0 && efficiency <= 1.0) {
+            return Err(DynamicsError::Efficiency(efficiency));
+        }
+        let torque = self
+            .total
+            .iter()
+            .map(|&t| {
+                if t * self.crank_speed >= 0.0 {
+                    t / (gear_ratio * efficiency)
+                } else {
+                    t * efficiency / gear_ratio
+                }
+            })
+            .collect();
+        Ok(MotorLoads {
+            gear_ratio,
+            efficiency,
+            speed: self.crank_speed * gear_ratio,
+            torque,
+        })
+    }
+}
+
+/// Torque and speed at the motor shaft over one crank turn.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotorLoads {
+    pub gear_ratio: f64,
+    pub efficiency: f64,
+    /// Motor shaft speed, rad/s.
+    pub speed: f64,
+    /// Motor shaft torque at each crank sample, N m.
+    pub torque: Vec<f64>,
+}
+
+impl MotorLoads {
+    /// Motor shaft speed, revolutions per minute.
+    pub fn speed_rpm(&self) -> f64 {
+        self.speed * 60.0 / TAU
+    }
+
+    pub fn peak_torque(&self) -> f64 {
+        peak(&self.torque)
+    }
+
+    pub fn rms_torque(&self) -> f64 {
+        rms(&self.torque)
+    }
+
+    /// Mean motor shaft power, W.
+    pub fn mean_power(&self) -> f64 {
+        mean(self.torque.iter().map(|t| t * self.speed))
+    }
+
+    /// Mean of the motor shaft's max(P, 0), W.
+    pub fn mean_positive_power(&self) -> f64 {
+        mean(self.torque.iter().map(|t| (t * self.speed).max(0.0)))
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -42,7 +42,21 @@ pub struct Merit<'a> {
     pub objective: Objective,
     pub evaluations: Rc<Cell<usize>>,
     pub record: RefCell<Record>,
+    /// Told of the search's progress every [`PROGRESS_EVERY`] evaluations and at each new
+    /// best feasible design.
+    pub progress: Option<&'a dyn Fn(&Progress)>,
 }
+
+/// How far a search has come.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    pub evaluations: usize,
+    /// The best feasible objective so far (file units), if any design was feasible.
+    pub best_feasible: Option<f64>,
+}
+
+/// Evaluations between progress reports.
+pub const PROGRESS_EVERY: usize = 50;
 
 impl<'a> Merit<'a> {
     pub fn new(problem: &'a Problem, space: &'a SearchSpace, objective: Objective) -> Self {
@@ -52,7 +66,14 @@ impl<'a> Merit<'a> {
             objective,
             evaluations: Rc::new(Cell::new(0)),
             record: RefCell::new(Record::default()),
+            progress: None,
         }
+    }
+
+    /// The same merit, reporting progress to `progress`.
+    pub fn with_progress(mut self, progress: Option<&'a dyn Fn(&Progress)>) -> Self {
+        self.progress = progress;
+        self
     }
 
     /// Evaluate the design at `unit` (clamped into the box) without recording it.
@@ -115,6 +136,7 @@ impl<'a> Merit<'a> {
 
     fn remember(&self, trial: &Trial, evaluations: usize) {
         let mut record = self.record.borrow_mut();
+        let mut improved = false;
         if record
             .best_merit
             .as_ref()
@@ -134,6 +156,15 @@ impl<'a> Merit<'a> {
             if record.best_feasible.as_ref().is_none_or(better) {
                 record.best_feasible = Some(trial.clone());
                 record.feasible_progress.push((evaluations, objective));
+                improved = true;
+            }
+        }
+        if let Some(report) = self.progress {
+            if improved || evaluations.is_multiple_of(PROGRESS_EVERY) {
+                report(&Progress {
+                    evaluations,
+                    best_feasible: record.best_feasible.as_ref().and_then(|t| t.objective),
+                });
             }
         }
     }

@@ -17,6 +17,7 @@ use crate::problem::{OptimizerSpec, Problem};
 use drivers::Search;
 use history::HistoryPoint;
 use merit::Merit;
+pub use merit::Progress;
 use serde::Serialize;
 use space::SearchSpace;
 use std::time::{Duration, Instant};
@@ -82,9 +83,20 @@ pub enum StudyError {
 impl Study {
     /// Analyse the nominal design and, when the problem has an `optimize` section, search.
     pub fn run(problem: &Problem) -> Result<Study, StudyError> {
+        Study::run_with_progress(problem, None)
+    }
+
+    /// [`Study::run`], telling `progress` how the search goes.
+    pub fn run_with_progress(
+        problem: &Problem,
+        progress: Option<&dyn Fn(&Progress)>,
+    ) -> Result<Study, StudyError> {
         let nominal = evaluate(&problem.mechanism, &problem.constraints, &problem.analysis)
             .map_err(StudyError::Nominal)?;
-        let search = problem.optimize.as_ref().map(|_| search(problem, &nominal));
+        let search = problem
+            .optimize
+            .as_ref()
+            .map(|_| search(problem, &nominal, progress));
         Ok(Study {
             problem: problem.clone(),
             nominal,
@@ -104,14 +116,19 @@ impl Study {
     }
 }
 
-fn search(problem: &Problem, nominal: &Evaluation) -> SearchResult {
+fn search(
+    problem: &Problem,
+    nominal: &Evaluation,
+    progress: Option<&dyn Fn(&Progress)>,
+) -> SearchResult {
     let spec = problem
         .optimize
         .as_ref()
         .expect("search needs an optimize section");
     let started = Instant::now();
     let space = SearchSpace::new(&spec.variables);
-    let mut search = Search::new(Merit::new(problem, &space, spec.objective));
+    let mut search =
+        Search::new(Merit::new(problem, &space, spec.objective).with_progress(progress));
     let nominal_unit = space.nominal_unit(&problem.mechanism);
     match spec.optimizer {
         OptimizerSpec::Grid {
@@ -176,5 +193,44 @@ fn search(problem: &Problem, nominal: &Evaluation) -> SearchResult {
         wall_time: started.elapsed(),
         history,
         feasible_progress: record.feasible_progress.clone(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::cell::RefCell;
+
+    /// The progress a search reports counts its evaluations in order and ends on the best
+    /// feasible objective it found; a study without a search reports nothing.
+    #[test]
+    fn progress_follows_the_search() {
+        let text = include_str!("../../problems/seed003_single_crank.toml");
+        let problem = Problem::parse(text, "seed003_single_crank.toml").unwrap();
+        let seen = RefCell::new(Vec::<Progress>::new());
+        let report = |p: &Progress| seen.borrow_mut().push(*p);
+        let study = Study::run_with_progress(&problem, Some(&report)).unwrap();
+        let seen = seen.into_inner();
+        let search = study.search.unwrap();
+        assert!(seen.len() >= search.evaluations / merit::PROGRESS_EVERY);
+        assert!(seen.windows(2).all(|w| w[0].evaluations < w[1].evaluations));
+        assert!(seen.last().unwrap().evaluations <= search.evaluations);
+        let best = seen
+            .iter()
+            .filter_map(|p| p.best_feasible)
+            .fold(f64::MIN, f64::max);
+        // The landing may move the optimum onto its active constraints by less than 1e-6 deg.
+        assert!(
+            (best - search.objective).abs() < 1e-6,
+            "{best} vs {}",
+            search.objective
+        );
+
+        let mut analysis_only = problem.clone();
+        analysis_only.optimize = None;
+        let quiet = RefCell::new(0);
+        let count = |_: &Progress| *quiet.borrow_mut() += 1;
+        Study::run_with_progress(&analysis_only, Some(&count)).unwrap();
+        assert_eq!(quiet.into_inner(), 0);
     }
 }

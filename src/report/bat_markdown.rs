@@ -174,27 +174,12 @@ fn write_report(
             per(&|e| mm2(e.analysis.mid_upstroke.area)),
         ),
     ];
-    for t in &nominal.analysis.transmission {
-        for (which, is_min) in [("min", true), ("max", false)] {
-            let cells = per(&|e| {
-                e.analysis
-                    .transmission
-                    .iter()
-                    .find(|x| x.point == t.point)
-                    .map_or("n/a".into(), |x| {
-                        let r = if is_min { &x.range.min } else { &x.range.max };
-                        at(deg(r.value), r)
-                    })
-            });
-            rows.push((
-                format!(
-                    "transmission angle at {} {which} (deg)",
-                    review::cell(&t.point)
-                ),
-                cells,
-            ));
-        }
-    }
+    rows.extend(review::transmission_rows(
+        &designs
+            .iter()
+            .map(|(_, e)| e.analysis.transmission.as_slice())
+            .collect::<Vec<_>>(),
+    ));
     rows.push((
         "mobility (degrees of freedom)".into(),
         designs

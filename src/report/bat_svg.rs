@@ -7,19 +7,18 @@
 use super::bat_curves::{membrane, BatCurves};
 use super::curves::{self, bounds, padded, Run};
 use super::plot::{
-    annotate, clip_polygon, draw_joint_labels, font, is_fixed, legend, mesh, outline, render,
-    titled, Chart, CrankAxis, DrawResult, BEST, COUPLER, CRANK, GREY, INK, LIGHT_GREY, MARGIN,
-    OTHER_LINKS, ROCKER, TIP_PATH, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
+    annotate, clip_polygon, draw_joint_labels, font, is_fixed, mesh, outline, render, titled,
+    Chart, CrankAxis, DrawResult, BEST, COUPLER, CRANK, GREY, INK, LIGHT_GREY, MARGIN, OTHER_LINKS,
+    ROCKER, TIP_PATH, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
 };
 use super::plot::{
     draw_bold_pose, draw_clipped, draw_faint_poses, draw_joints, draw_line, equal_height,
-    equal_scale, hpos_in, in_window, mm_mesh, transmission_chart,
+    equal_scale, hpos_in, in_window, loop_transmission, mm_mesh,
 };
 use super::ReportError;
 use crate::evaluate::BatWingEvaluation;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
-use plotters::style::text_anchor::HPos;
 use std::f64::consts::TAU;
 
 /// Membrane fills: most extended and most folded.
@@ -30,7 +29,6 @@ const ELBOW: RGBColor = RGBColor(25, 135, 60);
 const WRIST: RGBColor = RGBColor(20, 150, 160);
 /// Area curve.
 const AREA: RGBColor = RGBColor(140, 50, 170);
-const LOOP_COLOURS: [RGBColor; 2] = [RGBColor(31, 100, 190), RGBColor(200, 45, 45)];
 
 fn link_color(name: &str, index: usize) -> RGBColor {
     match name {
@@ -296,53 +294,17 @@ pub fn transmission_angle(
     curves: &BatCurves,
     window: (f64, f64),
 ) -> Result<String, ReportError> {
-    let deg = f64::to_degrees;
-    let values = curves
-        .transmission
-        .iter()
-        .flat_map(|l| l.runs.iter().flatten().map(|p| p.1))
-        .chain(
-            eval.analysis
-                .transmission
-                .iter()
-                .flat_map(|t| [deg(t.range.min.value), deg(t.range.max.value)]),
-        );
-    let (lo, hi) = padded(bounds(values.chain([window.0, window.1])), 0.0);
-    let span = hi - lo;
-    let y = (lo - 0.18 * span, hi + 0.4 * span);
     let subtitle = format!(
         "angle at each dyad joint between its two links: P5 (coupler and humerus lever), P4 \
          (forearm and radius link); shaded: allowed {:.1}° to {:.1}°",
         window.0, window.1
     );
-    render(file, (WIDTH, 540), |root| {
-        let area = titled(root, title, &subtitle)?;
-        let mut chart = transmission_chart(&area, y, window)?;
-        for (k, l) in curves.transmission.iter().enumerate() {
-            let color = LOOP_COLOURS[k % LOOP_COLOURS.len()];
-            draw_line(
-                &mut chart,
-                &l.runs,
-                color.stroke_width(2),
-                Some(l.point.clone()),
-            )?;
-        }
-        for (k, t) in eval.analysis.transmission.iter().enumerate() {
-            let color = LOOP_COLOURS[k % LOOP_COLOURS.len()];
-            for (e, name, above) in [(&t.range.max, "max", true), (&t.range.min, "min", false)] {
-                let x = crank_deg(e.angle);
-                let v = deg(e.value);
-                let note = format!("{} {name} {v:.2}° at {x:.1}°", t.point);
-                // Notes of the two loops on opposite sides of their points, so that
-                // extremes at nearby crank angles do not overlap.
-                let side = match (k % 2, hpos_in(x, 360.0)) {
-                    (_, edge @ (HPos::Left | HPos::Right, _)) => edge,
-                    (0, _) => (HPos::Right, -8),
-                    _ => (HPos::Left, 8),
-                };
-                annotate(&mut chart, (x, v), color, Some(note), above, side)?;
-            }
-        }
-        legend(&mut chart)
-    })
+    loop_transmission(
+        file,
+        title,
+        &subtitle,
+        &eval.analysis.transmission,
+        &curves.transmission,
+        window,
+    )
 }

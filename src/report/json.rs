@@ -30,9 +30,12 @@ pub fn design_json(study: &Study) -> Value {
             .collect(),
         None => {
             let spec = &study.nominal.spec;
-            spec.parameter_names()
-                .iter()
-                .filter_map(|&name| Some((name.to_string(), number(spec.parameter(name)?))))
+            spec.parameter_keys()
+                .into_iter()
+                .filter_map(|name| {
+                    let value = spec.parameter(&name)?;
+                    Some((name, number(value)))
+                })
                 .collect()
         }
     };

@@ -817,3 +817,68 @@ pub fn convergence(file: &str, c: &Convergence) -> Result<String, ReportError> {
         legend(&mut chart)
     })
 }
+
+/// Colours of a mechanism's loops in transmission plots, in the analysis's order.
+pub(super) const LOOP_COLOURS: [RGBColor; 6] = [
+    RGBColor(31, 100, 190),
+    RGBColor(200, 45, 45),
+    RGBColor(25, 135, 60),
+    RGBColor(230, 140, 20),
+    RGBColor(140, 50, 170),
+    RGBColor(20, 150, 160),
+];
+
+/// Every loop's transmission angle against crank angle (`curves`, deg), with the allowed
+/// `window` shaded and each loop's refined extremes (`loops`) marked, notes of neighbouring
+/// loops on opposite sides.
+pub(super) fn loop_transmission(
+    file: &str,
+    title: &str,
+    subtitle: &str,
+    loops: &[crate::analysis::signals::LoopTransmission],
+    curves: &[super::curves::LoopCurve],
+    window: (f64, f64),
+) -> Result<String, ReportError> {
+    let deg = f64::to_degrees;
+    let values = curves
+        .iter()
+        .flat_map(|l| l.runs.iter().flatten().map(|p| p.1))
+        .chain(
+            loops
+                .iter()
+                .flat_map(|t| [deg(t.range.min.value), deg(t.range.max.value)]),
+        );
+    let (lo, hi) = padded(bounds(values.chain([window.0, window.1])), 0.0);
+    let span = hi - lo;
+    let y = (lo - 0.18 * span, hi + 0.4 * span);
+    render(file, (WIDTH, 540), |root| {
+        let area = titled(root, title, subtitle)?;
+        let mut chart = transmission_chart(&area, y, window)?;
+        for (k, l) in curves.iter().enumerate() {
+            let color = LOOP_COLOURS[k % LOOP_COLOURS.len()];
+            draw_line(
+                &mut chart,
+                &l.runs,
+                color.stroke_width(2),
+                Some(l.point.clone()),
+            )?;
+        }
+        for (k, t) in loops.iter().enumerate() {
+            let color = LOOP_COLOURS[k % LOOP_COLOURS.len()];
+            for (e, name, above) in [(&t.range.max, "max", true), (&t.range.min, "min", false)] {
+                let x = e.angle.rem_euclid(std::f64::consts::TAU).to_degrees();
+                let v = deg(e.value);
+                let note = format!("{} {name} {v:.2}° at {x:.1}°", t.point);
+                // Notes of neighbouring loops on opposite sides of their points, so that
+                // extremes at nearby crank angles do not overlap.
+                let side = match (k % 2, hpos_in(x, 360.0)) {
+                    (_, edge @ (HPos::Left | HPos::Right, _)) => edge,
+                    (0, _) => (HPos::Right, -8),
+                    _ => (HPos::Left, 8),
+                };
+                annotate(&mut chart, (x, v), color, Some(note), above, side)?;
+            }
+        }
+        legend(&mut chart)
+    })
+}

@@ -205,7 +205,8 @@ pub fn design(out: &mut String, study: &Study, extra: &[ExtraRow]) -> std::fmt::
             writeln!(out, "## Dimensions\n")?;
             writeln!(out, "| key | unit | nominal | optimum |")?;
             writeln!(out, "| --- | --- | ---: | ---: |")?;
-            for &key in nominal.spec.parameter_names() {
+            for key in nominal.spec.parameter_keys() {
+                let key = key.as_str();
                 let value =
                     |e: &Evaluation| e.spec.parameter(key).map_or("n/a".into(), |x| num(x, 3));
                 writeln!(
@@ -221,7 +222,8 @@ pub fn design(out: &mut String, study: &Study, extra: &[ExtraRow]) -> std::fmt::
             writeln!(out, "## Dimensions\n")?;
             writeln!(out, "| key | unit | value |")?;
             writeln!(out, "| --- | --- | ---: |")?;
-            for &key in nominal.spec.parameter_names() {
+            for key in nominal.spec.parameter_keys() {
+                let key = key.as_str();
                 let value = nominal
                     .spec
                     .parameter(key)
@@ -398,4 +400,111 @@ pub fn written(write: impl FnOnce(&mut String) -> std::fmt::Result) -> String {
     let mut out = String::new();
     let _ = write(&mut out);
     out
+}
+
+/// Rows of every loop's transmission extremes and closest approach to a toggle, one cell per
+/// design (`loops[d]` are design d's loops, matched by dyad point).
+pub fn transmission_rows(
+    loops: &[&[crate::analysis::signals::LoopTransmission]],
+) -> Vec<(String, Vec<String>)> {
+    let Some(first) = loops.first() else {
+        return Vec::new();
+    };
+    let mut rows = Vec::new();
+    for t in first.iter() {
+        let find = |d: &[crate::analysis::signals::LoopTransmission]| {
+            d.iter().find(|x| x.point == t.point).cloned()
+        };
+        for which in ["min", "max", "toggle"] {
+            let cells = loops
+                .iter()
+                .map(|d| {
+                    find(d).map_or("n/a".into(), |x| {
+                        let (value, angle) = match which {
+                            "min" => (x.range.min.value, x.range.min.angle),
+                            "max" => (x.range.max.value, x.range.max.angle),
+                            _ => x.toggle_clearance(),
+                        };
+                        let text = format!("{} at crank {}", deg(value), deg(angle));
+                        match which {
+                            "toggle" if x.toggle().is_some() => format!("**toggle** {text}"),
+                            _ => text,
+                        }
+                    })
+                })
+                .collect();
+            let name = match which {
+                "toggle" => format!("toggle clearance at {} (deg)", cell(&t.point)),
+                _ => format!("transmission angle at {} {which} (deg)", cell(&t.point)),
+            };
+            rows.push((name, cells));
+        }
+    }
+    rows
+}
+
+/// The sense of traversal of a lobe, in words.
+pub fn sense(s: crate::analysis::figure_eight::Sense) -> &'static str {
+    match s {
+        crate::analysis::figure_eight::Sense::CounterClockwise => "counter-clockwise",
+        crate::analysis::figure_eight::Sense::Clockwise => "clockwise",
+    }
+}
+
+/// A closed path's shape: whether it is a figure-eight, its extent, crossings and lobes.
+pub fn path_shape(
+    out: &mut String,
+    shape: &crate::analysis::figure_eight::PathShape,
+) -> std::fmt::Result {
+    writeln!(
+        out,
+        "- figure-eight: **{}**",
+        if shape.is_figure_eight { "yes" } else { "no" }
+    )?;
+    writeln!(
+        out,
+        "- width × height: {} mm × {} mm",
+        num(shape.width * 1e3, 2),
+        num(shape.height * 1e3, 2)
+    )?;
+    if shape.crossings.is_empty() {
+        writeln!(out, "- crossings: none")?;
+    } else {
+        writeln!(out, "- crossings: {}", shape.crossings.len())?;
+    }
+    writeln!(out, "- lobes: {}\n", shape.lobes.len())?;
+    if !shape.crossings.is_empty() {
+        writeln!(out, "| crossing | x (mm) | y (mm) |")?;
+        writeln!(out, "| ---: | ---: | ---: |")?;
+        for (k, c) in shape.crossings.iter().enumerate() {
+            writeln!(
+                out,
+                "| {} | {} | {} |",
+                k + 1,
+                num(c.point.x * 1e3, 3),
+                num(c.point.y * 1e3, 3)
+            )?;
+        }
+        writeln!(out)?;
+    }
+    if !shape.lobes.is_empty() {
+        writeln!(
+            out,
+            "| lobe | area (mm²) | sense | centroid x (mm) | centroid y (mm) |"
+        )?;
+        writeln!(out, "| ---: | ---: | --- | ---: | ---: |")?;
+        for (k, l) in shape.lobes.iter().enumerate() {
+            writeln!(
+                out,
+                "| {} | {} | {} | {} | {} |",
+                k + 1,
+                num(l.area * 1e6, 2),
+                sense(l.sense),
+                num(l.centroid.x * 1e3, 3),
+                num(l.centroid.y * 1e3, 3)
+            )?;
+        }
+        writeln!(out)?;
+    }
+    Ok(())
 }

@@ -1,0 +1,309 @@
+//! A torsion spring at each wing root, sized by linear programming. The spring adds the moment
+//! `-k (theta - theta0)` on every wing (one spring design serves every wing: mirrored sides
+//! measure their flap angles alike), so with `m = k theta0` the crank torque is affine in
+//! `(k, m)`:
+//!
+//! ```text
+//! tau_k(k, m) = tau0_k + sum_w (k theta_w,k - m) (d theta_w / d phi)_k
+//! ```
+//!
+//! The bounds `k_min <= k <= k_max` and `theta0_min <= theta0 <= theta0_max` become linear in
+//! `(k, m)` because `k >= 0`: `k theta0_min <= m <= k theta0_max`. Two objectives, each a
+//! linear program solved with clarabel: the peak |tau| (epigraph `-t <= tau_k <= t`) and the
+//! mean positive crank power `(1/N) sum s_k`, `s_k >= tau_k omega`, `s_k >= 0`.
+
+use super::{CrankLoads, WingDrive};
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
+};
+use thiserror::Error;
+
+/// Bounds on the spring: stiffness `k`, N m/rad, and rest angle `theta0`, radians.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpringBounds {
+    pub stiffness_min: f64,
+    /// May be `f64::INFINITY`.
+    pub stiffness_max: f64,
+    pub rest_angle_min: f64,
+    pub rest_angle_max: f64,
+}
+
+/// What the spring is sized to minimise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SpringObjective {
+    /// The largest |crank torque| over the turn, N m.
+    PeakTorque,
+    /// The mean of max(crank power, 0) over the turn, W (no storage at the drive).
+    MeanPositivePower,
+}
+
+/// The best spring within the bounds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpringDesign {
+    pub objective: SpringObjective,
+    /// N m/rad.
+    pub stiffness: f64,
+    /// Radians. Where the stiffness is zero every rest angle is optimal; the middle of the
+    /// interval is reported.
+    pub rest_angle: f64,
+    /// The objective of this spring, recomputed from its torque curve (N m or W).
+    pub value: f64,
+    /// Crank torque with the spring, N m, at each sample.
+    pub torque: Vec<f64>,
+    pub status: SolverStatus,
+}
+
+/// Why a spring cannot be sized.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SpringError {
+    #[error("spring bounds are infeasible: {reason} (stiffness {} to {} N m/rad, rest angle {} to {} rad)",
+        .bounds.stiffness_min, .bounds.stiffness_max, .bounds.rest_angle_min, .bounds.rest_angle_max)]
+    InvalidBounds {
+        reason: &'static str,
+        bounds: SpringBounds,
+    },
+    #[error("wing {wing}: {field} has {found} samples, the crank loads have {expected}")]
+    LengthMismatch {
+        wing: usize,
+        field: &'static str,
+        found: usize,
+        expected: usize,
+    },
+    #[error("wing {wing}: {field} is not finite at sample {index}")]
+    NotFinite {
+        wing: usize,
+        field: &'static str,
+        index: usize,
+    },
+    #[error("the crank torque without a spring is not finite at sample {0}")]
+    BaseNotFinite(usize),
+    #[error("no wings: a spring needs at least one wing to act on")]
+    NoWings,
+    #[error("spring program not solved (solver status {status}) for stiffness {} to {} N m/rad, rest angle {} to {} rad",
+        .bounds.stiffness_min, .bounds.stiffness_max, .bounds.rest_angle_min, .bounds.rest_angle_max)]
+    Solver {
+        status: SolverStatus,
+        bounds: SpringBounds,
+    },
+    #[error("spring program could not be set up: {0}")]
+    Setup(String),
+}
+
+impl SpringBounds {
+    fn check(&self) -> Result<(), SpringError> {
+        let reason = if self.stiffness_min.is_nan()
+            || self.stiffness_max.is_nan()
+            || !self.rest_angle_min.is_finite()
+            || !self.rest_angle_max.is_finite()
+        {
+            Some("bounds must be numbers, the rest angles finite")
+        } else if !self.stiffness_min.is_finite() || self.stiffness_min < 0.0 {
+            Some("the least stiffness must be finite and >= 0")
+        } else if self.stiffness_min > self.stiffness_max {
+            Some("the least stiffness exceeds the greatest")
+        } else if self.rest_angle_min > self.rest_angle_max {
+            Some("the rest-angle interval is empty")
+        } else {
+            None
+        };
+        match reason {
+            Some(reason) => Err(SpringError::InvalidBounds {
+                reason,
+                bounds: *self,
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
+/// The spring's torque coefficients at each sample: `tau_k = tau0_k + k s_k - m r_k` with
+/// `s_k = sum_w theta r` and `r_k = sum_w ratio`.
+struct Coefficients {
+    base: Vec<f64>,
+    stiffness: Vec<f64>,
+    moment: Vec<f64>,
+}
+
+fn coefficients(wings: &[WingDrive], base: &CrankLoads) -> Result<Coefficients, SpringError> {
+    let steps = base.steps();
+    if wings.is_empty() {
+        return Err(SpringError::NoWings);
+    }
+    if let Some(k) = base.total.iter().position(|t| !t.is_finite()) {
+        return Err(SpringError::BaseNotFinite(k));
+    }
+    let mut stiffness = vec![0.0; steps];
+    let mut moment = vec![0.0; steps];
+    for (w, wing) in wings.iter().enumerate() {
+        for (field, values) in [("angle", &wing.angle), ("ratio", &wing.ratio)] {
+            if values.len() != steps {
+                return Err(SpringError::LengthMismatch {
+                    wing: w,
+                    field,
+                    found: values.len(),
+                    expected: steps,
+                });
+            }
+            if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+                return Err(SpringError::NotFinite {
+                    wing: w,
+                    field,
+                    index,
+                });
+            }
+        }
+        for k in 0..steps {
+            stiffness[k] += wing.angle[k] * wing.ratio[k];
+            moment[k] += wing.ratio[k];
+        }
+    }
+    Ok(Coefficients {
+        base: base.total.clone(),
+        stiffness,
+        moment,
+    })
+}
+
+/// Rows of `A x <= b` in triplet form.
+#[derive(Default)]
+struct Rows {
+    i: Vec<usize>,
+    j: Vec<usize>,
+    v: Vec<f64>,
+    b: Vec<f64>,
+}
+
+impl Rows {
+    fn push(&mut self, entries: &[(usize, f64)], bound: f64) {
+        let row = self.b.len();
+        for &(col, value) in entries {
+            if value != 0.0 {
+                self.i.push(row);
+                self.j.push(col);
+                self.v.push(value);
+            }
+        }
+        self.b.push(bound);
+    }
+}
+
+const STIFFNESS: usize = 0;
+const MOMENT: usize = 1;
+
+/// Solve the program over x = (k, m, t) or (k, m, s_0 .. s_N-1) without checking the bounds
+/// first: the solver's verdict on them is returned as it is. Returns (k, m, status).
+fn solve_program(
+    c: &Coefficients,
+    crank_speed: f64,
+    bounds: &SpringBounds,
+    objective: SpringObjective,
+) -> Result<(f64, f64, SolverStatus), SpringError> {
+    let steps = c.base.len();
+    let mut rows = Rows::default();
+    let mut q = vec![0.0, 0.0];
+    match objective {
+        SpringObjective::PeakTorque => {
+            let t = 2;
+            q.push(1.0);
+            for k in 0..steps {
+                let (s, r, b) = (c.stiffness[k], c.moment[k], c.base[k]);
+                // tau_k <= t and -tau_k <= t.
+                rows.push(&[(STIFFNESS, s), (MOMENT, -r), (t, -1.0)], -b);
+                rows.push(&[(STIFFNESS, -s), (MOMENT, r), (t, -1.0)], b);
+            }
+        }
+        SpringObjective::MeanPositivePower => {
+            let w = crank_speed;
+            for k in 0..steps {
+                let s_k = 2 + k;
+                q.push(1.0 / steps as f64);
+                let (s, r, b) = (c.stiffness[k], c.moment[k], c.base[k]);
+                // omega tau_k <= s_k and 0 <= s_k.
+                rows.push(&[(STIFFNESS, w * s), (MOMENT, -w * r), (s_k, -1.0)], -w * b);
+                rows.push(&[(s_k, -1.0)], 0.0);
+            }
+        }
+    }
+    rows.push(&[(STIFFNESS, -1.0)], -bounds.stiffness_min);
+    if bounds.stiffness_max.is_finite() {
+        rows.push(&[(STIFFNESS, 1.0)], bounds.stiffness_max);
+    }
+    // k theta0_min <= m <= k theta0_max.
+    rows.push(&[(STIFFNESS, bounds.rest_angle_min), (MOMENT, -1.0)], 0.0);
+    rows.push(&[(STIFFNESS, -bounds.rest_angle_max), (MOMENT, 1.0)], 0.0);
+    let vars = q.len();
+    let count = rows.b.len();
+    let p = CscMatrix::new_from_triplets(vars, vars, vec![], vec![], vec![]);
+    let a = CscMatrix::new_from_triplets(count, vars, rows.i, rows.j, rows.v);
+    let cones = [NonnegativeConeT(count)];
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .tol_gap_abs(1e-12)
+        .tol_gap_rel(1e-12)
+        .tol_feas(1e-12)
+        .tol_ktratio(1e-10)
+        .max_iter(500)
+        .build()
+        .map_err(|e| SpringError::Setup(e.to_string()))?;
+    let mut solver = DefaultSolver::new(&p, &q, &a, &rows.b, &cones, settings)
+        .map_err(|e| SpringError::Setup(e.to_string()))?;
+    solver.solve();
+    let status = solver.solution.status;
+    if !matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+        return Err(SpringError::Solver {
+            status,
+            bounds: *bounds,
+        });
+    }
+    let x = &solver.solution.x;
+    Ok((x[STIFFNESS], x[MOMENT], status))
+}
+
+/// Crank torque with a spring of stiffness `k` and rest angle `rest_angle`.
+fn sprung_torque(c: &Coefficients, k: f64, rest_angle: f64) -> Vec<f64> {
+    (0..c.base.len())
+        .map(|i| c.base[i] + k * (c.stiffness[i] - rest_angle * c.moment[i]))
+        .collect()
+}
+
+/// The spring within `bounds` that minimises `objective` for the crank loads `base` (the
+/// torque without a spring, whichever terms it includes) of the linkage driving `wings`.
+pub fn size_spring(
+    wings: &[WingDrive],
+    base: &CrankLoads,
+    bounds: &SpringBounds,
+    objective: SpringObjective,
+) -> Result<SpringDesign, SpringError> {
+    bounds.check()?;
+    let c = coefficients(wings, base)?;
+    let (k, m, status) = solve_program(&c, base.crank_speed, bounds, objective)?;
+    // The interior-point solution meets the bounds to the solver's tolerance; report a spring
+    // that meets them exactly, and its own objective.
+    let stiffness = k.clamp(bounds.stiffness_min, bounds.stiffness_max);
+    let rest_angle = if stiffness > 0.0 {
+        (m / stiffness).clamp(bounds.rest_angle_min, bounds.rest_angle_max)
+    } else {
+        0.5 * (bounds.rest_angle_min + bounds.rest_angle_max)
+    };
+    let torque = sprung_torque(&c, stiffness, rest_angle);
+    let sprung = CrankLoads {
+        total: torque.clone(),
+        ..base.clone()
+    };
+    let value = match objective {
+        SpringObjective::PeakTorque => sprung.peak_torque(),
+        SpringObjective::MeanPositivePower => sprung.mean_positive_power(),
+    };
+    Ok(SpringDesign {
+        objective,
+        stiffness,
+        rest_angle,
+        value,
+        torque,
+        status,
+    })
+}
+
+#[cfg(test)]
+mod tests;
