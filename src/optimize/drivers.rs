@@ -1,10 +1,12 @@
-//! The optimisers: a grid (the seed's own method), multi-start Nelder-Mead and particle swarm
-//! through argmin's Executor, and the Nelder-Mead polish that the grid and the swarm end with.
+//! The optimisers: a grid (the seed's own method), multi-start Nelder-Mead, and the two swarms
+//! (argmin's particle swarm and the hybrid GA / particle swarm of [`super::gpso`]), all through
+//! argmin's Executor, and the Nelder-Mead polish that the grid and the swarms end with.
 
+use super::gpso::{Gpso, GpsoState};
 use super::history::{HistoryObserver, HistoryPoint};
 use super::merit::{Merit, MeritProblem};
 use argmin::core::observers::ObserverMode;
-use argmin::core::{Executor, State};
+use argmin::core::{Executor, Solver, State};
 use argmin::solver::neldermead::NelderMead;
 use argmin::solver::particleswarm::ParticleSwarm;
 use rand::rngs::StdRng;
@@ -155,10 +157,12 @@ impl<'a> Search<'a> {
         }
     }
 
-    /// Particle swarm over the unit box, `starts` times with seeds `seed, seed + 1, ...`, each
-    /// best particle polished when `polish`.
-    pub fn particle_swarm(
+    /// A swarm over the unit box, `starts` times with seeds `seed, seed + 1, ...`, each best
+    /// particle polished when `polish`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn swarm(
         &mut self,
+        kind: Swarm,
         particles: usize,
         iterations: u64,
         starts: usize,
@@ -169,16 +173,17 @@ impl<'a> Search<'a> {
         let n = self.merit.space.dimension();
         for start in 0..starts {
             let bounds = (vec![0.0; n], vec![1.0; n]);
-            let solver = ParticleSwarm::new(bounds, particles)
-                .with_rng_generator(StdRng::seed_from_u64(seed + start as u64));
-            let observer = self.observer();
-            let result = Executor::new(MeritProblem(&self.merit), solver)
-                .configure(|s| s.max_iters(iterations))
-                .add_observer(observer, ObserverMode::Always)
-                .run();
-            let best = result
-                .ok()
-                .and_then(|r| r.state().get_best_param().map(|p| p.position.clone()));
+            let rng = StdRng::seed_from_u64(seed + start as u64);
+            let best = match kind {
+                Swarm::Particle => self.run_population(
+                    ParticleSwarm::new(bounds, particles).with_rng_generator(rng),
+                    iterations,
+                ),
+                Swarm::Hybrid => self.run_population(
+                    Gpso::new(bounds, particles).with_rng_generator(rng),
+                    iterations,
+                ),
+            };
             if let (true, Some(x)) = (polish, best) {
                 self.polish(
                     &self.merit.space.clamp(&x),
@@ -188,4 +193,28 @@ impl<'a> Search<'a> {
             }
         }
     }
+
+    /// One population solver's run, observed; its best position.
+    fn run_population<S>(&mut self, solver: S, iterations: u64) -> Option<Vec<f64>>
+    where
+        S: for<'m, 'b> Solver<MeritProblem<'m, 'b>, GpsoState>,
+    {
+        let observer = self.observer();
+        let result = Executor::new(MeritProblem(&self.merit), solver)
+            .configure(|s| s.max_iters(iterations))
+            .add_observer(observer, ObserverMode::Always)
+            .run();
+        result
+            .ok()
+            .and_then(|r| r.state().get_best_param().map(|p| p.position.clone()))
+    }
+}
+
+/// Which population solver [`Search::swarm`] runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Swarm {
+    /// argmin's particle swarm.
+    Particle,
+    /// The hybrid genetic-algorithm / particle swarm with adaptive inertia and mutation.
+    Hybrid,
 }

@@ -144,7 +144,22 @@ fn search(
             iterations,
             starts,
             polish,
-        } => search.particle_swarm(
+        } => search.swarm(
+            drivers::Swarm::Particle,
+            particles,
+            iterations,
+            starts,
+            polish,
+            spec.seed,
+            drivers::POLISH_ITERATIONS,
+        ),
+        OptimizerSpec::Gpso {
+            particles,
+            iterations,
+            starts,
+            polish,
+        } => search.swarm(
+            drivers::Swarm::Hybrid,
             particles,
             iterations,
             starts,

@@ -206,6 +206,18 @@ pub enum OptimizerSpec {
         #[serde(default = "default_true")]
         polish: bool,
     },
+    /// The hybrid genetic-algorithm / particle swarm (GPSO, adaptive inertia and mutation),
+    /// best particle polished by Nelder-Mead when `polish`.
+    Gpso {
+        #[serde(default = "default_particles")]
+        particles: usize,
+        #[serde(default = "default_pso_iterations")]
+        iterations: u64,
+        #[serde(default = "default_one")]
+        starts: usize,
+        #[serde(default = "default_true")]
+        polish: bool,
+    },
 }
 
 fn default_grid_points() -> usize {
@@ -236,6 +248,7 @@ impl OptimizerSpec {
             OptimizerSpec::Grid { .. } => "grid",
             OptimizerSpec::NelderMead { .. } => "nelder_mead",
             OptimizerSpec::ParticleSwarm { .. } => "particle_swarm",
+            OptimizerSpec::Gpso { .. } => "gpso",
         }
     }
 }
@@ -700,6 +713,12 @@ impl OptimizeSpec {
                 }
             }
             OptimizerSpec::ParticleSwarm {
+                particles,
+                iterations,
+                starts,
+                ..
+            }
+            | OptimizerSpec::Gpso {
                 particles,
                 iterations,
                 starts,
