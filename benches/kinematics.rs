@@ -5,11 +5,13 @@
 //! problem's whole optimisation study.
 //!
 //! Also the two-sided folding wing of seed 001 (`problems/seed001_fold_wing.toml`): one
-//! 360-step cycle of every point's position and velocity.
+//! 360-step cycle of every point's position and velocity; and the whole study of the
+//! figure-eight fold synthesis (`problems/figure_eight_fold.toml`: particle swarm, polish,
+//! SQP and landing), whose command-line run should stay under 5 s.
 //!
 //! The cycle benchmarks report crank steps per second (360 elements per cycle).
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
 use flapsynth::evaluate::evaluate;
 use flapsynth::linkage::fourbar::{Circuit, FourBar, FourBarLinkage};
 use flapsynth::linkage::{CrankDrive, Pose};
@@ -135,5 +137,21 @@ fn study(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, cycle, evaluation, study);
+/// The figure-eight fold synthesis, a few seconds per run: ten runs, each timed on its own.
+fn fold_study(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/figure_eight_fold.toml");
+    let problem = Problem::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let mut group = c.benchmark_group("optimize");
+    group
+        .sample_size(10)
+        .sampling_mode(SamplingMode::Flat)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(50));
+    group.bench_function("study_figure_eight_fold", |b| {
+        b.iter(|| black_box(Study::run(black_box(&problem)).expect("the fold problem runs")))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, cycle, evaluation, study, fold_study);
 criterion_main!(benches);

@@ -63,6 +63,9 @@ pub enum Constraint {
         #[serde(default = "default_lobe_fraction")]
         min_lobe_fraction: f64,
     },
+    /// Folding wing: the two wings' links stay at least `min_gap_mm` apart across the body
+    /// centreline over the whole cycle (margin: smallest gap minus `min_gap_mm`, mm).
+    SideClearance { min_gap_mm: f64 },
 }
 
 fn default_lobe_fraction() -> f64 {
@@ -144,6 +147,9 @@ impl Constraint {
             Constraint::FigureEight { min_lobe_fraction } => {
                 format!("wing-tip path a figure-eight, smaller lobe at least {min_lobe_fraction} of its box")
             }
+            Constraint::SideClearance { min_gap_mm } => {
+                format!("wings at least {min_gap_mm} mm apart across the centreline")
+            }
         }
     }
 
@@ -163,7 +169,8 @@ impl Constraint {
             | Constraint::Clash { .. } => kind == "four_bar",
             Constraint::FoldUpstroke { .. }
             | Constraint::FoldDownstroke { .. }
-            | Constraint::FigureEight { .. } => kind == "fold_wing",
+            | Constraint::FigureEight { .. }
+            | Constraint::SideClearance { .. } => kind == "fold_wing",
         }
     }
 
@@ -238,6 +245,11 @@ impl Constraint {
                     "fraction",
                 )]
             }
+            Constraint::SideClearance { min_gap_mm } => vec![Margin::new(
+                "side_clearance",
+                a.side_gap.gap * MM - min_gap_mm,
+                "mm",
+            )],
             _ => Vec::new(),
         }
     }
@@ -310,6 +322,16 @@ impl Constraint {
                 } else {
                     Err(format!(
                         "min_lobe_fraction must be in (0, 1), got {min_lobe_fraction}"
+                    ))
+                }
+            }
+            Constraint::SideClearance { min_gap_mm } => {
+                // A negative gap would let the wings cross each other.
+                if min_gap_mm.is_finite() && min_gap_mm >= 0.0 {
+                    Ok(())
+                } else {
+                    Err(format!(
+                        "min_gap_mm must be a non-negative number, got {min_gap_mm}"
                     ))
                 }
             }
@@ -432,7 +454,8 @@ impl Constraint {
             }
             Constraint::FoldUpstroke { .. }
             | Constraint::FoldDownstroke { .. }
-            | Constraint::FigureEight { .. } => Vec::new(),
+            | Constraint::FigureEight { .. }
+            | Constraint::SideClearance { .. } => Vec::new(),
         }
     }
 }

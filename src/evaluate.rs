@@ -300,6 +300,9 @@ impl Evaluation {
                     time_ratio: a.time_ratio,
                     downstroke_fraction: a.downstroke_fraction,
                     mirror_error_mm: a.mirror_error * 1e3,
+                    side_gap_min_mm: a.side_gap.gap * 1e3,
+                    side_gap_point: e.linkage.mechanism.name(a.side_gap.point).to_string(),
+                    side_gap_crank_deg: deg(a.side_gap.angle),
                     mobility,
                     figure_eight: FigureEightJson::from(&a.tip_path),
                     constraints,
@@ -437,6 +440,12 @@ pub struct FoldWingFigures {
     pub time_ratio: f64,
     pub downstroke_fraction: f64,
     pub mirror_error_mm: f64,
+    /// Smallest gap between the two wings across the centreline over the cycle (twice the
+    /// smallest x of any right-side joint; negative: they cross), the joint that sets it and
+    /// the crank angle where it does (0 for a ground pivot).
+    pub side_gap_min_mm: f64,
+    pub side_gap_point: String,
+    pub side_gap_crank_deg: f64,
     pub mobility: i64,
     pub figure_eight: FigureEightJson,
     pub constraints: Vec<MarginJson>,

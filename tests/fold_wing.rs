@@ -1,15 +1,21 @@
 //! The folding wing (seed 001): mobility, mirror symmetry of the two sides, loop closure,
-//! velocities and accelerations against finite differences, and why the fold link must not be
-//! anchored to the ground for a figure-eight.
+//! velocities and accelerations against finite differences, why the fold link must not be
+//! anchored to the ground for a figure-eight, and the figure-eight synthesis with the two
+//! wings kept apart across the centreline, checked at 20000 crank steps.
 
 use flapsynth::analysis::figure_eight::analyze_path;
 use flapsynth::analysis::fold::analyze_fold_wing;
 use flapsynth::analysis::mobility::mobility;
+use flapsynth::constraints::Constraint;
+use flapsynth::evaluate::evaluate;
 use flapsynth::linkage::fold_wing::{FoldAnchor, FoldWing, FoldWingLinkage};
 use flapsynth::linkage::mechanism::CrankState;
 use flapsynth::linkage::{Branch, Pose, Vec2};
+use flapsynth::optimize::Study;
+use flapsynth::problem::{AnalysisSettings, Problem};
 use proptest::prelude::*;
 use std::f64::consts::TAU;
+use std::path::Path;
 
 const MM: f64 = 1e-3;
 
@@ -230,6 +236,8 @@ fn a_four_bar_constraint_on_a_fold_wing_is_refused() {
     ))
     .unwrap()
         + "\n[[constraints]]\nkind = \"grashof\"\nclass = \"crank_rocker\"\n";
+    // The appended constraint's index: after every one the file already has.
+    let index = text.matches("[[constraints]]").count() - 1;
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("bad.toml");
     std::fs::write(&file, &text).unwrap();
@@ -241,7 +249,7 @@ fn a_four_bar_constraint_on_a_fold_wing_is_refused() {
     let stderr = String::from_utf8(output.stderr).unwrap();
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
     assert!(
-        stderr.contains("constraints[2].kind") && stderr.contains("does not apply"),
+        stderr.contains(&format!("constraints[{index}].kind")) && stderr.contains("does not apply"),
         "{stderr}"
     );
     let line = text
@@ -250,4 +258,139 @@ fn a_four_bar_constraint_on_a_fold_wing_is_refused() {
         .unwrap()
         + 1;
     assert!(stderr.contains(&format!("bad.toml:{line}:")), "{stderr}");
+}
+
+/// The synthesis of `problems/figure_eight_fold.toml` lands on a feasible design, and that
+/// design, analysed again at 20000 crank steps instead of the file's 360, still meets every
+/// constraint: the margins refined between samples (flap, fold, transmission, side clearance)
+/// agree with the 360-step ones to 1e-9 of their unit, the figure-eight margin stays positive,
+/// and a plain 20000-sample scan of every right-side joint's x (no refinement) never comes
+/// nearer the centreline than half the minimum gap.
+#[test]
+fn the_figure_eight_synthesis_is_feasible_and_holds_at_20000_steps() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/figure_eight_fold.toml");
+    let problem = Problem::load(&path).unwrap();
+    let min_gap_mm = problem
+        .constraints
+        .iter()
+        .find_map(|c| match c {
+            Constraint::SideClearance { min_gap_mm } => Some(*min_gap_mm),
+            _ => None,
+        })
+        .expect("the problem asks for side clearance");
+    let search = Study::run(&problem).unwrap().search.unwrap();
+    assert!(search.feasible && search.best.feasible());
+    let names: Vec<&str> = search
+        .active_constraints()
+        .iter()
+        .map(|m| m.name.as_str())
+        .collect();
+    println!(
+        "objective {:.6} deg, active {names:?}, gap {:.6} mm",
+        search.objective,
+        search.best.fold_wing().unwrap().analysis.side_gap.gap * 1e3
+    );
+    let dense = AnalysisSettings {
+        steps: 20_000,
+        ..problem.analysis.clone()
+    };
+    let fine = evaluate(&search.best.spec, &problem.constraints, &dense).unwrap();
+    for (coarse, fine) in search.best.margins.iter().zip(&fine.margins) {
+        assert_eq!(coarse.name, fine.name);
+        if fine.name == "figure_eight" {
+            assert!(fine.margin > 0.0, "figure_eight {}", fine.margin);
+        } else {
+            assert!(
+                (coarse.margin - fine.margin).abs() < 1e-9,
+                "{}: {} at 360 steps, {} at 20000",
+                fine.name,
+                coarse.margin,
+                fine.margin
+            );
+            assert!(fine.margin >= 0.0, "{} {}", fine.name, fine.margin);
+        }
+    }
+    assert!(fine.fold_wing().unwrap().analysis.tip_path.is_figure_eight);
+    let linkage = &search.best.fold_wing().unwrap().linkage;
+    let s = linkage.sides[0];
+    let mut x = vec![Vec2::zeros(); linkage.mechanism.point_count()];
+    let mut nearest = f64::INFINITY;
+    for k in 0..20_000 {
+        linkage
+            .mechanism
+            .solve_positions(TAU * k as f64 / 20_000.0, &mut x)
+            .unwrap();
+        for p in [s.o, s.a, s.c, s.d, s.e, s.b, s.f, s.h] {
+            nearest = nearest.min(x[p.0].x);
+        }
+    }
+    assert!(2e3 * nearest >= min_gap_mm, "gap {} mm", 2e3 * nearest);
+}
+
+#[test]
+fn side_clearance_on_a_four_bar_is_refused() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/problems/seed003_single_crank.toml"
+    ))
+    .unwrap()
+        + "\n[[constraints]]\nkind = \"side_clearance\"\nmin_gap_mm = 4\n";
+    let err = Problem::parse(&text, "bad.toml").unwrap_err().to_string();
+    assert!(err.contains("does not apply"), "{err}");
+    let negative = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/problems/seed001_fold_wing.toml"
+    ))
+    .unwrap()
+        + "\n[[constraints]]\nkind = \"side_clearance\"\nmin_gap_mm = -1\n";
+    let err = Problem::parse(&negative, "bad.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("min_gap_mm must be a non-negative number"),
+        "{err}"
+    );
+}
+
+/// A search pressed against the side clearance lands on it exactly. Growing the crank widens
+/// the flap; with the inner-wing pivot at 70 deg the crank pin A1 is the joint nearest the
+/// centreline, its smallest x is 15 mm - crank in closed form, so a 4 mm gap caps the crank at
+/// 13 mm: the search ends there to 1e-9 mm, the margin at +1e-10 mm (never below zero).
+#[test]
+fn a_search_lands_exactly_on_the_side_clearance() {
+    let seed = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/problems/seed001_fold_wing.toml"
+    ))
+    .unwrap();
+    let mechanism = &seed[..seed.find("[[constraints]]").unwrap()];
+    let text = mechanism.replace("ground_angle_deg = 80", "ground_angle_deg = 70")
+        + r#"
+[[constraints]]
+kind = "side_clearance"
+min_gap_mm = 4
+
+[optimize]
+objective = "maximize_flap_range"
+seed = 1
+
+[optimize.optimizer]
+kind = "nelder_mead"
+starts = 2
+
+[[optimize.variables]]
+name = "crank_mm"
+min = 4
+max = 15
+"#;
+    let problem = Problem::parse(&text, "landing.toml").unwrap();
+    let search = Study::run(&problem).unwrap().search.unwrap();
+    assert!(search.feasible);
+    let crank = search.variables[0].value;
+    assert!((crank - 13.0).abs() < 1e-9, "crank {crank} mm");
+    let e = search.best.fold_wing().unwrap();
+    assert_eq!(e.analysis.side_gap.point, e.linkage.sides[0].a);
+    let margin = search.best.margins[0].margin;
+    assert_eq!(search.best.margins[0].name, "side_clearance");
+    assert!((0.0..1e-9).contains(&margin), "margin {margin} mm");
 }

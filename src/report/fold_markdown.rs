@@ -103,7 +103,9 @@ fn write_report(
          error is the largest distance between a left joint and its right twin's mirror \
          image). The flap angle is the inner wing D1 -> E1 above horizontal; the fold angle is \
          the outer wing E1 -> H1 relative to the inner wing (0: in line, negative: folded \
-         down).\n"
+         down). The gap between the wings is twice the smallest distance of any right-side \
+         joint from the centreline x = 0 (a link comes nearest the plane at one of its joints), \
+         with the joint and crank angle where it is smallest; negative, the wings cross.\n"
     )?;
     if designs.len() > 1 {
         writeln!(out, "| figure | nominal | optimum |")?;
@@ -198,6 +200,18 @@ fn write_report(
         (
             "mirror error (mm)".to_string(),
             per(|e| format!("{:.3e}", e.analysis.mirror_error * 1e3)),
+        ),
+        (
+            "gap between the wings across the centreline (mm)".to_string(),
+            per(|e| {
+                let g = &e.analysis.side_gap;
+                format!(
+                    "{} at {} (crank {})",
+                    num(g.gap * 1e3, 3),
+                    review::cell(e.linkage.mechanism.name(g.point)),
+                    deg(g.angle)
+                )
+            }),
         ),
     ]);
     for (name, cells) in rows {

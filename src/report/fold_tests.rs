@@ -69,10 +69,20 @@ max = 50
 "#
 }
 
+/// The single-loop wing, also asked to keep the two wings 4 mm apart across the centreline.
 fn fold_study() -> &'static Study {
     static STUDY: OnceLock<Study> = OnceLock::new();
-    STUDY.get_or_init(|| Study::run(&Problem::parse(FOLD, "fold.toml").unwrap()).unwrap())
+    STUDY.get_or_init(|| {
+        let text = format!("{FOLD}{SIDE_CLEARANCE}");
+        Study::run(&Problem::parse(&text, "fold.toml").unwrap()).unwrap()
+    })
 }
+
+const SIDE_CLEARANCE: &str = r#"
+[[constraints]]
+kind = "side_clearance"
+min_gap_mm = 4
+"#;
 
 fn eight_study() -> &'static Study {
     static STUDY: OnceLock<Study> = OnceLock::new();
@@ -201,7 +211,7 @@ fn check_animation(svg: &str, mechanism: &Mechanism, k: usize) {
     }
 }
 
-const FOLD_KEYS: [&str; 15] = [
+const FOLD_KEYS: [&str; 18] = [
     "inner_flap_up_deg",
     "inner_flap_down_deg",
     "inner_flap_range_deg",
@@ -214,6 +224,9 @@ const FOLD_KEYS: [&str; 15] = [
     "time_ratio",
     "downstroke_fraction",
     "mirror_error_mm",
+    "side_gap_min_mm",
+    "side_gap_point",
+    "side_gap_crank_deg",
     "transmission_by_loop",
     "figure_eight",
     "mobility",
@@ -602,6 +615,27 @@ fn fold_markdown_reviews_the_design() {
     // Without a search: one column, no optimum.
     let md = fold_markdown::render(fold_study(), reported_fold(fold_study()), None);
     assert!(md.contains("no design search") && !md.contains("optimum"));
+    // The side gap: its figure (value, joint, crank angle) and its constraint row, whose
+    // margin is the gap less the 4 mm asked.
+    let e = reported_fold(fold_study());
+    let g = e.analysis.side_gap;
+    let figure = format!(
+        "| gap between the wings across the centreline (mm) | {:.3} at {} (crank {:.3}) |",
+        g.gap * 1e3,
+        e.linkage.mechanism.name(g.point),
+        g.angle.to_degrees()
+    );
+    assert!(md.contains(&figure), "{figure}");
+    let row = md
+        .lines()
+        .find(|l| l.contains("| `side_clearance` |"))
+        .expect("a side_clearance row");
+    assert!(
+        row.starts_with(
+            "| wings at least 4 mm apart across the centreline | `side_clearance` | mm | "
+        ) && row.contains(&format!("| {:.3} |", g.gap * 1e3 - 4.0)),
+        "{row}"
+    );
     assert!(md.contains("- figure-eight: **no**"));
     assert!(md.contains("- crossings: none"));
 }
@@ -636,6 +670,14 @@ fn fold_design_json_has_the_fold_wing_keys() {
             }
             let loops = v["transmission_by_loop"].as_array().unwrap();
             assert_eq!(loops.len(), 4);
+            let e = reported_fold(study);
+            let g = e.analysis.side_gap;
+            assert_eq!(v["side_gap_min_mm"].as_f64(), Some(g.gap * 1e3));
+            assert_eq!(
+                v["side_gap_point"].as_str(),
+                Some(e.linkage.mechanism.name(g.point))
+            );
+            assert_eq!(v["side_gap_crank_deg"].as_f64(), Some(g.angle.to_degrees()));
         }
         let figures = serde_json::to_value(reported(study).figures()).unwrap();
         for (key, value) in figures.as_object().unwrap() {
