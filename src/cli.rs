@@ -2,7 +2,7 @@
 //! file into a study, the readable summary of a design, the line printed after a run, and
 //! failures as one-line messages (the file, the line where known, the field, what is wrong).
 
-use crate::evaluate::{Figures, FoldWingFigures, FourBarFigures, MarginJson};
+use crate::evaluate::{Figures, FoldWingFigures, FourBarFigures, LinkageFigures, MarginJson};
 use crate::optimize::{Study, StudyError};
 use crate::problem::{Problem, ProblemError};
 use crate::report::{self, ReportError};
@@ -104,9 +104,50 @@ pub fn summary(study: &Study) -> String {
             &f.constraints
         }
         Figures::BatWing(f) => &f.constraints,
+        Figures::Linkage(f) => {
+            s.push_str(&linkage_lines(f));
+            &f.constraints
+        }
     };
     s.push('\n');
     s.push_str(&constraint_lines(constraints));
+    s
+}
+
+fn linkage_lines(f: &LinkageFigures) -> String {
+    let mut s = String::new();
+    let mut row = |label: &str, value: String| {
+        let _ = writeln!(s, "  {label:<20} {value}");
+    };
+    if let (Some(up), Some(down), Some(range)) = (f.flap_up_deg, f.flap_down_deg, f.flap_range_deg)
+    {
+        row("flap up", format!("{up:.2} deg above horizontal"));
+        row("flap down", format!("{down:.2} deg below horizontal"));
+        row("flap range", format!("{range:.2} deg"));
+    }
+    for l in &f.transmission_by_loop {
+        row(
+            &format!("transmission at {}", l.point),
+            format!(
+                "{:.2} to {:.2} deg ({:.2} deg from a toggle at crank {:.2} deg)",
+                l.min_deg, l.max_deg, l.toggle_clearance_deg, l.toggle_crank_angle_deg
+            ),
+        );
+    }
+    for t in &f.traces {
+        row(
+            &format!("path of {}", t.point),
+            if t.figure_eight.is_figure_eight {
+                "a figure-eight".to_string()
+            } else {
+                format!(
+                    "{} crossing(s), not a figure-eight",
+                    t.figure_eight.crossings.len()
+                )
+            },
+        );
+    }
+    row("mobility", f.mobility.to_string());
     s
 }
 

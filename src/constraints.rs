@@ -5,6 +5,7 @@
 use crate::analysis::bat::BatWingAnalysis;
 use crate::analysis::figure_eight::PathShape;
 use crate::analysis::fold::FoldWingAnalysis;
+use crate::analysis::linkage::LinkageAnalysis;
 use crate::analysis::{FourBarAnalysis, GrashofClass};
 use crate::evaluate::Detail;
 use crate::linkage::fourbar::{FourBar, FourBarLink};
@@ -167,9 +168,9 @@ impl Constraint {
             | Constraint::Length { .. }
             | Constraint::LengthRatio { .. }
             | Constraint::Clash { .. } => kind == "four_bar",
+            Constraint::FigureEight { .. } => kind == "fold_wing" || kind == "linkage",
             Constraint::FoldUpstroke { .. }
             | Constraint::FoldDownstroke { .. }
-            | Constraint::FigureEight { .. }
             | Constraint::SideClearance { .. } => kind == "fold_wing",
         }
     }
@@ -180,6 +181,60 @@ impl Constraint {
             Detail::FourBar(e) => self.four_bar_margins(&e.bar, &e.analysis),
             Detail::FoldWing(e) => self.fold_wing_margins(&e.analysis),
             Detail::BatWing(e) => self.bat_wing_margins(&e.analysis),
+            Detail::Linkage(e) => self.linkage_margins(&e.analysis),
+        }
+    }
+
+    /// The flap margins (`flap_up`, `flap_down`, `flap_range_min`, deg) of a wing whose flap
+    /// limits are `up` above and `down` below horizontal (rad); `None` for other constraints.
+    fn flap_margins(&self, up: f64, down: f64) -> Option<Vec<Margin>> {
+        let deg = f64::to_degrees;
+        let near = |name, value: f64, target: f64, tolerance: f64| {
+            Margin::new(name, tolerance - (deg(value) - target).abs(), "deg")
+        };
+        Some(vec![match *self {
+            Constraint::FlapUp {
+                target_deg,
+                tolerance_deg,
+            } => near("flap_up", up, target_deg, tolerance_deg),
+            Constraint::FlapDown {
+                target_deg,
+                tolerance_deg,
+            } => near("flap_down", down, target_deg, tolerance_deg),
+            Constraint::MinFlapRange { min_deg } => {
+                Margin::new("flap_range_min", deg(up + down) - min_deg, "deg")
+            }
+            _ => return None,
+        }])
+    }
+
+    /// The margins of this constraint for a linkage written point by point: the transmission
+    /// window over every loop, the flap limits of its wing line, the figure-eight shape of its
+    /// first traced point.
+    pub fn linkage_margins(&self, a: &LinkageAnalysis) -> Vec<Margin> {
+        match *self {
+            Constraint::TransmissionAngle { min_deg, max_deg } => {
+                let (lo, hi) = a.transmission_extremes();
+                transmission_margins(lo, hi, min_deg, max_deg)
+            }
+            Constraint::FlapUp { .. }
+            | Constraint::FlapDown { .. }
+            | Constraint::MinFlapRange { .. } => a
+                .wing
+                .and_then(|w| self.flap_margins(w.up.value, w.down.value))
+                .unwrap_or_default(),
+            Constraint::FigureEight { min_lobe_fraction } => a
+                .traces
+                .first()
+                .map(|t| {
+                    vec![Margin::new(
+                        "figure_eight",
+                        figure_eight_margin(&t.shape, min_lobe_fraction),
+                        "fraction",
+                    )]
+                })
+                .unwrap_or_default(),
+            _ => Vec::new(),
         }
     }
 
@@ -203,27 +258,11 @@ impl Constraint {
                 let (lo, hi) = a.transmission_extremes();
                 transmission_margins(lo, hi, min_deg, max_deg)
             }
-            Constraint::FlapUp {
-                target_deg,
-                tolerance_deg,
-            } => vec![Margin::new(
-                "flap_up",
-                tolerance_deg - (deg(a.inner_flap_up.value) - target_deg).abs(),
-                "deg",
-            )],
-            Constraint::FlapDown {
-                target_deg,
-                tolerance_deg,
-            } => vec![Margin::new(
-                "flap_down",
-                tolerance_deg - (deg(a.inner_flap_down.value) - target_deg).abs(),
-                "deg",
-            )],
-            Constraint::MinFlapRange { min_deg } => vec![Margin::new(
-                "flap_range_min",
-                deg(a.inner_flap_up.value + a.inner_flap_down.value) - min_deg,
-                "deg",
-            )],
+            Constraint::FlapUp { .. }
+            | Constraint::FlapDown { .. }
+            | Constraint::MinFlapRange { .. } => self
+                .flap_margins(a.inner_flap_up.value, a.inner_flap_down.value)
+                .unwrap_or_default(),
             Constraint::FoldUpstroke { min_deg } => {
                 vec![Margin::new(
                     "fold_upstroke",
@@ -349,7 +388,6 @@ impl Constraint {
                 .filter(move |&l| l != link)
                 .map(|l| bar.length(l))
         };
-        let deg = f64::to_degrees;
         match *self {
             Constraint::Grashof { class } => {
                 vec![Margin::new(
@@ -425,33 +463,11 @@ impl Constraint {
                 let nearest = o4_x.min(analysis.rocker_joint_min_x.value);
                 vec![Margin::new("clash", (nearest - plane) * MM, "mm")]
             }
-            Constraint::FlapUp {
-                target_deg,
-                tolerance_deg,
-            } => {
-                vec![Margin::new(
-                    "flap_up",
-                    tolerance_deg - (deg(analysis.flap_up.value) - target_deg).abs(),
-                    "deg",
-                )]
-            }
-            Constraint::FlapDown {
-                target_deg,
-                tolerance_deg,
-            } => {
-                vec![Margin::new(
-                    "flap_down",
-                    tolerance_deg - (deg(analysis.flap_down.value) - target_deg).abs(),
-                    "deg",
-                )]
-            }
-            Constraint::MinFlapRange { min_deg } => {
-                vec![Margin::new(
-                    "flap_range_min",
-                    deg(analysis.flap_range) - min_deg,
-                    "deg",
-                )]
-            }
+            Constraint::FlapUp { .. }
+            | Constraint::FlapDown { .. }
+            | Constraint::MinFlapRange { .. } => self
+                .flap_margins(analysis.flap_up.value, analysis.flap_down.value)
+                .unwrap_or_default(),
             Constraint::FoldUpstroke { .. }
             | Constraint::FoldDownstroke { .. }
             | Constraint::FigureEight { .. }

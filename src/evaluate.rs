@@ -5,6 +5,7 @@
 use crate::analysis::bat::{analyze_bat_wing, BatWingAnalysis};
 use crate::analysis::figure_eight::{PathShape, Sense};
 use crate::analysis::fold::{analyze_fold_wing, FoldWingAnalysis};
+use crate::analysis::linkage::{analyze_linkage, LinkageAnalysis, LinkageSignals};
 use crate::analysis::{analyze_four_bar, mobility::mobility, FourBarAnalysis};
 use crate::constraints::{Constraint, Margin};
 use crate::linkage::bat_wing::{BatWing, BatWingLinkage};
@@ -28,6 +29,7 @@ pub enum Detail {
     FourBar(FourBarEvaluation),
     FoldWing(FoldWingEvaluation),
     BatWing(BatWingEvaluation),
+    Linkage(LinkageEvaluation),
 }
 
 /// A four-bar, solved and analysed.
@@ -54,9 +56,18 @@ pub struct BatWingEvaluation {
     pub analysis: BatWingAnalysis,
 }
 
+/// A linkage written point by point, solved and analysed.
+#[derive(Debug, Clone)]
+pub struct LinkageEvaluation {
+    pub mechanism: Mechanism,
+    pub signals: LinkageSignals,
+    pub analysis: LinkageAnalysis,
+}
+
 impl Detail {
     pub fn mechanism(&self) -> &Mechanism {
         match self {
+            Detail::Linkage(e) => &e.mechanism,
             Detail::FourBar(e) => &e.linkage.mechanism,
             Detail::FoldWing(e) => &e.linkage.mechanism,
             Detail::BatWing(e) => &e.linkage.mechanism,
@@ -116,10 +127,25 @@ pub fn evaluate(
                 analysis,
             })
         }
-        MechanismSpec::Linkage(_) => {
-            return Err(EvaluationError::Definition(
-                "PENDING linkage evaluation".into(),
-            ))
+        MechanismSpec::Linkage(linkage) => {
+            let mechanism = linkage
+                .mechanism()
+                .map_err(|e| EvaluationError::Definition(format!("{}: {}", e.field, e.message)))?;
+            let id = |name: &str| mechanism.id(name);
+            let signals = LinkageSignals {
+                trace: linkage.trace.iter().filter_map(|n| id(n)).collect(),
+                wing: linkage
+                    .wing
+                    .as_ref()
+                    .and_then(|w| Some((id(&w.from)?, id(&w.to)?))),
+            };
+            let analysis = analyze_linkage(&mechanism, &signals, settings.steps)
+                .map_err(EvaluationError::Analysis)?;
+            Detail::Linkage(LinkageEvaluation {
+                mechanism,
+                signals,
+                analysis,
+            })
         }
     };
     let margins = constraints
@@ -151,7 +177,10 @@ pub fn assembly_slack_mm(spec: &MechanismSpec, steps: usize) -> f64 {
             Ok(linkage) => (linkage.mechanism, None),
             Err(_) => return f64::NEG_INFINITY,
         },
-        MechanismSpec::Linkage(_) => return f64::NEG_INFINITY,
+        MechanismSpec::Linkage(linkage) => match linkage.mechanism() {
+            Ok(mechanism) => (mechanism, None),
+            Err(_) => return f64::NEG_INFINITY,
+        },
         MechanismSpec::BatWing(bat) => {
             let wing = bat.to_bat_wing();
             match wing.linkage() {
@@ -229,6 +258,19 @@ impl Evaluation {
                 .iter()
                 .flat_map(|t| deviation(t.range.min.value, t.range.max.value))
                 .collect(),
+            // Without a wing line there is no flap range (validation refuses the objective).
+            (Detail::Linkage(e), Objective::MaximizeFlapRange) => e
+                .analysis
+                .wing
+                .iter()
+                .map(|w| w.range().to_degrees())
+                .collect(),
+            (Detail::Linkage(e), Objective::MinimizeTransmissionDeviation) => e
+                .analysis
+                .transmission
+                .iter()
+                .flat_map(|t| deviation(t.range.min.value, t.range.max.value))
+                .collect(),
         }
     }
 
@@ -244,6 +286,14 @@ impl Evaluation {
     pub fn fold_wing(&self) -> Option<&FoldWingEvaluation> {
         match &self.detail {
             Detail::FoldWing(e) => Some(e),
+            _ => None,
+        }
+    }
+
+    /// The linkage part, when the design is a linkage written point by point.
+    pub fn linkage(&self) -> Option<&LinkageEvaluation> {
+        match &self.detail {
+            Detail::Linkage(e) => Some(e),
             _ => None,
         }
     }
@@ -308,6 +358,34 @@ impl Evaluation {
                     constraints,
                 })
             }
+            Detail::Linkage(e) => {
+                let a = &e.analysis;
+                let (lo, hi) = a.transmission_extremes();
+                let wing = a.wing.as_ref();
+                Figures::Linkage(LinkageFigures {
+                    mechanism: self.spec.kind().to_string(),
+                    points: e.mechanism.names().to_vec(),
+                    flap_up_deg: wing.map(|w| deg(w.up.value)),
+                    flap_down_deg: wing.map(|w| deg(w.down.value)),
+                    flap_range_deg: wing.map(|w| deg(w.range())),
+                    flap_up_crank_angle_deg: wing.map(|w| deg(w.up.angle)),
+                    flap_down_crank_angle_deg: wing.map(|w| deg(w.down.angle)),
+                    time_ratio: wing.map(|w| w.time_ratio),
+                    transmission_angle_min_deg: deg(lo),
+                    transmission_angle_max_deg: deg(hi),
+                    transmission_by_loop: LoopJson::list(&a.transmission),
+                    traces: a
+                        .traces
+                        .iter()
+                        .map(|t| TraceJson {
+                            point: t.point.clone(),
+                            figure_eight: FigureEightJson::from(&t.shape),
+                        })
+                        .collect(),
+                    mobility,
+                    constraints,
+                })
+            }
             Detail::BatWing(e) => {
                 let a = &e.analysis;
                 let (lo, hi) = a.transmission_extremes();
@@ -369,6 +447,7 @@ pub enum Figures {
     FourBar(FourBarFigures),
     FoldWing(FoldWingFigures),
     BatWing(BatWingFigures),
+    Linkage(LinkageFigures),
 }
 
 impl Figures {
@@ -398,6 +477,7 @@ impl Figures {
             Figures::FourBar(f) => f.mobility,
             Figures::FoldWing(f) => f.mobility,
             Figures::BatWing(f) => f.mobility,
+            Figures::Linkage(f) => f.mobility,
         }
     }
 }
@@ -495,12 +575,47 @@ pub struct BatWingFigures {
     pub constraints: Vec<MarginJson>,
 }
 
+/// Figures of a linkage written point by point; the flap figures only with a wing line.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LinkageFigures {
+    pub mechanism: String,
+    /// Every point, in solving order.
+    pub points: Vec<String>,
+    pub flap_up_deg: Option<f64>,
+    pub flap_down_deg: Option<f64>,
+    pub flap_range_deg: Option<f64>,
+    pub flap_up_crank_angle_deg: Option<f64>,
+    pub flap_down_crank_angle_deg: Option<f64>,
+    pub time_ratio: Option<f64>,
+    /// Over every loop.
+    pub transmission_angle_min_deg: f64,
+    pub transmission_angle_max_deg: f64,
+    pub transmission_by_loop: Vec<LoopJson>,
+    /// Each traced point's path shape.
+    pub traces: Vec<TraceJson>,
+    pub mobility: i64,
+    pub constraints: Vec<MarginJson>,
+}
+
+/// A traced point's path shape.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TraceJson {
+    pub point: String,
+    pub figure_eight: FigureEightJson,
+}
+
 /// One loop's transmission-angle range.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LoopJson {
     pub point: String,
     pub min_deg: f64,
     pub max_deg: f64,
+    /// How far the transmission angle stays from 0 or 180 deg, and at which crank angle it
+    /// comes closest.
+    pub toggle_clearance_deg: f64,
+    pub toggle_crank_angle_deg: f64,
+    /// Whether the loop passes through a toggle (clearance within 1e-6 rad).
+    pub toggle: bool,
 }
 
 impl LoopJson {
@@ -511,6 +626,9 @@ impl LoopJson {
                 point: t.point.clone(),
                 min_deg: t.range.min.value.to_degrees(),
                 max_deg: t.range.max.value.to_degrees(),
+                toggle_clearance_deg: t.toggle_clearance().0.to_degrees(),
+                toggle_crank_angle_deg: t.toggle_clearance().1.to_degrees(),
+                toggle: t.toggle().is_some(),
             })
             .collect()
     }

@@ -222,6 +222,12 @@ fn the_good_problem_is_good() {
     let output = flapsynth(&["run", case.path(), "--out", out.to_str().unwrap()]);
     assert_eq!(output.status.code(), Some(0), "{output:?}");
     assert!(out.join(NAME).is_dir());
+    // Standard error is a pipe here, not a terminal: no progress line, nothing at all.
+    assert!(
+        output.stderr.is_empty(),
+        "{:?}",
+        String::from_utf8_lossy(&output.stderr)
+    );
 }
 
 #[test]
@@ -602,5 +608,212 @@ fn help_and_version() {
     assert_eq!(
         stdout.trim(),
         format!("flapsynth {}", env!("CARGO_PKG_VERSION"))
+    );
+}
+
+/// A valid linkage written point by point (seed 003's single-crank four-bar); each bad case
+/// changes one thing.
+const LINKAGE: &str = r#"name = "bad_problem"
+
+[mechanism]
+kind = "linkage"
+trace = ["T"]
+wing = { from = "O4", to = "T" }
+
+[[mechanism.points]]
+name = "O2"
+place = "fixed"
+x_mm = 0
+y_mm = 0
+
+[[mechanism.points]]
+name = "O4"
+place = "fixed"
+x_mm = 0
+y_mm = 58
+
+[[mechanism.points]]
+name = "A"
+place = "crank"
+pivot = "O2"
+radius_mm = 13
+
+[[mechanism.points]]
+name = "B"
+place = "dyad"
+first = "A"
+first_mm = 64
+second = "O4"
+second_mm = 31
+branch = "right"
+
+[[mechanism.points]]
+name = "T"
+place = "rigid"
+origin = "O4"
+toward = "B"
+along_mm = 120
+
+[[mechanism.links]]
+name = "ground"
+points = ["O2", "O4"]
+
+[[mechanism.links]]
+name = "crank"
+points = ["O2", "A"]
+
+[[mechanism.links]]
+name = "coupler"
+points = ["A", "B"]
+
+[[mechanism.links]]
+name = "rocker"
+points = ["O4", "B", "T"]
+
+[analysis]
+steps = 90
+
+[[constraints]]
+kind = "transmission_angle"
+min_deg = 40
+max_deg = 140
+"#;
+
+fn linkage_edit(edits: &[(&str, &str)]) -> String {
+    let mut text = LINKAGE.to_string();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{from:?} is not in the linkage text");
+        text = text.replacen(from, to, 1);
+    }
+    text
+}
+
+#[test]
+fn linkage_written_point_by_point_is_accepted() {
+    let case = Case::new(LINKAGE);
+    let output = flapsynth(&["analyze", case.path(), "--json"]);
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+}
+
+/// 1-based line of the `n`-th (from 0) line of `text` that contains `needle`.
+fn nth_line_containing(text: &str, needle: &str, n: usize) -> usize {
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| l.contains(needle))
+        .nth(n)
+        .map(|(i, _)| i + 1)
+        .unwrap_or_else(|| panic!("fewer than {} lines contain {needle:?}", n + 1))
+}
+
+#[test]
+fn linkage_with_duplicate_point_name() {
+    let text = linkage_edit(&[("name = \"T\"", "name = \"B\"")]);
+    let at = nth_line_containing(&text, "[[mechanism.points]]", 4);
+    assert_rejected(
+        &text,
+        &["mechanism.points[4]", "duplicate point name 'B'"],
+        Some(at),
+    );
+}
+
+#[test]
+fn linkage_referring_to_unknown_points() {
+    let text = linkage_edit(&[("toward = \"B\"", "toward = \"Q\"")]);
+    let at = nth_line_containing(&text, "[[mechanism.points]]", 4);
+    assert_rejected(
+        &text,
+        &[
+            "mechanism.points[4]",
+            "point 'T' refers to unknown point 'Q'",
+        ],
+        Some(at),
+    );
+    let text = linkage_edit(&[(
+        "points = [\"O4\", \"B\", \"T\"]",
+        "points = [\"O4\", \"B\", \"X\"]",
+    )]);
+    let at = line_containing(&text, "points = [\"O4\", \"B\", \"X\"]");
+    assert_rejected(
+        &text,
+        &[
+            "mechanism.links[3].points",
+            "link 'rocker' carries unknown point 'X'",
+        ],
+        Some(at),
+    );
+}
+
+#[test]
+fn linkage_whose_mobility_is_not_one() {
+    // A strut from A to O4 locks the four-bar: 5 links, 6 joints, F = 0.
+    let text =
+        format!("{LINKAGE}\n[[mechanism.links]]\nname = \"strut\"\npoints = [\"A\", \"O4\"]\n");
+    let at = nth_line_containing(&text, "[[mechanism.links]]", 0);
+    assert_rejected(
+        &text,
+        &[
+            "mechanism.links",
+            "mobility 0, not 1",
+            "F = 3 (5 - 1) - 2 x 6 - 0 = 0",
+        ],
+        Some(at),
+    );
+    // A second crank at O4 driving B through its own link, with no gear to the first: a
+    // five-bar with two inputs, F = 2.
+    let text = linkage_edit(&[
+        (
+            "[[mechanism.points]]\nname = \"B\"",
+            "[[mechanism.points]]\nname = \"C\"\nplace = \"crank\"\npivot = \"O4\"\nradius_mm = 20\n\n[[mechanism.points]]\nname = \"B\"",
+        ),
+        ("second = \"O4\"\nsecond_mm = 31", "second = \"C\"\nsecond_mm = 40"),
+        ("points = [\"O4\", \"B\", \"T\"]", "points = [\"C\", \"B\", \"T\"]\n\n[[mechanism.links]]\nname = \"crank2\"\npoints = [\"O4\", \"C\"]"),
+        ("origin = \"O4\"", "origin = \"C\""),
+    ]);
+    let at = nth_line_containing(&text, "[[mechanism.links]]", 0);
+    assert_rejected(&text, &["mechanism.links", "mobility 2, not 1"], Some(at));
+}
+
+#[test]
+fn linkage_that_locks_names_the_crank_angle() {
+    // A 40 mm crank with 20 mm coupler and rocker over a 50 mm ground locks where
+    // |A - O4| = 40 mm: cos(theta) = (40^2 + 50^2 - 40^2) / (2 40 50) = 0.625, theta =
+    // 51.3178 deg from the ground line O2 -> O4. The crank starts along that line (phase 90
+    // deg: O4 is straight above O2), so it locks at crank angle 51.3178 deg.
+    let text = linkage_edit(&[
+        ("y_mm = 58", "y_mm = 50"),
+        ("radius_mm = 13", "radius_mm = 40\nphase_deg = 90"),
+        ("first_mm = 64", "first_mm = 20"),
+        ("second_mm = 31", "second_mm = 20"),
+    ]);
+    let line = line_containing(&text, "[mechanism]");
+    assert_rejected(
+        &text,
+        &[
+            "point B locks at crank angle 51.3178 deg",
+            "cannot turn past it",
+        ],
+        Some(line),
+    );
+}
+
+#[test]
+fn linkage_flap_constraint_needs_a_wing_line() {
+    let text = linkage_edit(&[
+        ("wing = { from = \"O4\", to = \"T\" }\n", ""),
+        (
+            "[[constraints]]\nkind = \"transmission_angle\"",
+            "[[constraints]]\nkind = \"min_flap_range\"\nmin_deg = 40\n\n[[constraints]]\nkind = \"transmission_angle\"",
+        ),
+    ]);
+    let at = line_containing(&text, "kind = \"min_flap_range\"");
+    assert_rejected(
+        &text,
+        &["constraints[0].kind", "needs a wing line"],
+        Some(at),
     );
 }

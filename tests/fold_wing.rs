@@ -364,7 +364,10 @@ fn a_search_lands_exactly_on_the_side_clearance() {
     ))
     .unwrap();
     let mechanism = &seed[..seed.find("[[constraints]]").unwrap()];
-    let text = mechanism.replace("ground_angle_deg = 80", "ground_angle_deg = 70")
+    assert!(mechanism.contains("half_spacing_mm = 17"));
+    let text = mechanism
+        .replace("ground_angle_deg = 80", "ground_angle_deg = 70")
+        .replace("half_spacing_mm = 17", "half_spacing_mm = 15")
         + r#"
 [[constraints]]
 kind = "side_clearance"

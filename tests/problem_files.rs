@@ -30,8 +30,44 @@ fn assert_published(file: &str, up: f64, down: f64, range: f64) {
             "{file}: {key} = {value}, published {published}"
         );
     }
-    assert_eq!(json["grashof"], "crank-rocker");
     assert_eq!(json["mobility"], 1);
+    if json["mechanism"] == "four_bar" {
+        assert_eq!(json["grashof"], "crank-rocker");
+    }
+}
+
+#[test]
+fn linkage_file_gives_the_published_figures_and_loop_json() {
+    assert_published("problems/seed003_linkage.toml", 26.49, 28.65, 55.14);
+    // Its one loop against the four-bar section's transmission figures (the same mechanism).
+    let json = analyze_json("problems/seed003_linkage.toml");
+    let four_bar = analyze_json("problems/seed003_single_crank.toml");
+    let b = &json["transmission_by_loop"][0];
+    assert_eq!(b["point"], "B");
+    for (key, theirs) in [
+        ("min_deg", "transmission_angle_min_deg"),
+        ("max_deg", "transmission_angle_max_deg"),
+    ] {
+        let (mine, theirs) = (b[key].as_f64().unwrap(), four_bar[theirs].as_f64().unwrap());
+        assert!((mine - theirs).abs() < 1e-9, "{key}: {mine} vs {theirs}");
+    }
+    // The loop's toggle clearance is the smaller of its distances from 0 and 180 deg.
+    let (lo, hi) = (
+        b["min_deg"].as_f64().unwrap(),
+        b["max_deg"].as_f64().unwrap(),
+    );
+    let clearance = b["toggle_clearance_deg"].as_f64().unwrap();
+    assert!((clearance - lo.min(180.0 - hi)).abs() < 1e-12);
+    assert_eq!(b["toggle"], false);
+    assert_eq!(json["traces"][0]["point"], "T");
+    assert_eq!(json["traces"][0]["figure_eight"]["is_figure_eight"], false);
+    assert_eq!(
+        json["traces"][0]["figure_eight"]["crossings"]
+            .as_array()
+            .unwrap()
+            .len(),
+        0
+    );
 }
 
 #[test]

@@ -19,9 +19,9 @@
 //!   leaves the fewest crossings near it. Every small move leaves the same parity of
 //!   crossings there, so a transversal passage keeps its one crossing and a tangential touch
 //!   gets none. Once no contact is left, no orientation test that decides a crossing is
-//!   within rounding of zero. A path that retraces itself (a stretch drawn twice) has
-//!   contacts that moving single samples cannot break; its crossings are then whatever
-//!   rounding makes them.
+//!   within rounding of zero. Segments meeting at a grazing angle ([`GRAZING_SINE`]) do not
+//!   cross: a path that swings back along itself (a rocker point's arc, a stretch drawn
+//!   twice) then has no crossings however its two passes interleave.
 //! - Lobes: the path is cut at a crossing whose two passages are nearest along the path (the
 //!   loop between them goes first), giving two closed sub-paths; each sub-path that still
 //!   crosses itself is cut again. A lobe is a sub-path without self-crossings; lobes of a path
@@ -38,6 +38,11 @@ pub const RELATIVE_TOLERANCE: f64 = 1e-9;
 /// A lobe counts toward a figure-eight only if its area exceeds this fraction of the path's
 /// bounding box (`width * height`), so that numerical specks do not.
 pub const MIN_LOBE_FRACTION: f64 = 1e-6;
+
+/// Two segments meeting at an angle whose sine is at most this (about 0.6 degrees) graze
+/// rather than cross: the two passes of a path that swings back along itself, as the point of a
+/// rocker does, meet only at such angles, and a loop this thin encloses nothing.
+pub const GRAZING_SINE: f64 = 1e-2;
 
 /// Directions tried when breaking a contact.
 const NUDGE_DIRECTIONS: usize = 16;
@@ -301,8 +306,8 @@ fn distance_to_segment(p: &Vec2, a: &Vec2, b: &Vec2) -> f64 {
     (p - (a + ab * s)).norm()
 }
 
-/// Where segments `a b` and `c d` cross properly (each strictly separates the other's ends):
-/// the fractions along each.
+/// Where segments `a b` and `c d` cross properly (each strictly separates the other's ends, at
+/// an angle whose sine exceeds [`GRAZING_SINE`]): the fractions along each.
 fn proper_crossing(a: &Vec2, b: &Vec2, c: &Vec2, d: &Vec2) -> Option<(f64, f64)> {
     let ab = b - a;
     let o1 = cross(&ab, &(c - a));
@@ -311,6 +316,9 @@ fn proper_crossing(a: &Vec2, b: &Vec2, c: &Vec2, d: &Vec2) -> Option<(f64, f64)>
         return None;
     }
     let cd = d - c;
+    if cross(&ab, &cd).abs() <= GRAZING_SINE * ab.norm() * cd.norm() {
+        return None;
+    }
     let o3 = cross(&cd, &(a - c));
     let o4 = cross(&cd, &(b - c));
     if !((o3 > 0.0 && o4 < 0.0) || (o3 < 0.0 && o4 > 0.0)) {
@@ -1286,6 +1294,26 @@ mod tests {
         // Green's theorem on the parametrisation: x y' - y x' = s^2 (7 - 2 cos 3t), so the
         // signed area is 7 pi s^2.
         assert!(relative(shape.signed_area, 7.0 * PI * s * s) < AREA_TOLERANCE);
+    }
+
+    /// A rocker point swings along an arc and back: its samples on the way back fall between
+    /// those on the way out, so chords of the two passes interleave and meet at angles of a
+    /// fraction of a degree. That is no crossing, and the path encloses nothing.
+    #[test]
+    fn a_swing_back_along_an_arc_does_not_cross_itself() {
+        let arc = |t: f64| {
+            // Swing of 60 deg about 10 deg, radius 0.12 m, its two passes at unequal speeds.
+            let angle = 10f64.to_radians() + 30f64.to_radians() * (t.sin() + 0.2 * (2.0 * t).cos());
+            Vec2::new(0.12 * angle.cos(), 0.12 * angle.sin())
+        };
+        let shape = analyze_path(&sample(360, 0.3, arc));
+        assert!(
+            shape.crossings.is_empty(),
+            "{} crossings",
+            shape.crossings.len()
+        );
+        assert!(!shape.is_figure_eight);
+        assert!(shape.signed_area.abs() < 1e-9, "area {}", shape.signed_area);
     }
 
     #[test]

@@ -5,12 +5,11 @@
 
 use super::extrema::{periodic_range, Extremum, Signal};
 use super::figure_eight::{analyze_path, PathShape};
-use super::grashof::GrashofTerms;
 use super::mobility::mobility;
 pub use super::signals::LoopTransmission;
 use super::signals::{
-    dyad_transmission_key, dyads, loop_transmissions, transmission_extremes, LineAngle,
-    RelativeAngle,
+    crank_loops_turn_fully, dyad_transmission_key, dyads, loop_transmissions,
+    transmission_extremes, LineAngle, RelativeAngle,
 };
 use crate::linkage::fold_wing::FoldWingLinkage;
 use crate::linkage::{CrankDrive, Mechanism, Placement, PointId, Pose, Vec2};
@@ -84,48 +83,6 @@ impl FoldSignals {
             },
         }
     }
-}
-
-/// A dyad closed between a crank pin and a ground point makes a four-bar loop with the crank;
-/// samples that all close can still miss a gap between them when that four-bar's crank cannot
-/// turn fully. Returns a message for the first such loop.
-fn crank_loops_turn_fully(mechanism: &Mechanism) -> Option<String> {
-    use crate::linkage::Placement::{Crank, Dyad, Fixed};
-    for p in dyads(mechanism) {
-        let Dyad {
-            first,
-            first_length,
-            second,
-            second_length,
-            ..
-        } = *mechanism.placement(p)
-        else {
-            continue;
-        };
-        let (Crank { pivot, radius, .. }, Fixed(ground)) =
-            (mechanism.placement(first), mechanism.placement(second))
-        else {
-            continue;
-        };
-        let Fixed(pivot_at) = *mechanism.placement(*pivot) else {
-            continue;
-        };
-        let terms = GrashofTerms::new(
-            *radius,
-            first_length,
-            second_length,
-            (ground - pivot_at).norm(),
-        );
-        if !terms.class().input_turns_fully() {
-            return Some(format!(
-                "the crank {} cannot turn fully: the loop closed at {} forms a {} four-bar",
-                mechanism.name(first),
-                mechanism.name(p),
-                terms.class()
-            ));
-        }
-    }
-    None
 }
 
 /// Analyse on `steps` samples, extremes refined between samples.

@@ -80,9 +80,6 @@ pub fn analyze_linkage(
     mechanism
         .solve_positions(0.0, &mut first)
         .map_err(|e| mechanism.describe(&e, 0.0))?;
-    if let Some(message) = crank_loops_turn_fully(mechanism) {
-        return Err(message);
-    }
     let wing = match signals.wing {
         Some((from, to)) => {
             let spar = first[to.0] - first[from.0];
@@ -118,6 +115,10 @@ pub fn analyze_linkage(
             }
         })
         .map_err(|lock| mechanism.describe_lock(&lock))?;
+    // Every sample closed; a crank loop that cannot turn fully still fails between two.
+    if let Some(message) = crank_loops_turn_fully(mechanism) {
+        return Err(message);
+    }
     let pose = RefCell::new(Pose::default());
     let solved = |angle: f64| {
         let mut pose = pose.borrow_mut();

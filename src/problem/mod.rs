@@ -390,6 +390,27 @@ impl Problem {
         for (i, c) in self.constraints.iter().enumerate() {
             c.validate()
                 .map_err(|m| field(format!("constraints[{i}]"), m))?;
+            if let MechanismSpec::Linkage(linkage) = &self.mechanism {
+                let needs = match c {
+                    Constraint::FlapUp { .. }
+                    | Constraint::FlapDown { .. }
+                    | Constraint::MinFlapRange { .. } => linkage
+                        .wing
+                        .is_none()
+                        .then_some("a wing line (mechanism.wing = { from = ..., to = ... })"),
+                    Constraint::FigureEight { .. } => linkage
+                        .trace
+                        .is_empty()
+                        .then_some("a traced point (mechanism.trace = [\"...\"])"),
+                    _ => None,
+                };
+                if let Some(what) = needs {
+                    return Err(field(
+                        format!("constraints[{i}].kind"),
+                        format!("'{}' needs {what}", c.label()),
+                    ));
+                }
+            }
             if !c.applies_to(self.mechanism.kind()) {
                 return Err(field(
                     format!("constraints[{i}].kind"),

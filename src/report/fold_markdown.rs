@@ -5,7 +5,7 @@
 //! search and the plots (the shared sections are in [`super::review`]).
 
 use super::review::{self, deg, num};
-use crate::analysis::figure_eight::{PathShape, Sense};
+use crate::analysis::figure_eight::PathShape;
 use crate::evaluate::{Evaluation, FoldWingEvaluation};
 use crate::linkage::fold_wing::FoldAnchor;
 use crate::optimize::Study;
@@ -30,13 +30,6 @@ fn anchor(a: &FoldAnchor) -> String {
             num(along * 1e3, 3),
             num(across * 1e3, 3)
         ),
-    }
-}
-
-fn sense(s: Sense) -> &'static str {
-    match s {
-        Sense::CounterClockwise => "counter-clockwise",
-        Sense::Clockwise => "clockwise",
     }
 }
 
@@ -157,30 +150,12 @@ fn write_report(
             per(|e| deg(e.analysis.fold_downstroke)),
         ),
     ];
-    for t in &nominal.analysis.transmission {
-        for (which, is_min) in [("min", true), ("max", false)] {
-            let cells = designs
-                .iter()
-                .map(|(_, e)| {
-                    e.analysis
-                        .transmission
-                        .iter()
-                        .find(|x| x.point == t.point)
-                        .map_or("n/a".into(), |x| {
-                            let r = if is_min { &x.range.min } else { &x.range.max };
-                            at(r.value, r.angle)
-                        })
-                })
-                .collect();
-            rows.push((
-                format!(
-                    "transmission angle at {} {which} (deg)",
-                    review::cell(&t.point)
-                ),
-                cells,
-            ));
-        }
-    }
+    rows.extend(review::transmission_rows(
+        &designs
+            .iter()
+            .map(|(_, e)| e.analysis.transmission.as_slice())
+            .collect::<Vec<_>>(),
+    ));
     rows.extend([
         (
             "time ratio (slower / faster stroke)".to_string(),
@@ -244,66 +219,11 @@ fn write_report(
         if !title.is_empty() {
             writeln!(out, "### {title}\n")?;
         }
-        figure_eight(out, shape)?;
+        review::path_shape(out, shape)?;
     }
     writeln!(out, "![Wing-tip path](tip_path.svg)\n")?;
 
     review::constraints(out, study)?;
     review::search(out, study)?;
     review::plots(out, &plots(search.is_some()))
-}
-
-/// One path's figure-eight analysis: the verdict, crossings, lobes and extent.
-fn figure_eight(out: &mut String, shape: &PathShape) -> std::fmt::Result {
-    writeln!(
-        out,
-        "- figure-eight: **{}**",
-        if shape.is_figure_eight { "yes" } else { "no" }
-    )?;
-    writeln!(
-        out,
-        "- width × height: {} mm × {} mm",
-        num(shape.width * 1e3, 2),
-        num(shape.height * 1e3, 2)
-    )?;
-    if shape.crossings.is_empty() {
-        writeln!(out, "- crossings: none")?;
-    } else {
-        writeln!(out, "- crossings: {}", shape.crossings.len())?;
-    }
-    writeln!(out, "- lobes: {}\n", shape.lobes.len())?;
-    if !shape.crossings.is_empty() {
-        writeln!(out, "| crossing | x (mm) | y (mm) |")?;
-        writeln!(out, "| ---: | ---: | ---: |")?;
-        for (k, c) in shape.crossings.iter().enumerate() {
-            writeln!(
-                out,
-                "| {} | {} | {} |",
-                k + 1,
-                num(c.point.x * 1e3, 3),
-                num(c.point.y * 1e3, 3)
-            )?;
-        }
-        writeln!(out)?;
-    }
-    if !shape.lobes.is_empty() {
-        writeln!(
-            out,
-            "| lobe | area (mm²) | sense | centroid x (mm) | centroid y (mm) |"
-        )?;
-        writeln!(out, "| ---: | ---: | --- | ---: | ---: |")?;
-        for (k, l) in shape.lobes.iter().enumerate() {
-            writeln!(
-                out,
-                "| {} | {} | {} | {} | {} |",
-                k + 1,
-                num(l.area * 1e6, 2),
-                sense(l.sense),
-                num(l.centroid.x * 1e3, 3),
-                num(l.centroid.y * 1e3, 3)
-            )?;
-        }
-        writeln!(out)?;
-    }
-    Ok(())
 }

@@ -21,6 +21,9 @@ pub mod fold_curves;
 pub mod fold_markdown;
 pub mod fold_svg;
 pub mod json;
+pub mod linkage_curves;
+pub mod linkage_markdown;
+pub mod linkage_svg;
 pub mod markdown;
 pub mod plot;
 pub mod review;
@@ -30,7 +33,7 @@ pub use json::design_json;
 
 use crate::constraints::Constraint;
 use crate::evaluate::{
-    BatWingEvaluation, Detail, Evaluation, FoldWingEvaluation, FourBarEvaluation,
+    BatWingEvaluation, Detail, Evaluation, FoldWingEvaluation, FourBarEvaluation, LinkageEvaluation,
 };
 use crate::linkage::{Mechanism, PointId};
 use crate::optimize::Study;
@@ -86,6 +89,9 @@ pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
         Detail::BatWing(nominal) => {
             bat_wing_files(study, nominal, best_part(study, Evaluation::bat_wing)?)?
         }
+        Detail::Linkage(nominal) => {
+            linkage_files(study, nominal, best_part(study, Evaluation::linkage)?)?
+        }
     };
     if let Some(file) = convergence(study)? {
         files.push(file);
@@ -105,6 +111,9 @@ pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
         }
         Detail::BatWing(nominal) => {
             bat_markdown::render(study, nominal, best_part(study, Evaluation::bat_wing)?)
+        }
+        Detail::Linkage(nominal) => {
+            linkage_markdown::render(study, nominal, best_part(study, Evaluation::linkage)?)
         }
     };
     files.push(("report.md", report));
@@ -393,6 +402,67 @@ fn bat_wing_files(
         ],
         design,
     ));
+    Ok(files)
+}
+
+/// A linkage's drawings: the mechanism with its traced paths, the flap angle (with a wing
+/// line), every loop's transmission angle, animation.
+fn linkage_files(
+    study: &Study,
+    nominal: &LinkageEvaluation,
+    best: Option<&LinkageEvaluation>,
+) -> Result<Vec<File>, ReportError> {
+    let name = &study.problem.name;
+    let nominal_curves = linkage_curves::sample(nominal);
+    let best_curves = best.map(|b| (b, linkage_curves::sample(b)));
+    let mut files = mechanism_files(
+        name,
+        (nominal, &nominal_curves),
+        best_curves.as_ref().map(|(b, c)| (*b, c)),
+        linkage_svg::mechanism,
+    )?;
+    let (shown, curves) = match &best_curves {
+        Some((b, c)) => (*b, c),
+        None => (nominal, &nominal_curves),
+    };
+    let design = design_name(study);
+    if shown.analysis.wing.is_some() {
+        let mut designs = vec![("nominal", nominal, &nominal_curves, best.is_none())];
+        if let Some((b, c)) = &best_curves {
+            designs.push(("optimum", *b, c, true));
+        }
+        files.push((
+            "flap_angle.svg",
+            linkage_svg::flap_angle(
+                "flap_angle.svg",
+                &format!("{name}: flap angle over one crank turn"),
+                &designs,
+            )?,
+        ));
+    }
+    let subtitle = format!(
+        "angle at each dyad joint between its two links; shaded: allowed {:.1}° to {:.1}°",
+        transmission_window(study).0,
+        transmission_window(study).1
+    );
+    files.push((
+        "transmission_angle.svg",
+        plot::loop_transmission(
+            "transmission_angle.svg",
+            &format!("{name}: transmission angle of every loop over one crank turn ({design})"),
+            &subtitle,
+            &shown.analysis.transmission,
+            &curves.transmission,
+            transmission_window(study),
+        )?,
+    ));
+    let traced: Vec<(PointId, &'static str)> = shown
+        .signals
+        .trace
+        .iter()
+        .map(|&p| (p, TIP_COLOUR))
+        .collect();
+    files.push(animation_file(study, &shown.mechanism, &traced, design));
     Ok(files)
 }
 
