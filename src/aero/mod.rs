@@ -1,3 +1,100 @@
 //! Aerodynamic loads of a flapping wing: force-coefficient models, the wing description
 //! (planform, mass, pitch law) and the quasi-steady blade-element model driven by a wing's
 //! sampled motion.
+//!
+//! The model is independent of the linkage: its input is the wing's flap angle θ with its
+//! first two time derivatives, sampled over one period ([`WingMotion`]), and the flow
+//! ([`Flow`]); its output is the loads of each term and their total ([`AeroLoads`]).
+//!
+//! # Coordinates
+//!
+//! Body axes, SI units, one (right) wing:
+//!
+//! - x along the body axis, pointing forward (the flight direction when the body flies at
+//!   zero angle of attack); the flap axis is parallel to x and passes through the origin;
+//! - z up in the body's plane of symmetry; y = z × x points out along the right wing.
+//!
+//! The stroke plane is the y-z plane. At flap angle θ (from the y axis, positive up, a
+//! rotation about +x) the span direction is ŝ = (0, cos θ, sin θ) and n̂ = (0, −sin θ, cos θ)
+//! is normal to the span in the stroke plane. A strip at distance r from the flap axis moves
+//! with velocity r θ̇ n̂.
+//!
+//! Each strip is a two-dimensional section in the plane spanned by x̂ and n̂ (components
+//! written (X, N)). Its chord, untwisted, lies along x with the leading edge forward; the
+//! pitch twist β (leading edge up positive, rotating the chord towards n̂) gives the chord
+//! direction ĉ = (cos β, sin β), leading edge first, and the chord normal m̂ = (−sin β, cos β).
+//!
+//! The body flies at speed U with its x axis at angle a ([`Flow::angle_of_attack`]) above the
+//! flight path, so the air arrives from the front and, for a > 0, from below:
+//! u∞ = U (−cos a, 0, sin a). The flight direction is ê_f = (cos a, 0, −sin a) and the
+//! direction perpendicular to it in the plane of symmetry, upward, is ê_v = (sin a, 0, cos a);
+//! in level flight ê_v is vertical. (A hovering insect with a horizontal stroke plane is
+//! U = 0, a = 90°: its ê_v is the body axis.) The air velocity relative to a strip, with the
+//! spanwise component dropped (strip theory), is w = (−U cos a, U sin a cos θ − r θ̇) in
+//! (X, N). The strip's angle of attack α is the angle from the chord to the oncoming flow,
+//! positive when the air meets the face opposite m̂: cos α = −w·ĉ / |w|, sin α = w·m̂ / |w|.
+//!
+//! # Loads
+//!
+//! - lift: the force along ê_v, N;
+//! - thrust: the force along the flight direction ê_f, N;
+//! - drag: the force along the freestream, opposing the flight, N; it is −thrust by
+//!   definition, named because a gliding wing is judged by its drag and a flapping one by its
+//!   thrust;
+//! - moment: the aerodynamic moment about the flap axis, positive in +θ, N m;
+//! - power: the power the wing puts into the air through the flap axis, −moment · θ̇, W (the
+//!   pitch twist is prescribed and the work exchanged through it is not counted).
+//!
+//! The side force (along y) is not reported: a symmetric pair of wings cancels it and
+//! doubles everything above.
+
+pub mod blade_element;
+pub mod coefficients;
+mod kernel;
+pub mod wing;
+
+pub use blade_element::{
+    AeroLoads, BladeElement, CycleMeans, Flow, Term, TermLoads, Terms, WingMotion, DEFAULT_STRIPS,
+};
+pub use coefficients::CoefficientModel;
+pub use wing::{MassDistribution, PitchLaw, Planform, Wing};
+
+/// Why a wing, a flow or a motion is refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AeroError {
+    #[error("{what} must be positive and finite, got {value}")]
+    NotPositive { what: &'static str, value: f64 },
+    #[error("{what} must be zero or positive and finite, got {value}")]
+    Negative { what: &'static str, value: f64 },
+    #[error("{what} must be finite, got {value}")]
+    NotFinite { what: &'static str, value: f64 },
+    #[error("the blade-element model needs at least one strip")]
+    NoStrips,
+    #[error("pitch axis must be a fraction of the chord in [0, 1], got {0}")]
+    PitchAxis(f64),
+    #[error("a station planform needs at least two stations, got {0}")]
+    TooFewStations(usize),
+    #[error("planform station {index} at {position} m lies outside the wing (0 to {length} m)")]
+    StationOutsideWing {
+        index: usize,
+        position: f64,
+        length: f64,
+    },
+    #[error("planform station {index}: chord must be zero or positive and finite, got {chord}")]
+    StationChord { index: usize, chord: f64 },
+    #[error("planform station {index} is not further from the root than the one before")]
+    StationsNotIncreasing { index: usize },
+    #[error("the wing motion has no samples")]
+    NoSamples,
+    #[error(
+        "the wing motion's samples differ in number: {angle} angles, {rate} rates, \
+         {acceleration} accelerations"
+    )]
+    SampleCounts {
+        angle: usize,
+        rate: usize,
+        acceleration: usize,
+    },
+    #[error("wing motion sample {index}: {what} is not finite")]
+    MotionNotFinite { index: usize, what: &'static str },
+}

@@ -1,0 +1,67 @@
+//! Benchmark of the blade-element model: one evaluation of the loads over a full flap cycle
+//! of 360 samples on a wing of 50 strips, Dickinson coefficients, every term on (the inner
+//! loop of an aerodynamic design evaluation), by the fast path and by the direct one.
+//!
+//! The wing and flow are seed 000's operating point in round numbers: a 0.3 m elliptic wing,
+//! 30 degree flap amplitude at 3 Hz, 5 m/s at 10 degrees, passive twist of 15 degrees.
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use flapsynth::aero::{
+    BladeElement, CoefficientModel, Flow, MassDistribution, PitchLaw, Planform, Terms, Wing,
+    WingMotion,
+};
+use std::hint::black_box;
+use std::time::Duration;
+
+const SAMPLES: usize = 360;
+const STRIPS: usize = 50;
+
+fn setup() -> (BladeElement, WingMotion, Flow) {
+    let wing = Wing {
+        length: 0.3,
+        root_offset: 0.03,
+        planform: Planform::Elliptic { root_chord: 0.12 },
+        mass: 0.02,
+        mass_distribution: MassDistribution::ProportionalToChord,
+        pitch_axis: 0.0,
+        pitch: PitchLaw {
+            beta0: 0.0,
+            beta_max: 15f64.to_radians(),
+            phase: 90f64.to_radians(),
+        },
+    };
+    let model = BladeElement::new(&wing, STRIPS, CoefficientModel::Dickinson, Terms::default())
+        .expect("a valid wing");
+    let motion = WingMotion::harmonic(3.0, 30f64.to_radians(), 0.0, SAMPLES);
+    let flow = Flow {
+        density: 1.225,
+        freestream: 5.0,
+        angle_of_attack: 10f64.to_radians(),
+    };
+    (model, motion, flow)
+}
+
+fn loads(c: &mut Criterion) {
+    let (model, motion, flow) = setup();
+    let mut group = c.benchmark_group("aero");
+    // Strip-samples per second.
+    group
+        .throughput(Throughput::Elements((SAMPLES * STRIPS) as u64))
+        .measurement_time(Duration::from_secs(10));
+    group.bench_function("loads_360x50_dickinson", |b| {
+        b.iter(|| black_box(model.loads(black_box(&motion), &flow).expect("valid input")))
+    });
+    group.bench_function("loads_direct_360x50_dickinson", |b| {
+        b.iter(|| {
+            black_box(
+                model
+                    .loads_direct(black_box(&motion), &flow)
+                    .expect("valid input"),
+            )
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, loads);
+criterion_main!(benches);
