@@ -79,7 +79,7 @@ pub fn nominal_error(path: &Path, text: &str, error: &StudyError) -> ProblemErro
 
 /// The nominal design's figures as pretty JSON (the contract of `analyze --json`).
 pub fn figures_json(study: &Study) -> String {
-    serde_json::to_string_pretty(&study.nominal.figures())
+    serde_json::to_string_pretty(&study.nominal.figures_json())
         .expect("figures serialise to JSON: plain numbers, strings and lists")
 }
 

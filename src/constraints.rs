@@ -67,6 +67,12 @@ pub enum Constraint {
     /// Folding wing: the two wings' links stay at least `min_gap_mm` apart across the body
     /// centreline over the whole cycle (margin: smallest gap minus `min_gap_mm`, mm).
     SideClearance { min_gap_mm: f64 },
+    /// With a `[wing]` and `[flight]`: the wings' cycle-mean lift at least carries the flying
+    /// weight (margin: mean lift minus weight, N).
+    LiftSupportsWeight,
+    /// With a `[wing]` and `[flight]`: the wings' cycle-mean thrust at least overcomes the
+    /// body drag (margin: mean thrust minus body drag, N).
+    ThrustOvercomesDrag,
 }
 
 fn default_lobe_fraction() -> f64 {
@@ -151,6 +157,8 @@ impl Constraint {
             Constraint::SideClearance { min_gap_mm } => {
                 format!("wings at least {min_gap_mm} mm apart across the centreline")
             }
+            Constraint::LiftSupportsWeight => "mean lift at least the weight".into(),
+            Constraint::ThrustOvercomesDrag => "mean thrust at least the body drag".into(),
         }
     }
 
@@ -172,6 +180,8 @@ impl Constraint {
             Constraint::FoldUpstroke { .. }
             | Constraint::FoldDownstroke { .. }
             | Constraint::SideClearance { .. } => kind == "fold_wing",
+            // Loads are modelled for every kind but the folding wing.
+            Constraint::LiftSupportsWeight | Constraint::ThrustOvercomesDrag => kind != "fold_wing",
         }
     }
 
@@ -234,6 +244,35 @@ impl Constraint {
                     )]
                 })
                 .unwrap_or_default(),
+            _ => Vec::new(),
+        }
+    }
+
+    /// Whether the constraint reads the loads (and so needs `[wing]` and `[flight]`).
+    pub fn needs_loads(&self) -> bool {
+        matches!(
+            self,
+            Constraint::LiftSupportsWeight | Constraint::ThrustOvercomesDrag
+        )
+    }
+
+    /// The margins of this constraint that come from the loads (none for the others).
+    pub fn load_margins(
+        &self,
+        loads: &crate::evaluate::Loads,
+        spec: &crate::problem::LoadSpec,
+    ) -> Vec<Margin> {
+        match self {
+            Constraint::LiftSupportsWeight => vec![Margin::new(
+                "lift_supports_weight",
+                loads.mean_lift() - spec.weight,
+                "N",
+            )],
+            Constraint::ThrustOvercomesDrag => vec![Margin::new(
+                "thrust_overcomes_drag",
+                loads.mean_thrust() - spec.body_drag,
+                "N",
+            )],
             _ => Vec::new(),
         }
     }
@@ -376,7 +415,9 @@ impl Constraint {
             }
             Constraint::Grashof { .. }
             | Constraint::ShortestLink { .. }
-            | Constraint::LongestLink { .. } => Ok(()),
+            | Constraint::LongestLink { .. }
+            | Constraint::LiftSupportsWeight
+            | Constraint::ThrustOvercomesDrag => Ok(()),
         }
     }
 
@@ -471,7 +512,9 @@ impl Constraint {
             Constraint::FoldUpstroke { .. }
             | Constraint::FoldDownstroke { .. }
             | Constraint::FigureEight { .. }
-            | Constraint::SideClearance { .. } => Vec::new(),
+            | Constraint::SideClearance { .. }
+            | Constraint::LiftSupportsWeight
+            | Constraint::ThrustOvercomesDrag => Vec::new(),
         }
     }
 }

@@ -3,7 +3,7 @@
 //! also records every evaluation, so the best feasible design seen by any optimiser is kept.
 
 use super::space::SearchSpace;
-use crate::evaluate::{assembly_slack_mm, evaluate, Evaluation};
+use crate::evaluate::{assembly_slack_mm, evaluate_with_loads, Evaluation};
 use crate::problem::{Objective, Problem};
 use argmin::core::{CostFunction, Error};
 use std::cell::{Cell, RefCell};
@@ -81,7 +81,24 @@ impl<'a> Merit<'a> {
         let spec = self
             .space
             .spec(&self.problem.mechanism, &self.space.clamp(unit));
-        evaluate(&spec, &self.problem.constraints, &self.problem.analysis)
+        let settings = self
+            .space
+            .settings(&self.problem.analysis, &self.space.clamp(unit));
+        self.evaluate(&spec, &settings)
+    }
+
+    /// One design at one sampling (frequency), under the problem's constraints and loads.
+    fn evaluate(
+        &self,
+        spec: &crate::problem::MechanismSpec,
+        settings: &crate::problem::AnalysisSettings,
+    ) -> Result<Evaluation, crate::evaluate::EvaluationError> {
+        evaluate_with_loads(
+            spec,
+            &self.problem.constraints,
+            settings,
+            self.problem.loads.as_ref(),
+        )
     }
 
     /// Evaluate and record one point.
@@ -98,7 +115,7 @@ impl<'a> Merit<'a> {
         let outside: f64 = unit.iter().zip(&inside).map(|(u, c)| (u - c).abs()).sum();
         let spec = self.space.spec(&self.problem.mechanism, &inside);
         let (trial, evaluation) =
-            match evaluate(&spec, &self.problem.constraints, &self.problem.analysis) {
+            match self.evaluate(&spec, &self.space.settings(&self.problem.analysis, &inside)) {
                 Ok(ev) => {
                     let objective = ev.objective(self.objective);
                     let violation: f64 = ev.margins.iter().map(|m| (-m.margin).max(0.0)).sum();

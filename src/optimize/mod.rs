@@ -12,7 +12,7 @@ pub mod space;
 pub mod sqp;
 
 use crate::constraints::Margin;
-use crate::evaluate::{evaluate, Evaluation, EvaluationError};
+use crate::evaluate::{evaluate_in, Evaluation, EvaluationError};
 use crate::problem::{OptimizerSpec, Problem};
 use drivers::Search;
 use history::HistoryPoint;
@@ -91,8 +91,7 @@ impl Study {
         problem: &Problem,
         progress: Option<&dyn Fn(&Progress)>,
     ) -> Result<Study, StudyError> {
-        let nominal = evaluate(&problem.mechanism, &problem.constraints, &problem.analysis)
-            .map_err(StudyError::Nominal)?;
+        let nominal = evaluate_in(&problem.mechanism, problem).map_err(StudyError::Nominal)?;
         let search = problem
             .optimize
             .as_ref()
@@ -106,8 +105,7 @@ impl Study {
 
     /// Only the nominal design.
     pub fn analyze(problem: &Problem) -> Result<Study, StudyError> {
-        let nominal = evaluate(&problem.mechanism, &problem.constraints, &problem.analysis)
-            .map_err(StudyError::Nominal)?;
+        let nominal = evaluate_in(&problem.mechanism, problem).map_err(StudyError::Nominal)?;
         Ok(Study {
             problem: problem.clone(),
             nominal,
@@ -129,7 +127,7 @@ fn search(
     let space = SearchSpace::new(&spec.variables);
     let mut search =
         Search::new(Merit::new(problem, &space, spec.objective).with_progress(progress));
-    let nominal_unit = space.nominal_unit(&problem.mechanism);
+    let nominal_unit = space.nominal_unit(&problem.mechanism, problem.analysis.frequency_hz);
     match spec.optimizer {
         OptimizerSpec::Grid {
             points_per_variable,

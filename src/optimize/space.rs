@@ -1,7 +1,7 @@
 //! The design space: named variables with bounds in file units, mapped to the unit box the
 //! optimisers work in.
 
-use crate::problem::{MechanismSpec, Variable};
+use crate::problem::{AnalysisSettings, MechanismSpec, Variable, FREQUENCY_VARIABLE};
 
 /// Design variables and their bounds.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,23 +48,46 @@ impl SearchSpace {
         unit.iter().map(|u| u.clamp(0.0, 1.0)).collect()
     }
 
-    /// The mechanism with every variable set from a unit-box point.
+    /// The mechanism with every mechanism variable set from a unit-box point.
     pub fn spec(&self, nominal: &MechanismSpec, unit: &[f64]) -> MechanismSpec {
         let mut spec = nominal.clone();
         for (v, x) in self.variables.iter().zip(self.values(unit)) {
-            spec = spec
-                .with_parameter(&v.name, x)
-                .expect("variable names are validated");
+            if v.name != FREQUENCY_VARIABLE {
+                spec = spec
+                    .with_parameter(&v.name, x)
+                    .expect("variable names are validated");
+            }
         }
         spec
     }
 
+    /// The sampling settings with the frequency variable, if there is one, set from a
+    /// unit-box point.
+    pub fn settings(&self, nominal: &AnalysisSettings, unit: &[f64]) -> AnalysisSettings {
+        let mut settings = nominal.clone();
+        for (v, x) in self.variables.iter().zip(self.values(unit)) {
+            if v.name == FREQUENCY_VARIABLE {
+                settings.frequency_hz = x;
+            }
+        }
+        settings
+    }
+
+    /// A variable's nominal value: the mechanism's key, or the problem's frequency.
+    fn nominal_value(&self, v: &Variable, nominal: &MechanismSpec, frequency: f64) -> f64 {
+        if v.name == FREQUENCY_VARIABLE {
+            frequency
+        } else {
+            nominal.parameter(&v.name).unwrap_or(f64::NAN)
+        }
+    }
+
     /// The nominal design's unit-box point, if it lies within the bounds.
-    pub fn nominal_unit(&self, nominal: &MechanismSpec) -> Option<Vec<f64>> {
+    pub fn nominal_unit(&self, nominal: &MechanismSpec, frequency: f64) -> Option<Vec<f64>> {
         let values: Vec<f64> = self
             .variables
             .iter()
-            .map(|v| nominal.parameter(&v.name).unwrap_or(f64::NAN))
+            .map(|v| self.nominal_value(v, nominal, frequency))
             .collect();
         let inside = self
             .variables

@@ -3,11 +3,13 @@
 //! once, here.
 
 pub mod bat_wing;
+pub mod flight;
 pub mod fold_wing;
 pub mod linkage;
 pub mod location;
 
 pub use bat_wing::BatWingSpec;
+pub use flight::{FlightSpec, LoadSpec, SpringSpec, WingSpec};
 pub use fold_wing::FoldWingSpec;
 pub use linkage::LinkageSpec;
 
@@ -28,6 +30,9 @@ pub struct Problem {
     pub analysis: AnalysisSettings,
     pub constraints: Vec<Constraint>,
     pub optimize: Option<OptimizeSpec>,
+    /// The wing, flight condition and spring, when the file gives them: aerodynamic loads,
+    /// crank torque and power are then part of every evaluation.
+    pub loads: Option<LoadSpec>,
 }
 
 /// The file as written.
@@ -43,6 +48,9 @@ struct ProblemFile {
     #[serde(default)]
     constraints: Vec<Constraint>,
     optimize: Option<OptimizeSpec>,
+    wing: Option<WingSpec>,
+    flight: Option<FlightSpec>,
+    spring: Option<SpringSpec>,
 }
 
 /// A mechanism's nominal dimensions in file units (`kind = "..."`).
@@ -143,17 +151,55 @@ pub enum Objective {
     MaximizeFlapRange,
     /// Largest departure of the transmission angle from 90 deg over the cycle (minimised).
     MinimizeTransmissionDeviation,
+    /// Cycle-mean positive crank power, W (minimised; needs `[wing]` and `[flight]`).
+    MinimizeMeanPositivePower,
+    /// Peak crank torque, N m (minimised; needs `[wing]` and `[flight]`).
+    MinimizePeakTorque,
+    /// Cycle-mean lift of every wing, N (maximised; needs `[wing]` and `[flight]`).
+    MaximizeMeanLift,
 }
 
 impl Objective {
     pub fn maximizes(self) -> bool {
-        matches!(self, Objective::MaximizeFlapRange)
+        matches!(
+            self,
+            Objective::MaximizeFlapRange | Objective::MaximizeMeanLift
+        )
+    }
+
+    /// Whether the objective reads the loads (and so needs `[wing]` and `[flight]`).
+    pub fn needs_loads(self) -> bool {
+        matches!(
+            self,
+            Objective::MinimizeMeanPositivePower
+                | Objective::MinimizePeakTorque
+                | Objective::MaximizeMeanLift
+        )
     }
 
     /// Whether the objective means anything for a mechanism of this kind (the bat wing's
-    /// flapping is prescribed, so it has no flap range to maximise).
+    /// flapping is prescribed, so it has no flap range to maximise and no crank driving it;
+    /// loads are not modelled for the folding wing).
     pub fn applies_to(self, kind: &str) -> bool {
-        !matches!((self, kind), (Objective::MaximizeFlapRange, "bat_wing"))
+        match self {
+            Objective::MaximizeFlapRange
+            | Objective::MinimizeMeanPositivePower
+            | Objective::MinimizePeakTorque => {
+                kind != "bat_wing" && (!self.needs_loads() || kind != "fold_wing")
+            }
+            Objective::MaximizeMeanLift => kind != "fold_wing",
+            Objective::MinimizeTransmissionDeviation => true,
+        }
+    }
+
+    /// The objective's unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Objective::MaximizeFlapRange | Objective::MinimizeTransmissionDeviation => "deg",
+            Objective::MinimizeMeanPositivePower => "W",
+            Objective::MinimizePeakTorque => "N m",
+            Objective::MaximizeMeanLift => "N",
+        }
     }
 
     pub fn describe(self) -> &'static str {
@@ -162,9 +208,18 @@ impl Objective {
             Objective::MinimizeTransmissionDeviation => {
                 "minimise the largest departure of the transmission angle from 90 deg (deg)"
             }
+            Objective::MinimizeMeanPositivePower => {
+                "minimise the cycle-mean positive crank power (W)"
+            }
+            Objective::MinimizePeakTorque => "minimise the peak crank torque (N m)",
+            Objective::MaximizeMeanLift => "maximise the cycle-mean lift (N)",
         }
     }
 }
+
+/// The design variable that sets the crank (flapping) frequency, `analysis.frequency_hz`,
+/// rather than a mechanism key.
+pub const FREQUENCY_VARIABLE: &str = "frequency_hz";
 
 /// A design variable: a mechanism key (`coupler_mm`, `ground_angle_deg`, ...) with bounds in
 /// that key's unit.
@@ -348,6 +403,24 @@ impl Problem {
                 message: one_line(e.message()),
             }
         })?;
+        let at = |e: FieldError| ProblemError::at_field(file, text, e.field, e.message);
+        let loads = match (&raw.wing, &raw.flight) {
+            (Some(wing), Some(flight)) => Some(
+                flight::load_spec(wing, flight, raw.spring.as_ref(), raw.mechanism.kind())
+                    .map_err(at)?,
+            ),
+            (None, None) if raw.spring.is_some() => {
+                return Err(at(field(
+                    "spring",
+                    "a spring needs the [wing] and [flight] sections it is sized for",
+                )))
+            }
+            (None, None) => None,
+            (Some(_), None) => return Err(at(field("wing", "a [wing] needs a [flight] section"))),
+            (None, Some(_)) => {
+                return Err(at(field("flight", "a [flight] needs a [wing] section")))
+            }
+        };
         let problem = Problem {
             name: raw.name,
             description: raw.description,
@@ -356,6 +429,7 @@ impl Problem {
             analysis: raw.analysis,
             constraints: raw.constraints,
             optimize: raw.optimize,
+            loads,
         };
         problem
             .validate()
@@ -424,6 +498,44 @@ impl Problem {
         }
         if let Some(opt) = &self.optimize {
             opt.validate(&self.mechanism)?;
+            if opt.objective.needs_loads() && self.loads.is_none() {
+                return Err(field(
+                    "optimize.objective",
+                    "needs the loads: give [wing] and [flight] sections",
+                ));
+            }
+        }
+        if let Some((i, c)) = self
+            .constraints
+            .iter()
+            .enumerate()
+            .find(|(_, c)| c.needs_loads() && self.loads.is_none())
+        {
+            return Err(field(
+                format!("constraints[{i}].kind"),
+                format!(
+                    "'{}' needs the loads: give [wing] and [flight] sections",
+                    c.label()
+                ),
+            ));
+        }
+        if self.loads.is_some() {
+            match &self.mechanism {
+                MechanismSpec::FoldWing(_) => {
+                    return Err(field(
+                        "wing",
+                        "loads are not modelled for a folding wing (its outer wing moves \
+                         relative to the flap axis)",
+                    ))
+                }
+                MechanismSpec::Linkage(l) if l.wing.is_none() => {
+                    return Err(field(
+                        "wing",
+                        "loads need the linkage's wing line (mechanism.wing = { from, to })",
+                    ))
+                }
+                _ => {}
+            }
         }
         Ok(())
     }
@@ -641,12 +753,13 @@ impl FourBarSpec {
 impl OptimizeSpec {
     fn validate(&self, mechanism: &MechanismSpec) -> Result<(), FieldError> {
         if !self.objective.applies_to(mechanism.kind()) {
+            let why = match mechanism.kind() {
+                "bat_wing" => "its flapping is prescribed",
+                _ => "loads are not modelled for it",
+            };
             return Err(field(
                 "optimize.objective",
-                format!(
-                    "does not apply to a {} mechanism (its flapping is prescribed)",
-                    mechanism.kind()
-                ),
+                format!("does not apply to a {} mechanism ({why})", mechanism.kind()),
             ));
         }
         if let MechanismSpec::Linkage(linkage) = mechanism {
@@ -665,11 +778,18 @@ impl OptimizeSpec {
         }
         for (i, v) in self.variables.iter().enumerate() {
             let at = |k: &str| format!("optimize.variables[{i}].{k}");
-            if mechanism.parameter(&v.name).is_none() {
+            if v.name == FREQUENCY_VARIABLE {
+                if !(v.min.is_finite() && v.min > 0.0) {
+                    return Err(field(
+                        at("min"),
+                        format!("a flapping frequency must be positive, got {}", v.min),
+                    ));
+                }
+            } else if mechanism.parameter(&v.name).is_none() {
                 return Err(field(
                     at("name"),
                     format!(
-                        "unknown design variable '{}' (one of: {})",
+                        "unknown design variable '{}' (one of: {}, {FREQUENCY_VARIABLE})",
                         v.name,
                         mechanism.parameter_keys().join(", ")
                     ),

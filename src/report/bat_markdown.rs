@@ -196,6 +196,7 @@ fn write_report(
          flapping angle is `beat_amplitude_deg` × sin(crank − `crank_phase_deg`).\n"
     )?;
 
+    review::loads(out, study)?;
     review::constraints(out, study)?;
     review::search(out, study)?;
     review::plots(out, &plots(search.is_some()))

@@ -223,6 +223,7 @@ fn write_report(
     }
     writeln!(out, "![Wing-tip path](tip_path.svg)\n")?;
 
+    review::loads(out, study)?;
     review::constraints(out, study)?;
     review::search(out, study)?;
     review::plots(out, &plots(search.is_some()))

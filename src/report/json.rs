@@ -85,8 +85,8 @@ pub fn design_json(study: &Study) -> Value {
 
 /// A design's figures as a JSON object.
 fn figures(eval: &Evaluation) -> Map<String, Value> {
-    match serde_json::to_value(eval.figures()) {
-        Ok(Value::Object(map)) => map,
+    match eval.figures_json() {
+        Value::Object(map) => map,
         _ => Map::new(),
     }
 }

@@ -192,6 +192,7 @@ fn write_report(
         writeln!(out, "### Path of {}\n", review::cell(&t.point))?;
         review::path_shape(out, &t.shape)?;
     }
+    review::loads(out, study)?;
     review::constraints(out, study)?;
     review::search(out, study)?;
     review::plots(

@@ -117,6 +117,7 @@ fn write_report(
         "\nCrank angles are in degrees, counter-clockwise from the ground line O2 -> O4.\n"
     )?;
 
+    review::loads(out, study)?;
     review::constraints(out, study)?;
     review::search(out, study)?;
     review::plots(out, &plots(search.is_some()))

@@ -96,6 +96,21 @@ pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
     if let Some(file) = convergence(study)? {
         files.push(file);
     }
+    let shown = study.search.as_ref().map_or(&study.nominal, |s| &s.best);
+    if let Some(loads) = shown.loads.as_ref().filter(|l| l.crank.is_some()) {
+        files.push((
+            "crank_torque.svg",
+            plot::crank_torque(
+                "crank_torque.svg",
+                &format!(
+                    "{}: crank torque over one turn ({})",
+                    study.problem.name,
+                    design_name(study)
+                ),
+                loads,
+            )?,
+        ));
+    }
     let json =
         serde_json::to_string_pretty(&design_json(study)).map_err(|e| ReportError::Plot {
             name: "design.json".into(),
@@ -493,12 +508,12 @@ fn convergence(study: &Study) -> Result<Option<File>, ReportError> {
     runs.retain(|r| !r.is_empty());
     let runs: Vec<curves::Run> = runs.iter().map(|r| curves::steps_only(r)).collect();
     let title = format!("{}: convergence ({})", study.problem.name, s.optimizer);
-    let objective_label = "best objective (deg)";
+    let objective_label = format!("best objective ({})", spec.objective.unit());
     let svg = plot::convergence(
         "convergence.svg",
         &plot::Convergence {
             title: &title,
-            objective_label,
+            objective_label: &objective_label,
             feasible_progress: &s.feasible_progress,
             runs,
             evaluations: s.evaluations,

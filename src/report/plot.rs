@@ -882,3 +882,84 @@ pub(super) fn loop_transmission(
         legend(&mut chart)
     })
 }
+
+/// The crank torque over one crank turn: with the spring (when there is one), without it, and
+/// the aerodynamic, inertial and gravity parts of the torque without it.
+pub(super) fn crank_torque(
+    file: &str,
+    title: &str,
+    loads: &crate::evaluate::Loads,
+) -> Result<String, ReportError> {
+    let Some(crank) = loads.crank.as_ref() else {
+        return Err(ReportError::Plot {
+            name: file.into(),
+            message: "no crank drives the wings".into(),
+        });
+    };
+    let n = crank.total.len().max(1);
+    let run = |v: &[f64]| -> Run {
+        v.iter()
+            .enumerate()
+            .map(|(k, t)| (360.0 * k as f64 / n as f64, *t))
+            .chain(v.first().map(|t| (360.0, *t)))
+            .collect()
+    };
+    let mut series: Vec<(String, Run, ShapeStyle)> = vec![
+        (
+            "aerodynamic part".into(),
+            run(&crank.aero),
+            LOOP_COLOURS[2].stroke_width(1),
+        ),
+        (
+            "inertia part".into(),
+            run(&crank.inertia),
+            LOOP_COLOURS[3].stroke_width(1),
+        ),
+        (
+            "gravity part".into(),
+            run(&crank.gravity),
+            LOOP_COLOURS[5].stroke_width(1),
+        ),
+        (
+            "without the spring".into(),
+            run(&crank.total),
+            NOMINAL.stroke_width(2),
+        ),
+    ];
+    if let Some(s) = &loads.spring {
+        series.push((
+            format!(
+                "with the spring ({:.3} N m/rad, rest {:.1}°)",
+                s.stiffness,
+                s.rest_angle.to_degrees()
+            ),
+            run(&s.torque),
+            BEST.stroke_width(2),
+        ));
+    }
+    let (lo, hi) = padded(
+        bounds(series.iter().flat_map(|(_, r, _)| r.iter().map(|p| p.1))),
+        0.08,
+    );
+    render(file, (WIDTH, 520), |root| {
+        let area = titled(
+            root,
+            title,
+            "torque the crank must supply (all wings), by virtual work through the linkage",
+        )?;
+        let mut chart = ChartBuilder::on(&area)
+            .x_label_area_size(X_LABEL_AREA)
+            .y_label_area_size(Y_LABEL_AREA)
+            .build_cartesian_2d(CrankAxis, lo..hi)?;
+        mesh(&mut chart, "crank angle (deg)", "crank torque (N m)")?;
+        for (label, r, style) in &series {
+            draw_line(
+                &mut chart,
+                std::slice::from_ref(r),
+                *style,
+                Some(label.clone()),
+            )?;
+        }
+        legend(&mut chart)
+    })
+}

@@ -143,6 +143,7 @@ pub fn outcome(out: &mut String, study: &Study) -> std::fmt::Result {
              least one constraint (marked VIOLATED).\n"
         )?;
     }
+    let unit = spec.objective.unit();
     let active: Vec<String> = s
         .active_constraints()
         .iter()
@@ -150,7 +151,7 @@ pub fn outcome(out: &mut String, study: &Study) -> std::fmt::Result {
         .collect();
     writeln!(
         out,
-        "Objective, to {}: {} deg at the nominal design, {} deg at the {} optimum. \
+        "Objective, to {}: {} {unit} at the nominal design, {} {unit} at the {} optimum. \
          Active constraints: {}.\n",
         spec.objective.describe(),
         num(study.nominal.objective(spec.objective), 3),
@@ -354,7 +355,12 @@ pub fn search(out: &mut String, study: &Study) -> std::fmt::Result {
         "| feasible | {} |",
         if s.feasible { "yes" } else { "**no**" }
     )?;
-    writeln!(out, "| objective | {} deg |", num(s.objective, 3))?;
+    let unit = study
+        .problem
+        .optimize
+        .as_ref()
+        .map_or("", |o| o.objective.unit());
+    writeln!(out, "| objective | {} {unit} |", num(s.objective, 3))?;
     writeln!(out)
 }
 
@@ -505,6 +511,152 @@ pub fn path_shape(
             )?;
         }
         writeln!(out)?;
+    }
+    Ok(())
+}
+
+/// The loads section: where lift, thrust and aerodynamic power come from (by term), the crank
+/// torque and power with and without the spring, the motor through the gear ratio; the
+/// nominal design beside the optimum. Nothing without loads.
+pub fn loads(out: &mut String, study: &Study) -> std::fmt::Result {
+    let Some(nominal) = study.nominal.loads.as_ref() else {
+        return Ok(());
+    };
+    let best = study.search.as_ref().and_then(|s| s.best.loads.as_ref());
+    let designs: Vec<&crate::evaluate::Loads> = std::iter::once(nominal).chain(best).collect();
+    writeln!(out, "## Loads and power\n")?;
+    writeln!(
+        out,
+        "Quasi-steady blade-element loads of every wing over one cycle, driven by the linkage's \
+         own flap motion; each term of the model separately (cycle means), then the crank \
+         torque by virtual work (aerodynamic moment, wing inertia and gravity) and its power. \
+         Positive power: the crank drives the wings; the mean of P counts perfect elastic \
+         storage, the mean of max(P, 0) none.\n"
+    )?;
+    if designs.len() > 1 {
+        writeln!(out, "| figure | nominal | optimum |")?;
+        writeln!(out, "| --- | ---: | ---: |")?;
+    } else {
+        writeln!(out, "| figure | value |")?;
+        writeln!(out, "| --- | ---: |")?;
+    }
+    let row = |out: &mut String,
+               name: &str,
+               f: &dyn Fn(&crate::evaluate::Loads) -> Option<f64>,
+               decimals: usize| {
+        let cells: Vec<String> = designs
+            .iter()
+            .map(|l| f(l).map_or("n/a".into(), |v| num(v, decimals)))
+            .collect();
+        writeln!(out, "| {name} | {} |", cells.join(" | "))
+    };
+    use crate::aero::Term;
+    row(out, "mean lift (N)", &|l| Some(l.mean_lift()), 3)?;
+    for (term, name) in [
+        (Term::Translational, "translational"),
+        (Term::Rotational, "rotational"),
+        (Term::AddedMass, "added mass"),
+    ] {
+        row(
+            out,
+            &format!("&nbsp;&nbsp;of which {name} (N)"),
+            &|l| Some(l.wings as f64 * l.aero.term(term).mean.lift),
+            3,
+        )?;
+    }
+    row(out, "peak lift (N)", &|l| Some(l.peak_lift()), 3)?;
+    row(out, "mean thrust (N)", &|l| Some(l.mean_thrust()), 3)?;
+    for (term, name) in [
+        (Term::Translational, "translational"),
+        (Term::Rotational, "rotational"),
+        (Term::AddedMass, "added mass"),
+    ] {
+        row(
+            out,
+            &format!("&nbsp;&nbsp;of which {name} (N)"),
+            &|l| Some(l.wings as f64 * l.aero.term(term).mean.thrust),
+            3,
+        )?;
+    }
+    row(
+        out,
+        "mean aerodynamic power (W)",
+        &|l| Some(l.wings as f64 * l.aero.total.mean.power),
+        3,
+    )?;
+    row(
+        out,
+        "mean crank power (W)",
+        &|l| l.mean_powers().map(|p| p.0),
+        3,
+    )?;
+    row(
+        out,
+        "mean positive crank power (W)",
+        &|l| l.mean_powers().map(|p| p.1),
+        3,
+    )?;
+    row(out, "peak crank torque (N m)", &|l| l.peak_torque(), 4)?;
+    row(
+        out,
+        "peak crank torque without the spring (N m)",
+        &|l| {
+            l.spring
+                .as_ref()
+                .and(l.crank.as_ref())
+                .map(|c| c.peak_torque())
+        },
+        4,
+    )?;
+    row(
+        out,
+        "mean positive crank power without the spring (W)",
+        &|l| {
+            l.spring
+                .as_ref()
+                .and(l.crank.as_ref())
+                .map(|c| c.mean_positive_power())
+        },
+        3,
+    )?;
+    row(
+        out,
+        "spring stiffness (N m/rad)",
+        &|l| l.spring.as_ref().map(|s| s.stiffness),
+        4,
+    )?;
+    row(
+        out,
+        "spring rest angle (deg)",
+        &|l| l.spring.as_ref().map(|s| s.rest_angle.to_degrees()),
+        3,
+    )?;
+    row(
+        out,
+        "flapping frequency (Hz)",
+        &|l| Some(l.motion.frequency),
+        3,
+    )?;
+    row(
+        out,
+        "motor speed (rpm)",
+        &|l| {
+            l.crank
+                .as_ref()
+                .map(|c| c.crank_speed * l.gear_ratio * 60.0 / std::f64::consts::TAU)
+        },
+        0,
+    )?;
+    row(
+        out,
+        "peak motor torque (N m)",
+        &|l| l.peak_torque().map(|t| t / l.gear_ratio),
+        5,
+    )?;
+    writeln!(out)?;
+    let shown = best.unwrap_or(nominal);
+    if shown.crank.is_some() {
+        writeln!(out, "![Crank torque](crank_torque.svg)\n")?;
     }
     Ok(())
 }

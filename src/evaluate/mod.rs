@@ -2,6 +2,8 @@
 //! figures, every constraint margin, and the objective value. The JSON contract of
 //! `analyze --json` and `design.json` is [`Figures`].
 
+pub mod loads;
+
 use crate::analysis::bat::{analyze_bat_wing, BatWingAnalysis};
 use crate::analysis::figure_eight::{PathShape, Sense};
 use crate::analysis::fold::{analyze_fold_wing, FoldWingAnalysis};
@@ -12,7 +14,8 @@ use crate::linkage::bat_wing::{BatWing, BatWingLinkage};
 use crate::linkage::fold_wing::{FoldWing, FoldWingLinkage};
 use crate::linkage::fourbar::{FourBar, FourBarLinkage};
 use crate::linkage::Mechanism;
-use crate::problem::{AnalysisSettings, MechanismSpec, Objective};
+use crate::problem::{AnalysisSettings, LoadSpec, MechanismSpec, Objective, Problem};
+pub use loads::Loads;
 use serde::Serialize;
 
 /// A design that could be evaluated.
@@ -21,6 +24,8 @@ pub struct Evaluation {
     pub spec: MechanismSpec,
     pub detail: Detail,
     pub margins: Vec<Margin>,
+    /// Aerodynamic loads, crank torque and power, when the problem describes a wing.
+    pub loads: Option<Loads>,
 }
 
 /// The mechanism-specific part of an evaluation.
@@ -85,11 +90,33 @@ pub enum EvaluationError {
     Analysis(String),
 }
 
-/// Evaluate one mechanism under the given constraints.
+/// Evaluate one mechanism of `problem` (its constraints, sampling and, when it describes a
+/// wing, its loads).
+pub fn evaluate_in(spec: &MechanismSpec, problem: &Problem) -> Result<Evaluation, EvaluationError> {
+    evaluate_with_loads(
+        spec,
+        &problem.constraints,
+        &problem.analysis,
+        problem.loads.as_ref(),
+    )
+}
+
+/// Evaluate one mechanism under the given constraints, without loads.
 pub fn evaluate(
     spec: &MechanismSpec,
     constraints: &[Constraint],
     settings: &AnalysisSettings,
+) -> Result<Evaluation, EvaluationError> {
+    evaluate_with_loads(spec, constraints, settings, None)
+}
+
+/// Evaluate one mechanism under the given constraints, with the loads of `load_spec` when
+/// given.
+pub fn evaluate_with_loads(
+    spec: &MechanismSpec,
+    constraints: &[Constraint],
+    settings: &AnalysisSettings,
+    load_spec: Option<&LoadSpec>,
 ) -> Result<Evaluation, EvaluationError> {
     let definition =
         |e: crate::linkage::mechanism::DefinitionError| EvaluationError::Definition(e.to_string());
@@ -148,14 +175,25 @@ pub fn evaluate(
             })
         }
     };
+    let loads = load_spec
+        .map(|l| loads::loads(&detail, l, settings.frequency_hz, settings.steps))
+        .transpose()
+        .map_err(EvaluationError::Analysis)?;
     let margins = constraints
         .iter()
-        .flat_map(|c| c.margins(&detail))
+        .flat_map(|c| {
+            let mut m = c.margins(&detail);
+            if let (Some(l), Some(spec)) = (&loads, load_spec) {
+                m.extend(c.load_margins(l, spec));
+            }
+            m
+        })
         .collect();
     Ok(Evaluation {
         spec: spec.clone(),
         detail,
         margins,
+        loads,
     })
 }
 
@@ -229,9 +267,20 @@ impl Evaluation {
     /// departure of the transmission angle from 90 deg has several; a refinement step can then
     /// treat it in epigraph form instead of differentiating across its kink.
     pub fn objective_terms(&self, objective: Objective) -> Vec<f64> {
+        let loads = self.loads.as_ref();
         let right = 90f64.to_radians();
         let deviation = |lo: f64, hi: f64| [(right - lo).to_degrees(), (hi - right).to_degrees()];
         match (&self.detail, objective) {
+            // Without loads (validation asks for them) there is nothing to minimise.
+            (_, Objective::MinimizeMeanPositivePower) => loads
+                .and_then(|l| l.mean_powers())
+                .map(|p| p.1)
+                .into_iter()
+                .collect(),
+            (_, Objective::MinimizePeakTorque) => {
+                loads.and_then(|l| l.peak_torque()).into_iter().collect()
+            }
+            (_, Objective::MaximizeMeanLift) => loads.map(|l| l.mean_lift()).into_iter().collect(),
             (Detail::FourBar(e), Objective::MaximizeFlapRange) => {
                 vec![e.analysis.flap_range.to_degrees()]
             }
@@ -304,6 +353,20 @@ impl Evaluation {
             Detail::BatWing(e) => Some(e),
             _ => None,
         }
+    }
+
+    /// The stable JSON of this design: its [`Figures`] with, when it has loads, the
+    /// [`LoadFigures`] beside them at the top level.
+    pub fn figures_json(&self) -> serde_json::Value {
+        let mut value = serde_json::to_value(self.figures()).unwrap_or(serde_json::Value::Null);
+        if let (Some(loads), serde_json::Value::Object(map)) = (&self.loads, &mut value) {
+            if let Ok(serde_json::Value::Object(extra)) =
+                serde_json::to_value(LoadFigures::of(loads))
+            {
+                map.extend(extra);
+            }
+        }
+        value
     }
 
     /// The stable JSON figures of this design.
@@ -602,6 +665,78 @@ pub struct LinkageFigures {
 pub struct TraceJson {
     pub point: String,
     pub figure_eight: FigureEightJson,
+}
+
+/// The loads' figures: every wing together; crank figures only where the linkage drives the
+/// wings, the spring's only when the problem sizes one. Per-term means show where lift and
+/// power come from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct LoadFigures {
+    pub mean_lift_N: f64,
+    pub peak_lift_N: f64,
+    pub mean_thrust_N: f64,
+    /// Cycle means of one wing's loads by term: translational, rotational, added_mass.
+    pub mean_lift_by_term_N: std::collections::BTreeMap<&'static str, f64>,
+    pub mean_thrust_by_term_N: std::collections::BTreeMap<&'static str, f64>,
+    pub mean_aero_power_by_term_W: std::collections::BTreeMap<&'static str, f64>,
+    pub mean_crank_power_W: Option<f64>,
+    pub mean_positive_crank_power_W: Option<f64>,
+    pub peak_crank_torque_Nm: Option<f64>,
+    pub rms_crank_torque_Nm: Option<f64>,
+    pub motor_speed_rpm: Option<f64>,
+    pub peak_motor_torque_Nm: Option<f64>,
+    pub spring_stiffness_Nm_per_rad: Option<f64>,
+    pub spring_rest_angle_deg: Option<f64>,
+    pub peak_crank_torque_without_spring_Nm: Option<f64>,
+    pub mean_positive_crank_power_without_spring_W: Option<f64>,
+}
+
+impl LoadFigures {
+    pub fn of(l: &Loads) -> LoadFigures {
+        let wings = l.wings as f64;
+        let by = |f: fn(&crate::aero::CycleMeans) -> f64| {
+            [
+                ("translational", &l.aero.translational),
+                ("rotational", &l.aero.rotational),
+                ("added_mass", &l.aero.added_mass),
+            ]
+            .into_iter()
+            .map(|(name, t)| (name, wings * f(&t.mean)))
+            .collect()
+        };
+        let powers = l.mean_powers();
+        let rms = l
+            .torque()
+            .map(|t| (t.iter().map(|v| v * v).sum::<f64>() / t.len().max(1) as f64).sqrt());
+        let speed = l.crank.as_ref().map(|c| c.crank_speed);
+        LoadFigures {
+            mean_lift_N: l.mean_lift(),
+            peak_lift_N: l.peak_lift(),
+            mean_thrust_N: l.mean_thrust(),
+            mean_lift_by_term_N: by(|m| m.lift),
+            mean_thrust_by_term_N: by(|m| m.thrust),
+            mean_aero_power_by_term_W: by(|m| m.power),
+            mean_crank_power_W: powers.map(|p| p.0),
+            mean_positive_crank_power_W: powers.map(|p| p.1),
+            peak_crank_torque_Nm: l.peak_torque(),
+            rms_crank_torque_Nm: rms,
+            motor_speed_rpm: speed.map(|w| w * l.gear_ratio * 60.0 / std::f64::consts::TAU),
+            peak_motor_torque_Nm: l.peak_torque().map(|t| t / l.gear_ratio),
+            spring_stiffness_Nm_per_rad: l.spring.as_ref().map(|s| s.stiffness),
+            spring_rest_angle_deg: l.spring.as_ref().map(|s| s.rest_angle.to_degrees()),
+            peak_crank_torque_without_spring_Nm: l
+                .spring
+                .as_ref()
+                .and(l.crank.as_ref())
+                .map(|c| c.peak_torque()),
+            mean_positive_crank_power_without_spring_W: l
+                .spring
+                .as_ref()
+                .and(l.crank.as_ref())
+                .map(|c| c.mean_positive_power()),
+        }
+    }
 }
 
 /// One loop's transmission-angle range.

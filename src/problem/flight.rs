@@ -1,0 +1,320 @@
+//! The `[wing]`, `[flight]` and `[spring]` sections: the wing the linkage flaps (planform,
+//! mass, pitch law), the flight condition and load model (air, speed, force coefficients,
+//! which terms count, gear ratio, weight and body drag), and the torsion spring to size. File
+//! units (mm, g, deg, m/s) are converted to SI here.
+
+use super::{field, FieldError};
+use crate::aero::{
+    CoefficientModel, Flow, MassDistribution, PitchLaw, Planform, Terms as AeroTerms, Wing,
+};
+use crate::dynamics::spring::{SpringBounds, SpringObjective};
+use crate::dynamics::Terms as DriveTerms;
+use serde::{Deserialize, Serialize};
+
+/// The wing's planform as written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlanformKind {
+    Rectangular,
+    Elliptic,
+    /// The bat wing's membrane outline (its chord along the span at mid-downstroke).
+    Membrane,
+}
+
+/// How the wing's mass is spread, as written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MassKind {
+    Uniform,
+    Chord,
+}
+
+/// `[wing]`, file units.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WingSpec {
+    pub planform: PlanformKind,
+    /// Root to tip, mm (the membrane planform takes the outline's own length when omitted).
+    #[serde(default)]
+    pub length_mm: Option<f64>,
+    /// Root chord (elliptic) or chord (rectangular), mm.
+    #[serde(default)]
+    pub chord_mm: Option<f64>,
+    /// Flap axis to the wing root, mm.
+    #[serde(default)]
+    pub root_offset_mm: f64,
+    /// Mass of one wing, g.
+    #[serde(default)]
+    pub mass_g: f64,
+    #[serde(default = "default_mass_kind")]
+    pub mass_distribution: MassKind,
+    /// Pitch (twist) axis, fraction of the chord from the leading edge.
+    #[serde(default = "default_pitch_axis")]
+    pub pitch_axis: f64,
+    /// Passive pitch law (seed 003, section 7.3.1): tip twist offset, amplitude and phase.
+    #[serde(default)]
+    pub pitch_offset_deg: f64,
+    #[serde(default)]
+    pub pitch_amplitude_deg: f64,
+    #[serde(default = "default_pitch_phase")]
+    pub pitch_phase_deg: f64,
+}
+
+fn default_mass_kind() -> MassKind {
+    MassKind::Uniform
+}
+fn default_pitch_axis() -> f64 {
+    0.25
+}
+fn default_pitch_phase() -> f64 {
+    90.0
+}
+
+/// `[flight]`, file units.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlightSpec {
+    /// Flight speed, m/s (0: hover).
+    #[serde(default)]
+    pub speed_m_s: f64,
+    #[serde(default = "default_density")]
+    pub density_kg_m3: f64,
+    /// Body (stroke-plane normal) angle above the flight path, deg.
+    #[serde(default)]
+    pub angle_of_attack_deg: f64,
+    #[serde(default = "default_model")]
+    pub coefficients: CoefficientModel,
+    #[serde(default = "default_strips")]
+    pub strips: usize,
+    /// Wings driven by the crank (a mirrored pair: 2).
+    #[serde(default = "default_wings")]
+    pub wings: usize,
+    #[serde(default = "default_true")]
+    pub translational: bool,
+    #[serde(default = "default_true")]
+    pub rotational: bool,
+    #[serde(default = "default_true")]
+    pub added_mass: bool,
+    #[serde(default = "default_true")]
+    pub inertia: bool,
+    #[serde(default = "default_true")]
+    pub gravity: bool,
+    /// Motor turns per crank turn.
+    #[serde(default = "default_gear")]
+    pub gear_ratio: f64,
+    /// Flying mass, g (its weight is what a `lift` constraint asks for).
+    #[serde(default)]
+    pub body_mass_g: f64,
+    /// Body drag at the flight speed, N (what a `thrust` constraint asks for).
+    #[serde(default)]
+    pub body_drag_n: f64,
+}
+
+fn default_density() -> f64 {
+    1.225
+}
+fn default_model() -> CoefficientModel {
+    CoefficientModel::Dickinson
+}
+fn default_strips() -> usize {
+    crate::aero::blade_element::DEFAULT_STRIPS
+}
+fn default_wings() -> usize {
+    2
+}
+fn default_true() -> bool {
+    true
+}
+fn default_gear() -> f64 {
+    1.0
+}
+
+/// What the spring minimises, as written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SpringGoal {
+    PeakTorque,
+    MeanPositivePower,
+}
+
+/// `[spring]`, file units: a torsion spring at each wing root, sized by a linear program.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpringSpec {
+    pub minimize: SpringGoal,
+    #[serde(default)]
+    pub stiffness_min_nm_per_rad: f64,
+    pub stiffness_max_nm_per_rad: f64,
+    pub rest_min_deg: f64,
+    pub rest_max_deg: f64,
+}
+
+/// The load model in SI, ready for an evaluation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadSpec {
+    pub wing: Wing,
+    /// The membrane planform is taken from the mechanism at evaluation.
+    pub membrane: bool,
+    pub flow: Flow,
+    pub model: CoefficientModel,
+    pub strips: usize,
+    pub wings: usize,
+    pub aero_terms: AeroTerms,
+    pub drive_terms: DriveTerms,
+    pub gear_ratio: f64,
+    /// N.
+    pub weight: f64,
+    /// N.
+    pub body_drag: f64,
+    pub spring: Option<(SpringBounds, SpringObjective)>,
+}
+
+fn check(at: &str, value: f64, positive: bool) -> Result<f64, FieldError> {
+    let ok = value.is_finite() && if positive { value > 0.0 } else { value >= 0.0 };
+    if ok {
+        Ok(value)
+    } else {
+        let what = if positive {
+            "a positive number"
+        } else {
+            "zero or positive"
+        };
+        Err(field(at, format!("must be {what}, got {value}")))
+    }
+}
+
+fn finite(at: &str, value: f64) -> Result<f64, FieldError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(field(at, format!("must be finite, got {value}")))
+    }
+}
+
+/// Validate the three sections together and convert them to SI. `kind` is the mechanism's.
+pub fn load_spec(
+    wing: &WingSpec,
+    flight: &FlightSpec,
+    spring: Option<&SpringSpec>,
+    kind: &str,
+) -> Result<LoadSpec, FieldError> {
+    let (mm, deg) = (1e-3, f64::to_radians);
+    let membrane = wing.planform == PlanformKind::Membrane;
+    if membrane && kind != "bat_wing" {
+        return Err(field(
+            "wing.planform",
+            format!("a membrane planform needs a bat_wing mechanism, not {kind}"),
+        ));
+    }
+    let length = match (wing.length_mm, membrane) {
+        (Some(l), _) => check("wing.length_mm", l, true)? * mm,
+        (None, true) => 0.0,
+        (None, false) => return Err(field("wing.length_mm", "give the wing's length in mm")),
+    };
+    let chord = match (wing.chord_mm, membrane) {
+        (Some(c), false) => check("wing.chord_mm", c, true)? * mm,
+        (_, true) => 0.0,
+        (None, false) => return Err(field("wing.chord_mm", "give the wing's chord in mm")),
+    };
+    let planform = match wing.planform {
+        PlanformKind::Rectangular => Planform::Rectangular { chord },
+        PlanformKind::Elliptic => Planform::Elliptic { root_chord: chord },
+        PlanformKind::Membrane => Planform::Stations(Vec::new()),
+    };
+    let pitch_axis = wing.pitch_axis;
+    if !(pitch_axis.is_finite() && (0.0..=1.0).contains(&pitch_axis)) {
+        return Err(field(
+            "wing.pitch_axis",
+            format!("must be a fraction of the chord in [0, 1], got {pitch_axis}"),
+        ));
+    }
+    let model_wing = Wing {
+        length,
+        root_offset: check("wing.root_offset_mm", wing.root_offset_mm, false)? * mm,
+        planform,
+        mass: check("wing.mass_g", wing.mass_g, false)? * 1e-3,
+        mass_distribution: match wing.mass_distribution {
+            MassKind::Uniform => MassDistribution::Uniform,
+            MassKind::Chord => MassDistribution::ProportionalToChord,
+        },
+        pitch_axis,
+        pitch: PitchLaw {
+            beta0: deg(finite("wing.pitch_offset_deg", wing.pitch_offset_deg)?),
+            beta_max: deg(finite(
+                "wing.pitch_amplitude_deg",
+                wing.pitch_amplitude_deg,
+            )?),
+            phase: deg(finite("wing.pitch_phase_deg", wing.pitch_phase_deg)?),
+        },
+    };
+    if flight.strips == 0 || flight.strips > 100_000 {
+        return Err(field(
+            "flight.strips",
+            format!("must be between 1 and 100000, got {}", flight.strips),
+        ));
+    }
+    if flight.wings == 0 {
+        return Err(field("flight.wings", "must be at least 1"));
+    }
+    let flow = Flow {
+        density: check("flight.density_kg_m3", flight.density_kg_m3, true)?,
+        freestream: check("flight.speed_m_s", flight.speed_m_s, false)?,
+        angle_of_attack: deg(finite(
+            "flight.angle_of_attack_deg",
+            flight.angle_of_attack_deg,
+        )?),
+    };
+    let spring = match spring {
+        None => None,
+        Some(s) => {
+            let k_min = check(
+                "spring.stiffness_min_nm_per_rad",
+                s.stiffness_min_nm_per_rad,
+                false,
+            )?;
+            let k_max = check(
+                "spring.stiffness_max_nm_per_rad",
+                s.stiffness_max_nm_per_rad,
+                false,
+            )?;
+            let rest_min = finite("spring.rest_min_deg", s.rest_min_deg)?;
+            let rest_max = finite("spring.rest_max_deg", s.rest_max_deg)?;
+            Some((
+                SpringBounds {
+                    stiffness_min: k_min,
+                    stiffness_max: k_max,
+                    rest_angle_min: deg(rest_min),
+                    rest_angle_max: deg(rest_max),
+                },
+                match s.minimize {
+                    SpringGoal::PeakTorque => SpringObjective::PeakTorque,
+                    SpringGoal::MeanPositivePower => SpringObjective::MeanPositivePower,
+                },
+            ))
+        }
+    };
+    Ok(LoadSpec {
+        wing: model_wing,
+        membrane,
+        flow,
+        model: flight.coefficients,
+        strips: flight.strips,
+        wings: flight.wings,
+        aero_terms: AeroTerms {
+            translational: flight.translational,
+            rotational: flight.rotational,
+            added_mass: flight.added_mass,
+        },
+        drive_terms: DriveTerms {
+            aero: true,
+            inertia: flight.inertia,
+            gravity: flight.gravity,
+        },
+        gear_ratio: check("flight.gear_ratio", flight.gear_ratio, true)?,
+        weight: check("flight.body_mass_g", flight.body_mass_g, false)?
+            * 1e-3
+            * crate::dynamics::STANDARD_GRAVITY,
+        body_drag: check("flight.body_drag_n", flight.body_drag_n, false)?,
+        spring,
+    })
+}

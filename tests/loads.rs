@@ -1,0 +1,111 @@
+//! Loads through the problem files: the seed-003 minimum-power search (its lift and thrust
+//! constraints met exactly, the spring never worse than none), the crank's work against the
+//! aerodynamic work with inertia and gravity off, and bad load input refused.
+
+use flapsynth::evaluate::evaluate_in;
+use flapsynth::optimize::Study;
+use flapsynth::problem::Problem;
+use std::path::Path;
+
+fn problem(edits: &[(&str, &str)]) -> Problem {
+    let mut text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed003_min_power.toml"),
+    )
+    .unwrap();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{from:?}");
+        text = text.replacen(from, to, 1);
+    }
+    Problem::parse(&text, "seed003_min_power.toml").unwrap()
+}
+
+/// With inertia and gravity off the crank supplies exactly what the air takes: the mean crank
+/// power equals the mean aerodynamic power of every wing (1e-6 relative), whatever the spring
+/// does to the torque's shape (its work over a cycle is zero: mean power is unchanged).
+#[test]
+fn crank_work_is_the_aerodynamic_work_without_inertia_and_gravity() {
+    let p = problem(&[("[flight]", "[flight]\ninertia = false\ngravity = false")]);
+    let e = evaluate_in(&p.mechanism, &p).unwrap();
+    let l = e.loads.unwrap();
+    let aero = l.wings as f64 * l.aero.total.mean.power;
+    let crank = l.crank.as_ref().unwrap().mean_power();
+    assert!(
+        (crank - aero).abs() < 1e-6 * aero.abs(),
+        "{crank} vs {aero}"
+    );
+    let (with_spring, _) = l.mean_powers().unwrap();
+    assert!(
+        (with_spring - aero).abs() < 1e-6 * aero.abs(),
+        "{with_spring} vs {aero}"
+    );
+}
+
+/// The search lands on its lift and thrust constraints exactly (margins in [0, 1e-6) N), the
+/// weight is 0.39 kg x 9.80665 m/s^2, and the spring it sizes never raises the mean positive
+/// power above the spring-free value (k = 0 is within the bounds).
+#[test]
+fn minimum_power_search_lands_on_lift_and_thrust() {
+    let p = problem(&[]);
+    let study = Study::run(&p).unwrap();
+    let s = study.search.as_ref().unwrap();
+    assert!(s.feasible);
+    let margin = |name: &str| {
+        s.best
+            .margins
+            .iter()
+            .find(|m| m.name == name)
+            .unwrap()
+            .margin
+    };
+    for name in ["lift_supports_weight", "thrust_overcomes_drag"] {
+        assert!(
+            (0.0..1e-6).contains(&margin(name)),
+            "{name}: {}",
+            margin(name)
+        );
+    }
+    let l = s.best.loads.as_ref().unwrap();
+    assert!((l.mean_lift() - 0.39 * 9.80665 - margin("lift_supports_weight")).abs() < 1e-12);
+    let (_, with_spring) = l.mean_powers().unwrap();
+    let without = l.crank.as_ref().unwrap().mean_positive_power();
+    assert!(with_spring <= without + 1e-9, "{with_spring} vs {without}");
+    assert!((s.objective - with_spring).abs() < 1e-12);
+}
+
+#[test]
+fn bad_load_input_is_refused_naming_the_field() {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed003_min_power.toml"),
+    )
+    .unwrap();
+    for (from, to, field) in [
+        ("mass_g = 15", "mass_g = -15", "wing.mass_g"),
+        (
+            "density_kg_m3 = 1.25",
+            "density_kg_m3 = -1",
+            "flight.density_kg_m3",
+        ),
+        ("strips = 51", "strips = 0", "flight.strips"),
+        (
+            "coefficients = \"thin_plate\"",
+            "coefficients = \"magic\"",
+            "coefficients",
+        ),
+        (
+            "frequency_hz = 5",
+            "frequency_hz = -5",
+            "analysis.frequency_hz",
+        ),
+        (
+            "min = 2\nmax = 10",
+            "min = -2\nmax = 10",
+            "optimize.variables[4].min",
+        ),
+    ] {
+        let bad = text.replacen(from, to, 1);
+        assert_ne!(bad, text, "{from}");
+        let err = Problem::parse(&bad, "bad.toml").unwrap_err().to_string();
+        assert!(err.contains(field), "{field}: {err}");
+        assert!(!err.contains('\n'), "{err}");
+    }
+}
