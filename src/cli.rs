@@ -79,7 +79,14 @@ pub fn nominal_error(path: &Path, text: &str, error: &StudyError) -> ProblemErro
 
 /// The nominal design's figures as pretty JSON (the contract of `analyze --json`).
 pub fn figures_json(study: &Study) -> String {
-    serde_json::to_string_pretty(&study.nominal.figures_json())
+    let mut value = study.nominal.figures_json();
+    if let (false, serde_json::Value::Object(map)) = (study.sweep.is_empty(), &mut value) {
+        map.insert(
+            "sweep".into(),
+            serde_json::to_value(&study.sweep).unwrap_or(serde_json::Value::Null),
+        );
+    }
+    serde_json::to_string_pretty(&value)
         .expect("figures serialise to JSON: plain numbers, strings and lists")
 }
 

@@ -109,3 +109,50 @@ fn bad_load_input_is_refused_naming_the_field() {
         assert!(!err.contains('\n'), "{err}");
     }
 }
+
+/// The bat lift sweep: at the problem's own operating point (5 m/s, 10 deg, 3 Hz) each sweep
+/// row repeats the nominal loads exactly; at 0 deg angle of attack the beat of +-30 deg about
+/// the horizontal, with no pitch, is symmetric up and down, so the mean lift vanishes (to
+/// rounding); lift grows with the wind speed.
+#[test]
+fn bat_lift_sweep_is_consistent_with_its_nominal_point() {
+    let p = Problem::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed000_bat_lift.toml"),
+    )
+    .unwrap();
+    let study = Study::analyze(&p).unwrap();
+    let nominal = study.nominal.loads.as_ref().unwrap();
+    assert_eq!(study.sweep.len(), 15);
+    for (parameter, value) in [
+        ("speed_m_s", 5.0),
+        ("angle_of_attack_deg", 10.0),
+        ("frequency_hz", 3.0),
+    ] {
+        let row = study
+            .sweep
+            .iter()
+            .find(|r| r.parameter == parameter && r.value == value)
+            .unwrap();
+        assert!(
+            (row.mean_lift_N - nominal.mean_lift()).abs() < 1e-12,
+            "{parameter}"
+        );
+        assert!(
+            (row.peak_lift_N - nominal.peak_lift()).abs() < 1e-12,
+            "{parameter}"
+        );
+    }
+    let level = study
+        .sweep
+        .iter()
+        .find(|r| r.parameter == "angle_of_attack_deg" && r.value == 0.0)
+        .unwrap();
+    assert!(level.mean_lift_N.abs() < 1e-9, "{}", level.mean_lift_N);
+    let speeds: Vec<f64> = study
+        .sweep
+        .iter()
+        .filter(|r| r.parameter == "speed_m_s")
+        .map(|r| r.mean_lift_N)
+        .collect();
+    assert!(speeds.windows(2).all(|w| w[0] < w[1]), "{speeds:?}");
+}

@@ -3,6 +3,7 @@
 //! `analyze --json` and `design.json` is [`Figures`].
 
 pub mod loads;
+pub mod sweep;
 
 use crate::analysis::bat::{analyze_bat_wing, BatWingAnalysis};
 use crate::analysis::figure_eight::{PathShape, Sense};

@@ -32,6 +32,8 @@ pub struct Study {
     pub problem: Problem,
     pub nominal: Evaluation,
     pub search: Option<SearchResult>,
+    /// The reported design's loads at the problem's sweep of operating points.
+    pub sweep: Vec<crate::evaluate::sweep::SweepPoint>,
 }
 
 /// What the design search found.
@@ -78,6 +80,8 @@ impl SearchResult {
 pub enum StudyError {
     #[error("nominal design: {0}")]
     Nominal(EvaluationError),
+    #[error("sweep: {0}")]
+    Sweep(EvaluationError),
 }
 
 impl Study {
@@ -96,21 +100,39 @@ impl Study {
             .optimize
             .as_ref()
             .map(|_| search(problem, &nominal, progress));
+        let shown = search.as_ref().map_or(&nominal, |s| &s.best);
+        let sweep = sweep_of(problem, shown)?;
         Ok(Study {
             problem: problem.clone(),
             nominal,
             search,
+            sweep,
         })
     }
 
     /// Only the nominal design.
     pub fn analyze(problem: &Problem) -> Result<Study, StudyError> {
         let nominal = evaluate_in(&problem.mechanism, problem).map_err(StudyError::Nominal)?;
+        let sweep = sweep_of(problem, &nominal)?;
         Ok(Study {
             problem: problem.clone(),
             nominal,
             search: None,
+            sweep,
         })
+    }
+}
+
+/// The problem's sweep of operating points for the design `shown` (empty without one).
+fn sweep_of(
+    problem: &Problem,
+    shown: &Evaluation,
+) -> Result<Vec<crate::evaluate::sweep::SweepPoint>, StudyError> {
+    match &problem.sweep {
+        Some(s) => {
+            crate::evaluate::sweep::sweep(&shown.spec, problem, s).map_err(StudyError::Sweep)
+        }
+        None => Ok(Vec::new()),
     }
 }
 

@@ -149,6 +149,39 @@ pub struct SpringSpec {
     pub rest_max_deg: f64,
 }
 
+/// `[sweep]`: operating points at which the design's loads are reported, each list varied with
+/// the others at the `[flight]` and `[analysis]` values.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    #[serde(default)]
+    pub speed_m_s: Vec<f64>,
+    #[serde(default)]
+    pub angle_of_attack_deg: Vec<f64>,
+    #[serde(default)]
+    pub frequency_hz: Vec<f64>,
+}
+
+impl SweepSpec {
+    pub(super) fn validate(&self) -> Result<(), FieldError> {
+        for (key, values, positive) in [
+            ("speed_m_s", &self.speed_m_s, false),
+            ("angle_of_attack_deg", &self.angle_of_attack_deg, false),
+            ("frequency_hz", &self.frequency_hz, true),
+        ] {
+            for (i, &v) in values.iter().enumerate() {
+                let at = format!("sweep.{key}[{i}]");
+                if key == "angle_of_attack_deg" {
+                    finite(&at, v)?;
+                } else {
+                    check(&at, v, positive)?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The load model in SI, ready for an evaluation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadSpec {

@@ -9,7 +9,7 @@ pub mod linkage;
 pub mod location;
 
 pub use bat_wing::BatWingSpec;
-pub use flight::{FlightSpec, LoadSpec, SpringSpec, WingSpec};
+pub use flight::{FlightSpec, LoadSpec, SpringSpec, SweepSpec, WingSpec};
 pub use fold_wing::FoldWingSpec;
 pub use linkage::LinkageSpec;
 
@@ -33,6 +33,8 @@ pub struct Problem {
     /// The wing, flight condition and spring, when the file gives them: aerodynamic loads,
     /// crank torque and power are then part of every evaluation.
     pub loads: Option<LoadSpec>,
+    /// Operating points at which the reported design's loads are tabulated.
+    pub sweep: Option<SweepSpec>,
 }
 
 /// The file as written.
@@ -51,6 +53,7 @@ struct ProblemFile {
     wing: Option<WingSpec>,
     flight: Option<FlightSpec>,
     spring: Option<SpringSpec>,
+    sweep: Option<SweepSpec>,
 }
 
 /// A mechanism's nominal dimensions in file units (`kind = "..."`).
@@ -430,6 +433,7 @@ impl Problem {
             constraints: raw.constraints,
             optimize: raw.optimize,
             loads,
+            sweep: raw.sweep,
         };
         problem
             .validate()
@@ -518,6 +522,15 @@ impl Problem {
                     c.label()
                 ),
             ));
+        }
+        if let Some(sweep) = &self.sweep {
+            if self.loads.is_none() {
+                return Err(field(
+                    "sweep",
+                    "a sweep of the loads needs [wing] and [flight] sections",
+                ));
+            }
+            sweep.validate()?;
         }
         if self.loads.is_some() {
             match &self.mechanism {

@@ -14,7 +14,8 @@ use serde_json::{json, Map, Value};
 /// variables, or every mechanism key without a search), `objective` (number or null),
 /// `feasible`, `evaluations` (1 without a search), `seed`, `optimizer` and `wall_time_s`
 /// (null without a search), `active_constraints` (names of margins within
-/// [`ACTIVE_TOLERANCE`] of zero) and `nominal` (the nominal design's figures).
+/// [`ACTIVE_TOLERANCE`] of zero), `nominal` (the nominal design's figures) and, with a
+/// `[sweep]`, `sweep` (the reported design's loads at each operating point).
 pub fn design_json(study: &Study) -> Value {
     let best = study
         .search
@@ -77,6 +78,12 @@ pub fn design_json(study: &Study) -> Value {
         ("active_constraints", Value::Array(active)),
         ("nominal", Value::Object(figures(&study.nominal))),
     ];
+    if !study.sweep.is_empty() {
+        object.insert(
+            "sweep".into(),
+            serde_json::to_value(&study.sweep).unwrap_or(Value::Null),
+        );
+    }
     for (key, value) in extra {
         object.insert(key.to_string(), value);
     }

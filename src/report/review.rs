@@ -658,5 +658,30 @@ pub fn loads(out: &mut String, study: &Study) -> std::fmt::Result {
     if shown.crank.is_some() {
         writeln!(out, "![Crank torque](crank_torque.svg)\n")?;
     }
+    if !study.sweep.is_empty() {
+        writeln!(
+            out,
+            "### Operating points\n\nThe {} design's loads with one operating parameter \
+             changed at a time, the others as in `[flight]` and `[analysis]`:\n",
+            if best.is_some() { "optimum" } else { "nominal" }
+        )?;
+        writeln!(
+            out,
+            "| parameter | value | mean lift (N) | peak lift (N) | mean thrust (N) |"
+        )?;
+        writeln!(out, "| --- | ---: | ---: | ---: | ---: |")?;
+        for p in &study.sweep {
+            writeln!(
+                out,
+                "| `{}` | {} | {} | {} | {} |",
+                p.parameter,
+                num(p.value, 2),
+                num(p.mean_lift_N, 3),
+                num(p.peak_lift_N, 3),
+                num(p.mean_thrust_N, 3)
+            )?;
+        }
+        writeln!(out)?;
+    }
     Ok(())
 }
