@@ -101,6 +101,21 @@ fn bad_load_input_is_refused_naming_the_field() {
             "min = -2\nmax = 10",
             "optimize.variables[4].min",
         ),
+        (
+            "rest_min_deg = -30",
+            "rest_min_deg = 70",
+            "spring.rest_min_deg",
+        ),
+        (
+            "stiffness_min_nm_per_rad = 0",
+            "stiffness_min_nm_per_rad = 30",
+            "spring.stiffness_min_nm_per_rad",
+        ),
+        (
+            "chord_mm = 320",
+            "chord_mm = 320\nmean_chord_mm = 250",
+            "wing.mean_chord_mm",
+        ),
     ] {
         let bad = text.replacen(from, to, 1);
         assert_ne!(bad, text, "{from}");
@@ -155,4 +170,55 @@ fn bat_lift_sweep_is_consistent_with_its_nominal_point() {
         .map(|r| r.mean_lift_N)
         .collect();
     assert!(speeds.windows(2).all(|w| w[0] < w[1]), "{speeds:?}");
+}
+
+/// An elliptic wing given by its mean chord has the area length x mean chord (its root chord
+/// is 4 / pi of the mean: area pi L c0 / 4).
+#[test]
+fn elliptic_wing_by_mean_chord_has_the_area_of_its_mean() {
+    let p = problem(&[("chord_mm = 320", "mean_chord_mm = 250")]);
+    let wing = &p.loads.as_ref().unwrap().wing;
+    assert!(
+        (wing.area() - 0.550 * 0.250).abs() < 1e-15,
+        "{}",
+        wing.area()
+    );
+}
+
+/// Infeasible spring bounds through the binary: one line naming the field and its line, exit
+/// code 2, nothing written.
+#[test]
+fn infeasible_spring_bounds_fail_as_one_line_with_no_report() {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed003_min_power.toml"),
+    )
+    .unwrap()
+    .replacen("rest_min_deg = -30", "rest_min_deg = 70", 1);
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("bad.toml");
+    std::fs::write(&file, &text).unwrap();
+    let out = dir.path().join("out");
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_flapsynth"))
+        .args([
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8(output.stderr).unwrap();
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("rest_min_deg"))
+        .unwrap()
+        + 1;
+    assert!(
+        stderr.contains(&format!("bad.toml:{line}: spring.rest_min_deg"))
+            && stderr.contains("infeasible"),
+        "{stderr}"
+    );
+    assert!(!out.exists());
 }

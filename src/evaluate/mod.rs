@@ -691,6 +691,24 @@ pub struct LoadFigures {
     pub spring_rest_angle_deg: Option<f64>,
     pub peak_crank_torque_without_spring_Nm: Option<f64>,
     pub mean_positive_crank_power_without_spring_W: Option<f64>,
+    /// Every sample of the cycle.
+    pub cycle: LoadCycle,
+}
+
+/// The loads at each sampled crank angle (every wing together; the moment about one wing's
+/// root, positive in +flap).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct LoadCycle {
+    pub crank_angle_deg: Vec<f64>,
+    pub flap_angle_deg: Vec<f64>,
+    pub lift_N: Vec<f64>,
+    pub thrust_N: Vec<f64>,
+    pub drag_N: Vec<f64>,
+    pub root_moment_Nm: Vec<f64>,
+    pub aero_power_W: Vec<f64>,
+    /// With the spring when there is one; absent where no crank drives the wings.
+    pub crank_torque_Nm: Option<Vec<f64>>,
 }
 
 impl LoadFigures {
@@ -736,6 +754,21 @@ impl LoadFigures {
                 .as_ref()
                 .and(l.crank.as_ref())
                 .map(|c| c.mean_positive_power()),
+            cycle: {
+                let t = &l.aero.total;
+                let n = t.lift.len().max(1) as f64;
+                let all = |v: &[f64]| v.iter().map(|x| wings * x).collect::<Vec<_>>();
+                LoadCycle {
+                    crank_angle_deg: (0..t.lift.len()).map(|k| 360.0 * k as f64 / n).collect(),
+                    flap_angle_deg: l.motion.angle.iter().map(|a| a.to_degrees()).collect(),
+                    lift_N: all(&t.lift),
+                    thrust_N: all(&t.thrust),
+                    drag_N: all(&t.drag),
+                    root_moment_Nm: t.moment.clone(),
+                    aero_power_W: all(&t.power),
+                    crank_torque_Nm: l.torque().map(<[f64]>::to_vec),
+                }
+            },
         }
     }
 }

@@ -37,9 +37,12 @@ pub struct WingSpec {
     /// Root to tip, mm (the membrane planform takes the outline's own length when omitted).
     #[serde(default)]
     pub length_mm: Option<f64>,
-    /// Root chord (elliptic) or chord (rectangular), mm.
+    /// Root chord (elliptic) or chord (rectangular), mm; or give `mean_chord_mm` instead.
     #[serde(default)]
     pub chord_mm: Option<f64>,
+    /// Mean chord (area over length), mm: the elliptic root chord is 4 / pi times it.
+    #[serde(default)]
+    pub mean_chord_mm: Option<f64>,
     /// Flap axis to the wing root, mm.
     #[serde(default)]
     pub root_offset_mm: f64,
@@ -244,10 +247,23 @@ pub fn load_spec(
         (None, true) => 0.0,
         (None, false) => return Err(field("wing.length_mm", "give the wing's length in mm")),
     };
-    let chord = match (wing.chord_mm, membrane) {
-        (Some(c), false) => check("wing.chord_mm", c, true)? * mm,
-        (_, true) => 0.0,
-        (None, false) => return Err(field("wing.chord_mm", "give the wing's chord in mm")),
+    let chord = match (wing.chord_mm, wing.mean_chord_mm, membrane) {
+        (_, _, true) => 0.0,
+        (Some(_), Some(_), false) => {
+            return Err(field(
+                "wing.mean_chord_mm",
+                "give chord_mm or mean_chord_mm, not both",
+            ))
+        }
+        (Some(c), None, false) => check("wing.chord_mm", c, true)? * mm,
+        (None, Some(c), false) => {
+            let mean = check("wing.mean_chord_mm", c, true)? * mm;
+            match wing.planform {
+                PlanformKind::Elliptic => mean * 4.0 / std::f64::consts::PI,
+                _ => mean,
+            }
+        }
+        (None, None, false) => return Err(field("wing.chord_mm", "give the wing's chord in mm")),
     };
     let planform = match wing.planform {
         PlanformKind::Rectangular => Planform::Rectangular { chord },
@@ -312,6 +328,26 @@ pub fn load_spec(
             )?;
             let rest_min = finite("spring.rest_min_deg", s.rest_min_deg)?;
             let rest_max = finite("spring.rest_max_deg", s.rest_max_deg)?;
+            // Either pair the wrong way round leaves the linear program without a feasible
+            // point (for any stiffness above zero, the rest angle has nowhere to go).
+            if k_min > k_max {
+                return Err(field(
+                    "spring.stiffness_min_nm_per_rad",
+                    format!(
+                        "{k_min} is above stiffness_max_nm_per_rad {k_max}: the spring program \
+                         is infeasible"
+                    ),
+                ));
+            }
+            if rest_min > rest_max {
+                return Err(field(
+                    "spring.rest_min_deg",
+                    format!(
+                        "{rest_min} is above rest_max_deg {rest_max}: the spring program is \
+                         infeasible"
+                    ),
+                ));
+            }
             Some((
                 SpringBounds {
                     stiffness_min: k_min,

@@ -97,7 +97,22 @@ pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
         files.push(file);
     }
     let shown = study.search.as_ref().map_or(&study.nominal, |s| &s.best);
+    if let Some(loads) = shown.loads.as_ref() {
+        files.push((
+            "lift_thrust.svg",
+            plot::lift_thrust(
+                "lift_thrust.svg",
+                &format!(
+                    "{}: lift and thrust over one cycle ({})",
+                    study.problem.name,
+                    design_name(study)
+                ),
+                loads,
+            )?,
+        ));
+    }
     if let Some(loads) = shown.loads.as_ref().filter(|l| l.crank.is_some()) {
+        let nominal = study.search.as_ref().and(study.nominal.loads.as_ref());
         files.push((
             "crank_torque.svg",
             plot::crank_torque(
@@ -108,6 +123,7 @@ pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
                     design_name(study)
                 ),
                 loads,
+                nominal,
             )?,
         ));
     }

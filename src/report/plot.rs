@@ -889,6 +889,7 @@ pub(super) fn crank_torque(
     file: &str,
     title: &str,
     loads: &crate::evaluate::Loads,
+    nominal: Option<&crate::evaluate::Loads>,
 ) -> Result<String, ReportError> {
     let Some(crank) = loads.crank.as_ref() else {
         return Err(ReportError::Plot {
@@ -926,6 +927,16 @@ pub(super) fn crank_torque(
             NOMINAL.stroke_width(2),
         ),
     ];
+    if let Some(torque) = nominal.and_then(|n| n.torque()) {
+        series.insert(
+            0,
+            (
+                "nominal design, as it runs".into(),
+                run(torque),
+                LIGHT_GREY.stroke_width(3),
+            ),
+        );
+    }
     if let Some(s) = &loads.spring {
         series.push((
             format!(
@@ -952,6 +963,73 @@ pub(super) fn crank_torque(
             .y_label_area_size(Y_LABEL_AREA)
             .build_cartesian_2d(CrankAxis, lo..hi)?;
         mesh(&mut chart, "crank angle (deg)", "crank torque (N m)")?;
+        for (label, r, style) in &series {
+            draw_line(
+                &mut chart,
+                std::slice::from_ref(r),
+                *style,
+                Some(label.clone()),
+            )?;
+        }
+        legend(&mut chart)
+    })
+}
+
+/// One wing-set's lift and thrust over one cycle against crank angle (every wing), the total
+/// bold and each model term thin, with the cycle means in the legend.
+pub(super) fn lift_thrust(
+    file: &str,
+    title: &str,
+    loads: &crate::evaluate::Loads,
+) -> Result<String, ReportError> {
+    use crate::aero::Term;
+    let wings = loads.wings as f64;
+    let n = loads.aero.total.lift.len().max(1);
+    let run = |v: &[f64]| -> Run {
+        v.iter()
+            .enumerate()
+            .map(|(k, t)| (360.0 * k as f64 / n as f64, wings * t))
+            .chain(v.first().map(|t| (360.0, wings * t)))
+            .collect()
+    };
+    let terms = [
+        (Term::Total, "total", 2),
+        (Term::Translational, "translational", 1),
+        (Term::Rotational, "rotational", 1),
+        (Term::AddedMass, "added mass", 1),
+    ];
+    let mut series: Vec<(String, Run, ShapeStyle)> = Vec::new();
+    for (k, (term, name, width)) in terms.iter().enumerate() {
+        let t = loads.aero.term(*term);
+        series.push((
+            format!("lift, {name} (mean {:.3} N)", wings * t.mean.lift),
+            run(&t.lift),
+            BEST.mix(if k == 0 { 1.0 } else { 0.45 })
+                .stroke_width(*width),
+        ));
+        series.push((
+            format!("thrust, {name} (mean {:.3} N)", wings * t.mean.thrust),
+            run(&t.thrust),
+            CRANK
+                .mix(if k == 0 { 1.0 } else { 0.45 })
+                .stroke_width(*width),
+        ));
+    }
+    let (lo, hi) = padded(
+        bounds(series.iter().flat_map(|(_, r, _)| r.iter().map(|p| p.1))),
+        0.08,
+    );
+    render(file, (WIDTH, 560), |root| {
+        let area = titled(
+            root,
+            title,
+            "blade-element loads of every wing: lift perpendicular to the flight path, thrust along it",
+        )?;
+        let mut chart = ChartBuilder::on(&area)
+            .x_label_area_size(X_LABEL_AREA)
+            .y_label_area_size(Y_LABEL_AREA)
+            .build_cartesian_2d(CrankAxis, lo..hi)?;
+        mesh(&mut chart, "crank angle (deg)", "force (N)")?;
         for (label, r, style) in &series {
             draw_line(
                 &mut chart,

@@ -655,6 +655,7 @@ pub fn loads(out: &mut String, study: &Study) -> std::fmt::Result {
     )?;
     writeln!(out)?;
     let shown = best.unwrap_or(nominal);
+    writeln!(out, "![Lift and thrust](lift_thrust.svg)\n")?;
     if shown.crank.is_some() {
         writeln!(out, "![Crank torque](crank_torque.svg)\n")?;
     }
