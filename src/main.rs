@@ -6,8 +6,11 @@
 use clap::error::ErrorKind;
 use clap::{Parser, Subcommand};
 use flapsynth::cli::{self, CliError, Mode};
+use flapsynth::optimize::compare::{self, CompareError};
+use flapsynth::problem::{Problem, ProblemError};
+use flapsynth::report::comparison;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Synthesis and optimisation of flapping-wing robot mechanisms.
@@ -39,6 +42,19 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Search a problem with particle_swarm, gpso and nelder_mead over several seeds and
+    /// write the comparison.
+    Compare {
+        /// Problem file (TOML) with an [optimize] section.
+        file: PathBuf,
+        /// Runs per optimiser, with seeds counted up from the file's seed.
+        #[arg(long, value_name = "N", default_value_t = 5,
+              value_parser = clap::value_parser!(u64).range(1..))]
+        seeds: u64,
+        /// Folder under which the comparison folder `<problem name>_optimizers/` is written.
+        #[arg(long, value_name = "DIR", default_value = "reports")]
+        out: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -53,7 +69,7 @@ fn main() -> ExitCode {
         Err(e) if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
             eprintln!(
                 "error: {}",
-                cli::usage_error_line("error: no command given: use analyze or run")
+                cli::usage_error_line("error: no command given: use analyze, run or compare")
             );
             return ExitCode::from(2);
         }
@@ -101,7 +117,39 @@ fn execute(command: Command) -> Result<(), CliError> {
                 writeln!(stdout, "{}", cli::run_line(&study, &folder))?;
             }
         }
+        Command::Compare { file, seeds, out } => {
+            let (problem, text) = Problem::load_with_source(&file)?;
+            let comparison = problem
+                .optimize
+                .as_ref()
+                .ok_or(CompareError::NoSearch)
+                .and_then(|spec| {
+                    compare::compare(
+                        &problem,
+                        &compare::default_optimizers(spec),
+                        &compare::consecutive_seeds(spec.seed, seeds),
+                    )
+                })
+                .map_err(|e| compare_error(&file, &text, e))?;
+            let folder = comparison::write(&comparison, &out)?;
+            writeln!(stdout, "{}", comparison::summary_line(&comparison, &folder))?;
+        }
     }
     stdout.flush()?;
     Ok(())
+}
+
+/// A comparison that cannot be made, as an error of the problem file `path` (text `text`):
+/// a nominal design that cannot be assembled names the `mechanism` table, anything else the
+/// `optimize` section.
+fn compare_error(path: &Path, text: &str, error: CompareError) -> CliError {
+    CliError::Problem(match error {
+        CompareError::Study(e) => cli::nominal_error(path, text, &e),
+        other => ProblemError::at_field(
+            path.display().to_string(),
+            text,
+            "optimize",
+            other.to_string(),
+        ),
+    })
 }

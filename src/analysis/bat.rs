@@ -14,11 +14,11 @@
 use super::extrema::{local_extremum, periodic_range, Extremum, Range, Signal};
 use super::mobility::mobility;
 use super::signals::{
-    dyad_transmission_key, dyads, loop_transmissions, transmission_extremes, LoopTransmission,
+    dyad_transmission_key, dyads, loop_transmissions, pose_per_radian, transmission_extremes,
+    LoopTransmission,
 };
 use crate::linkage::bat_wing::{twice_signed_area, BatWing, BatWingLinkage};
-use crate::linkage::{cross, CrankDrive, PointId, Pose, Vec2};
-use std::cell::RefCell;
+use crate::linkage::{cross, PointId, Pose, Vec2};
 use std::f64::consts::{PI, TAU};
 
 /// Span and membrane area at one crank angle (metres, square metres, radians).
@@ -155,14 +155,7 @@ pub fn analyze_bat_wing(
             drive.name()
         ));
     }
-    let pose = RefCell::new(Pose::default());
-    let solved = |angle: f64| {
-        let mut pose = pose.borrow_mut();
-        mechanism
-            .solve(CrankDrive::PER_RADIAN.at(angle), &mut pose)
-            .ok()
-            .map(|_| pose.clone())
-    };
+    let solved = |angle: f64| pose_per_radian(mechanism, angle);
 
     // Span maximum: the largest refined maximum of every point that is outermost somewhere.
     let mut span_max = Extremum {

@@ -8,12 +8,11 @@ use super::figure_eight::{analyze_path, PathShape};
 use super::mobility::mobility;
 pub use super::signals::LoopTransmission;
 use super::signals::{
-    crank_loops_turn_fully, dyad_transmission_key, dyads, loop_transmissions,
+    crank_loops_turn_fully, dyad_transmission_key, dyads, loop_transmissions, pose_per_radian,
     transmission_extremes, LineAngle, RelativeAngle,
 };
 use crate::linkage::fold_wing::FoldWingLinkage;
-use crate::linkage::{CrankDrive, Mechanism, Placement, PointId, Pose, Vec2};
-use std::cell::RefCell;
+use crate::linkage::{Mechanism, Placement, PointId, Pose, Vec2};
 use std::f64::consts::TAU;
 
 /// Analysis of a folding wing. Angles in radians, lengths in metres; the right wing (side 1).
@@ -144,14 +143,7 @@ pub fn analyze_fold_wing(
             }
         })
         .map_err(|lock| mechanism.describe_lock(&lock))?;
-    let pose = RefCell::new(Pose::default());
-    let solved = |angle: f64| {
-        let mut pose = pose.borrow_mut();
-        mechanism
-            .solve(CrankDrive::PER_RADIAN.at(angle), &mut pose)
-            .ok()
-            .map(|_| pose.clone())
-    };
+    let solved = |angle: f64| pose_per_radian(mechanism, angle);
     let flap_range = periodic_range(&angles, &flap, |a| {
         solved(a).map(|p| signals.inner.signal(&p))
     });
@@ -308,6 +300,7 @@ mod tests {
     use crate::constraints::Constraint;
     use crate::linkage::fold_wing::{FoldAnchor, FoldWing};
     use crate::linkage::Branch;
+    use crate::linkage::CrankDrive;
 
     const MM: f64 = 1e-3;
 

@@ -6,11 +6,10 @@ use super::extrema::{periodic_range, Extremum};
 use super::figure_eight::{analyze_path, PathShape};
 use super::mobility::{mobility, Mobility};
 use super::signals::{
-    crank_loops_turn_fully, dyad_transmission_key, dyads, loop_transmissions,
+    crank_loops_turn_fully, dyad_transmission_key, dyads, loop_transmissions, pose_per_radian,
     transmission_extremes, LineAngle, LoopTransmission,
 };
-use crate::linkage::{angle_of, CrankDrive, Mechanism, PointId, Pose, Vec2};
-use std::cell::RefCell;
+use crate::linkage::{angle_of, Mechanism, PointId, Vec2};
 use std::f64::consts::TAU;
 
 /// What to read off a linkage besides its loops.
@@ -119,14 +118,7 @@ pub fn analyze_linkage(
     if let Some(message) = crank_loops_turn_fully(mechanism) {
         return Err(message);
     }
-    let pose = RefCell::new(Pose::default());
-    let solved = |angle: f64| {
-        let mut pose = pose.borrow_mut();
-        mechanism
-            .solve(CrankDrive::PER_RADIAN.at(angle), &mut pose)
-            .ok()
-            .map(|_| pose.clone())
-    };
+    let solved = |angle: f64| pose_per_radian(mechanism, angle);
     let wing = wing.map(|w| {
         let range = periodic_range(&angles, &flap, |a| solved(a).map(|p| w.signal(&p)));
         let downstroke = (range.min.angle - range.max.angle).rem_euclid(TAU);

@@ -134,6 +134,16 @@ pub fn dyad_transmission_signal(
     })
 }
 
+/// The pose of `mechanism` at crank angle `angle` with rates per radian of crank angle (the
+/// velocities and accelerations of [`Signal`]s); `None` where it cannot be solved.
+pub fn pose_per_radian(mechanism: &Mechanism, angle: f64) -> Option<Pose> {
+    let mut pose = Pose::default();
+    mechanism
+        .solve(crate::linkage::CrankDrive::PER_RADIAN.at(angle), &mut pose)
+        .ok()
+        .map(|_| pose)
+}
+
 /// Every dyad of a mechanism, in solving order.
 pub fn dyads(mechanism: &Mechanism) -> Vec<PointId> {
     (0..mechanism.point_count())

@@ -173,7 +173,7 @@ impl<'a> Search<'a> {
         let n = self.merit.space.dimension();
         for start in 0..starts {
             let bounds = (vec![0.0; n], vec![1.0; n]);
-            let rng = StdRng::seed_from_u64(seed + start as u64);
+            let rng = StdRng::seed_from_u64(seed.wrapping_add(start as u64));
             let best = match kind {
                 Swarm::Particle => self.run_population(
                     ParticleSwarm::new(bounds, particles).with_rng_generator(rng),

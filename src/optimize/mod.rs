@@ -3,6 +3,7 @@
 //! boundary of any constraint it had to cross ([`Study::run`]), so active constraints hold
 //! exactly and an infeasible design is never reported as feasible.
 
+pub mod compare;
 pub mod drivers;
 pub mod gpso;
 pub mod history;

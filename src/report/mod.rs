@@ -16,6 +16,7 @@ pub mod animation;
 pub mod bat_curves;
 pub mod bat_markdown;
 pub mod bat_svg;
+pub mod comparison;
 pub mod curves;
 pub mod fold_curves;
 pub mod fold_markdown;

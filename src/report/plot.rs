@@ -948,31 +948,16 @@ pub(super) fn crank_torque(
             BEST.stroke_width(2),
         ));
     }
-    let (lo, hi) = padded(
-        bounds(series.iter().flat_map(|(_, r, _)| r.iter().map(|p| p.1))),
-        0.08,
-    );
-    render(file, (WIDTH, 520), |root| {
-        let area = titled(
-            root,
+    lines_against_crank(
+        file,
+        (
             title,
             "torque the crank must supply (all wings), by virtual work through the linkage",
-        )?;
-        let mut chart = ChartBuilder::on(&area)
-            .x_label_area_size(X_LABEL_AREA)
-            .y_label_area_size(Y_LABEL_AREA)
-            .build_cartesian_2d(CrankAxis, lo..hi)?;
-        mesh(&mut chart, "crank angle (deg)", "crank torque (N m)")?;
-        for (label, r, style) in &series {
-            draw_line(
-                &mut chart,
-                std::slice::from_ref(r),
-                *style,
-                Some(label.clone()),
-            )?;
-        }
-        legend(&mut chart)
-    })
+        ),
+        "crank torque (N m)",
+        &series,
+        520,
+    )
 }
 
 /// One wing-set's lift and thrust over one cycle against crank angle (every wing), the total
@@ -1015,22 +1000,39 @@ pub(super) fn lift_thrust(
                 .stroke_width(*width),
         ));
     }
+    lines_against_crank(
+        file,
+        (
+            title,
+            "blade-element loads of every wing: lift perpendicular to the flight path, thrust \
+             along it",
+        ),
+        "force (N)",
+        &series,
+        560,
+    )
+}
+
+/// Labelled lines against crank angle over one turn, the y axis fitted to them.
+fn lines_against_crank(
+    file: &str,
+    (title, subtitle): (&str, &str),
+    y_label: &str,
+    series: &[(String, Run, ShapeStyle)],
+    height: u32,
+) -> Result<String, ReportError> {
     let (lo, hi) = padded(
         bounds(series.iter().flat_map(|(_, r, _)| r.iter().map(|p| p.1))),
         0.08,
     );
-    render(file, (WIDTH, 560), |root| {
-        let area = titled(
-            root,
-            title,
-            "blade-element loads of every wing: lift perpendicular to the flight path, thrust along it",
-        )?;
+    render(file, (WIDTH, height), |root| {
+        let area = titled(root, title, subtitle)?;
         let mut chart = ChartBuilder::on(&area)
             .x_label_area_size(X_LABEL_AREA)
             .y_label_area_size(Y_LABEL_AREA)
             .build_cartesian_2d(CrankAxis, lo..hi)?;
-        mesh(&mut chart, "crank angle (deg)", "force (N)")?;
-        for (label, r, style) in &series {
+        mesh(&mut chart, "crank angle (deg)", y_label)?;
+        for (label, r, style) in series {
             draw_line(
                 &mut chart,
                 std::slice::from_ref(r),

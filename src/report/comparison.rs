@@ -1,0 +1,623 @@
+//! The report of an optimiser comparison ([`crate::optimize::compare`]): `comparison.svg`,
+//! every run's best feasible objective against evaluations coloured by optimiser (each
+//! optimiser's median run bold), over the whole search and close to the final values; and
+//! `comparison.md`, the problem, each optimiser's budget, the summary table, every run and a
+//! verdict derived from the numbers. Written like a design report: into a hidden sibling
+//! folder, renamed into place once complete.
+
+use super::curves::{bounds, padded, Run};
+use super::plot::{self, font, mesh, titled, Chart, LIGHT_GREY, LOOP_COLOURS};
+use super::review::{cell, num, plain};
+use super::{io, remove, swap_in, write_all, File, ReportError};
+use crate::optimize::compare::{Comparison, OptimizerRuns, RunRecord, REACHED, TIE};
+use crate::problem::{Objective, OptimizerSpec};
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+use std::fmt::Write as _;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Decimal places of objective values in tables and sentences.
+const DECIMALS: usize = 6;
+
+/// What an objective measures: (noun, unit, "better" comparative, "worse" comparative).
+fn quantity(objective: Objective) -> (&'static str, &'static str, &'static str, &'static str) {
+    let noun = match objective {
+        Objective::MaximizeFlapRange => "flap range",
+        Objective::MinimizeTransmissionDeviation => {
+            "largest departure of the transmission angle from 90 deg"
+        }
+        Objective::MinimizeMeanPositivePower => "cycle-mean positive crank power",
+        Objective::MinimizePeakTorque => "peak crank torque",
+        Objective::MaximizeMeanLift => "cycle-mean lift",
+    };
+    let (more, less) = if objective.maximizes() {
+        ("larger", "smaller")
+    } else {
+        ("smaller", "larger")
+    };
+    (noun, objective.unit(), more, less)
+}
+
+/// The folder a comparison of the problem `name` is written to: `<name>_optimizers`.
+pub fn folder_name(c: &Comparison) -> String {
+    format!("{}_optimizers", c.problem.name)
+}
+
+/// Both files of the comparison, rendered: `comparison.svg` and `comparison.md`.
+pub fn render(c: &Comparison) -> Result<Vec<File>, ReportError> {
+    Ok(vec![
+        ("comparison.svg", svg(c)?),
+        ("comparison.md", markdown(c)),
+    ])
+}
+
+/// Write the comparison to `out_root/<name>_optimizers/` ([`folder_name`]), replacing any
+/// earlier one whole; returns that folder.
+pub fn write(c: &Comparison, out_root: &Path) -> Result<PathBuf, ReportError> {
+    let name = folder_name(c);
+    let target = out_root.join(&name);
+    if c.problem.name.is_empty()
+        || name.starts_with('.')
+        || name.contains(['/', '\\'])
+        || Path::new(&name).components().count() != 1
+    {
+        return Err(ReportError::Io {
+            path: target,
+            source: std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "the problem name must be a plain folder name",
+            ),
+        });
+    }
+    let files = render(c)?;
+    let existed = out_root.exists();
+    fs::create_dir_all(out_root).map_err(io(out_root))?;
+    // Unique per process and per call, so concurrent writers never share a folder.
+    static CALLS: AtomicUsize = AtomicUsize::new(0);
+    let pid = std::process::id();
+    let call = CALLS.fetch_add(1, Ordering::Relaxed);
+    let partial = out_root.join(format!(".{name}.partial-{pid}-{call}"));
+    remove(&partial).map_err(io(&partial))?;
+    let result = write_all(&partial, &files).and_then(|()| swap_in(&partial, &target, pid, call));
+    if result.is_err() {
+        let _ = remove(&partial);
+        if !existed {
+            // Only succeeds when empty.
+            let _ = fs::remove_dir(out_root);
+        }
+    }
+    result.map(|()| target)
+}
+
+/// The lines printed after a comparison: the folder written, each optimiser's median final
+/// objective and the verdict.
+pub fn summary_line(c: &Comparison, folder: &Path) -> String {
+    let (noun, unit, _, _) = quantity(c.objective);
+    let medians: Vec<String> = c
+        .optimizers
+        .iter()
+        .map(|o| {
+            format!(
+                "{} {}",
+                o.label,
+                o.summary
+                    .median
+                    .map_or("(no feasible run)".to_string(), |m| num(m, DECIMALS))
+            )
+        })
+        .collect();
+    let runs: usize = c.optimizers.iter().map(|o| o.runs.len()).sum();
+    let seconds: f64 = c
+        .optimizers
+        .iter()
+        .flat_map(|o| &o.runs)
+        .map(|r| r.wall_time.as_secs_f64())
+        .sum();
+    format!(
+        "wrote {}: median {noun} ({unit}) {} over {} seed(s), {runs} runs in {} s\n{}",
+        folder.display(),
+        medians.join(", "),
+        c.seeds.len(),
+        num(seconds, 1),
+        verdict(c).replace('`', "")
+    )
+}
+
+// ----------------------------------------------------------------------------------------
+// Markdown
+
+/// `comparison.md`.
+pub fn markdown(c: &Comparison) -> String {
+    let mut out = String::new();
+    let _ = write_markdown(&mut out, c);
+    out
+}
+
+fn write_markdown(out: &mut String, c: &Comparison) -> std::fmt::Result {
+    let p = &c.problem;
+    let (noun, unit, _, _) = quantity(c.objective);
+    writeln!(out, "# Optimiser comparison: {}\n", p.name)?;
+    writeln!(out, "## Problem\n")?;
+    let description = p.description.split_whitespace().collect::<Vec<_>>();
+    let mut paragraph = description.join(" ");
+    if !paragraph.is_empty() && !paragraph.ends_with('.') {
+        paragraph.push('.');
+    }
+    if let Some(spec) = &p.optimize {
+        let variables: Vec<String> = spec
+            .variables
+            .iter()
+            .map(|v| format!("`{}` {} to {}", v.name, plain(v.min), plain(v.max)))
+            .collect();
+        write!(
+            paragraph,
+            " The objective is to {}, over {} design variable{} ({}), under {} constraint{}.",
+            c.objective.describe(),
+            variables.len(),
+            if variables.len() == 1 { "" } else { "s" },
+            variables.join(", "),
+            p.constraints.len(),
+            if p.constraints.len() == 1 { "" } else { "s" },
+        )?;
+    }
+    if let Some(path) = &p.path {
+        write!(paragraph, " Problem file: `{}`.", path.display())?;
+    }
+    writeln!(out, "{}\n", paragraph.trim())?;
+    writeln!(
+        out,
+        "Each optimiser searched the problem once per seed ({}), each run a whole search as \
+         `flapsynth run` makes it: the optimiser, its polish where it has one, and the landing \
+         of the best design on its active constraints. The final objective of a run is that \
+         of the design it reports.\n",
+        seed_list(&c.seeds)
+    )?;
+
+    writeln!(out, "## Budget\n")?;
+    writeln!(out, "| optimiser | settings |")?;
+    writeln!(out, "| --- | --- |")?;
+    for o in &c.optimizers {
+        writeln!(out, "| `{}` | {} |", cell(&o.label), cell(&budget(&o.spec)))?;
+    }
+    writeln!(out)?;
+
+    writeln!(out, "## Summary\n")?;
+    writeln!(
+        out,
+        "Final {noun} ({unit}) over the feasible runs, best first in the objective's sense; \
+         evaluations and wall time are means over all runs.\n"
+    )?;
+    writeln!(
+        out,
+        "| optimiser | feasible runs | best | median | worst | mean evaluations | mean wall time (s) |"
+    )?;
+    writeln!(out, "| --- | ---: | ---: | ---: | ---: | ---: | ---: |")?;
+    let value = |v: Option<f64>| v.map_or("n/a".to_string(), |v| num(v, DECIMALS));
+    for i in c.ranking() {
+        let o = &c.optimizers[i];
+        let s = &o.summary;
+        writeln!(
+            out,
+            "| `{}` | {} of {} | {} | {} | {} | {} | {} |",
+            cell(&o.label),
+            s.feasible_runs,
+            s.runs,
+            value(s.best),
+            value(s.median),
+            value(s.worst),
+            num(s.mean_evaluations, 0),
+            num(s.mean_wall_time.as_secs_f64(), 3),
+        )?;
+    }
+    writeln!(out)?;
+    writeln!(out, "{}\n", verdict(c))?;
+
+    writeln!(out, "## Runs\n")?;
+    writeln!(
+        out,
+        "\"Reached\" is the evaluation at which the run's best feasible {noun} first came \
+         within {} {unit} of its final value.\n",
+        plain(REACHED)
+    )?;
+    writeln!(
+        out,
+        "| optimiser | seed | final {noun} ({unit}) | feasible | evaluations | first feasible at | reached at | wall time (s) |"
+    )?;
+    writeln!(
+        out,
+        "| --- | ---: | ---: | --- | ---: | ---: | ---: | ---: |"
+    )?;
+    for o in &c.optimizers {
+        for (k, r) in o.runs.iter().enumerate() {
+            let median = if o.summary.median_run == Some(k) {
+                " (median run)"
+            } else {
+                ""
+            };
+            let at = |e: Option<usize>| e.map_or("n/a".to_string(), |e| e.to_string());
+            writeln!(
+                out,
+                "| `{}` | {}{median} | {} | {} | {} | {} | {} | {} |",
+                cell(&o.label),
+                r.seed,
+                num(r.objective, DECIMALS),
+                if r.feasible { "yes" } else { "**no**" },
+                r.evaluations,
+                at(r.feasible_progress.first().map(|p| p.0)),
+                at(r.reached(REACHED)),
+                num(r.wall_time.as_secs_f64(), 3),
+            )?;
+        }
+    }
+    writeln!(out)?;
+    writeln!(out, "## Convergence\n")?;
+    writeln!(
+        out,
+        "![Best feasible {noun} against evaluations, every run](comparison.svg)"
+    )
+}
+
+/// The seeds as a range when consecutive, else listed.
+fn seed_list(seeds: &[u64]) -> String {
+    let consecutive = seeds.windows(2).all(|w| w[1] == w[0].wrapping_add(1));
+    match seeds {
+        [only] => format!("seed {only}"),
+        [first, .., last] if consecutive => {
+            format!("seeds {first} to {last}, {} runs each", seeds.len())
+        }
+        _ => format!(
+            "seeds {}",
+            seeds
+                .iter()
+                .map(u64::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// An optimiser's settings in words.
+fn budget(spec: &OptimizerSpec) -> String {
+    let polished = |polish: bool| {
+        if polish {
+            ", the best particle of each start polished (Nelder-Mead, then SQP)"
+        } else {
+            ", not polished"
+        }
+    };
+    let starts = |n: usize| if n == 1 { "start" } else { "starts" };
+    match *spec {
+        OptimizerSpec::Grid {
+            points_per_variable,
+            polish,
+        } => format!(
+            "{points_per_variable} points per variable{}",
+            if polish {
+                ", the best point polished (Nelder-Mead, then SQP)"
+            } else {
+                ", not polished"
+            }
+        ),
+        OptimizerSpec::NelderMead {
+            starts: n,
+            max_iterations,
+        } => format!(
+            "{n} {} (the nominal design{}), at most {max_iterations} iterations per simplex, \
+             each start refined by SQP",
+            starts(n),
+            if n > 1 {
+                format!(" and {} seeded random points", n - 1)
+            } else {
+                String::new()
+            }
+        ),
+        OptimizerSpec::ParticleSwarm {
+            particles,
+            iterations,
+            starts: n,
+            polish,
+        } => format!(
+            "argmin's particle swarm: {particles} particles x {iterations} iterations, {n} {}{}",
+            starts(n),
+            polished(polish)
+        ),
+        OptimizerSpec::Gpso {
+            particles,
+            iterations,
+            starts: n,
+            polish,
+        } => format!(
+            "hybrid GA / particle swarm: {particles} particles x {iterations} iterations, {n} {}{}",
+            starts(n),
+            polished(polish)
+        ),
+    }
+}
+
+/// Which optimiser did best and by how much, in one or two sentences.
+pub fn verdict(c: &Comparison) -> String {
+    let (noun, unit, more, less) = quantity(c.objective);
+    let Some(v) = c.verdict() else {
+        return "No optimiser found a feasible design on this problem.".to_string();
+    };
+    let o = |i: usize| &c.optimizers[i];
+    let median = |i: usize| o(i).summary.median.unwrap_or(f64::NAN);
+    let winner = o(v.winner);
+    let seeds = c.seeds.len();
+    let mut s = if v.tied.len() == 1 {
+        format!(
+            "`{}` did best on this problem: median final {noun} {} {unit} over {seeds} seed{}, \
+             {} of {} runs feasible.",
+            winner.label,
+            num(median(v.winner), DECIMALS),
+            if seeds == 1 { "" } else { "s" },
+            winner.summary.feasible_runs,
+            winner.summary.runs,
+        )
+    } else {
+        let others: Vec<String> = v.tied[1..]
+            .iter()
+            .map(|&i| {
+                format!(
+                    "{} for `{}`",
+                    num(o(i).summary.mean_evaluations, 0),
+                    o(i).label
+                )
+            })
+            .collect();
+        let fewest = winner.summary.mean_evaluations;
+        let next = o(v.tied[1]).summary.mean_evaluations;
+        format!(
+            "`{}` did best on this problem: it tied with {} on the median final {noun} ({} \
+             {unit} over {seeds} seeds, within {:e} {unit} of each other) and needed {} % \
+             fewer evaluations ({} on average, against {}).",
+            winner.label,
+            names(&v.tied[1..], c),
+            num(median(v.winner), DECIMALS),
+            TIE,
+            num(100.0 * (1.0 - fewest / next.max(1.0)), 0),
+            num(fewest, 0),
+            others.join(", "),
+        )
+    };
+    if let Some(r) = v.runner_up {
+        let runner = o(r);
+        let _ = match (v.median_margin, runner.summary.median) {
+            (Some(margin), Some(m))
+                if runner.summary.feasible_runs == winner.summary.feasible_runs =>
+            {
+                write!(
+                    s,
+                    " The next best, `{}`, has a median of {} {unit}, {} {unit} {less}.",
+                    runner.label,
+                    num(m, DECIMALS),
+                    num(margin, DECIMALS),
+                )
+            }
+            (Some(margin), Some(m)) => write!(
+                s,
+                " The next best, `{}`, had {} of {} runs feasible, and a median {} {unit} {} ({} \
+                 {unit}).",
+                runner.label,
+                runner.summary.feasible_runs,
+                runner.summary.runs,
+                num(margin.abs(), DECIMALS),
+                if margin >= 0.0 { less } else { more },
+                num(m, DECIMALS)
+            ),
+            _ => write!(
+                s,
+                " The next best, `{}`, found no feasible design.",
+                runner.label
+            ),
+        };
+    }
+    s
+}
+
+/// "`a` and `b`", "`a`, `b` and `c`".
+fn names(indices: &[usize], c: &Comparison) -> String {
+    let labels: Vec<String> = indices
+        .iter()
+        .map(|&i| format!("`{}`", c.optimizers[i].label))
+        .collect();
+    match labels.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
+        Some((last, _)) => last.clone(),
+        None => String::new(),
+    }
+}
+
+// ----------------------------------------------------------------------------------------
+// Plot
+
+/// A run's best feasible objective as a step line from its first feasible design to its last
+/// evaluation.
+pub fn steps(r: &RunRecord) -> Run {
+    let mut run: Run = Vec::with_capacity(2 * r.feasible_progress.len() + 1);
+    for &(e, v) in r.feasible_progress.iter().filter(|p| p.1.is_finite()) {
+        if let Some(&(_, previous)) = run.last() {
+            run.push((e as f64, previous));
+        }
+        run.push((e as f64, v));
+    }
+    if let Some(&(e, v)) = run.last() {
+        run.push(((r.evaluations as f64).max(e), v));
+    }
+    run
+}
+
+/// `comparison.svg`: every run over the whole search (above) and close to the final values
+/// (below).
+pub fn svg(c: &Comparison) -> Result<String, ReportError> {
+    let (noun, unit, _, _) = quantity(c.objective);
+    let lines: Vec<(usize, &OptimizerRuns, Vec<Run>)> = c
+        .optimizers
+        .iter()
+        .enumerate()
+        .map(|(k, o)| (k, o, o.runs.iter().map(steps).collect()))
+        .collect();
+    let end = lines
+        .iter()
+        .flat_map(|(_, _, runs)| runs.iter().flatten().map(|p| p.0))
+        .chain(
+            c.optimizers
+                .iter()
+                .flat_map(|o| o.runs.iter().map(|r| r.evaluations as f64)),
+        )
+        .fold(1.0, f64::max);
+    let x = (0.0, end * 1.02);
+    let all = padded(
+        bounds(
+            lines
+                .iter()
+                .flat_map(|(_, _, runs)| runs.iter().flatten().map(|p| p.1)),
+        ),
+        0.06,
+    );
+    let finals = bounds(
+        c.optimizers
+            .iter()
+            .flat_map(|o| o.runs.iter())
+            .filter(|r| r.feasible && r.objective.is_finite())
+            .map(|r| r.objective),
+    );
+    let close = finals.map(|(lo, hi)| {
+        let spread = (hi - lo).max(1e-3 * hi.abs().max(lo.abs()).max(1.0));
+        // More room on the side the runs come from.
+        if c.objective.maximizes() {
+            (lo - 0.6 * spread, hi + 0.15 * spread)
+        } else {
+            (lo - 0.15 * spread, hi + 0.6 * spread)
+        }
+    });
+    let y_label = format!("best feasible {noun} ({unit})");
+    let title = format!("{}: optimisers compared", c.problem.name);
+    let subtitle = format!(
+        "best feasible objective against evaluations; thin: one run per seed ({} seeds), bold: \
+         each optimiser's median run",
+        c.seeds.len()
+    );
+    let height = if close.is_some() { 900 } else { 520 };
+    plot::render("comparison.svg", (plot::WIDTH, height), |root| {
+        let area = titled(root, &title, &subtitle)?;
+        let panels: Vec<_> = match close {
+            Some(_) => {
+                let (upper, lower) = area.split_vertically(area.dim_in_pixel().1 / 2);
+                vec![
+                    (upper, all, "every evaluation".to_string(), true),
+                    (
+                        lower,
+                        close.unwrap_or(all),
+                        "close to the final values".to_string(),
+                        false,
+                    ),
+                ]
+            }
+            None => vec![(area, all, "every evaluation".to_string(), true)],
+        };
+        for (panel, y, caption, with_legend) in panels {
+            let mut chart = ChartBuilder::on(&panel)
+                .caption(caption, font(14.0))
+                .x_label_area_size(plot::X_LABEL_AREA)
+                .y_label_area_size(plot::Y_LABEL_AREA)
+                .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
+            mesh(&mut chart, "evaluations", &y_label)?;
+            for (k, _, runs) in &lines {
+                let colour = LOOP_COLOURS[k % LOOP_COLOURS.len()];
+                for run in runs {
+                    for piece in plot::clip(run, x, y) {
+                        chart
+                            .draw_series(LineSeries::new(piece, colour.mix(0.4).stroke_width(1)))?;
+                    }
+                }
+            }
+            for (k, o, runs) in &lines {
+                let colour = LOOP_COLOURS[k % LOOP_COLOURS.len()];
+                let style = colour.stroke_width(3);
+                let median = o.summary.median_run.and_then(|i| runs.get(i));
+                let mut labelled = false;
+                for piece in median.map(|run| plot::clip(run, x, y)).unwrap_or_default() {
+                    let series = chart.draw_series(LineSeries::new(piece, style))?;
+                    if with_legend && !labelled {
+                        series.label(o.label.clone()).legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 22, y)], style)
+                        });
+                        labelled = true;
+                    }
+                }
+                if with_legend && !labelled {
+                    // No feasible run: still named in the legend, thin.
+                    let thin = colour.mix(0.4).stroke_width(1);
+                    chart
+                        .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
+                        .label(format!("{} (no feasible run)", o.label))
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], thin));
+                }
+            }
+            if with_legend {
+                legend(&mut chart, c.objective)?;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// The legend away from where the runs end: lower right for a maximised objective (the runs
+/// climb to the top), upper right for a minimised one.
+fn legend<'a, 'b: 'a>(
+    chart: &mut Chart<'a, 'b, RangedCoordf64>,
+    objective: Objective,
+) -> plot::DrawResult {
+    chart
+        .configure_series_labels()
+        .position(if objective.maximizes() {
+            SeriesLabelPosition::LowerRight
+        } else {
+            SeriesLabelPosition::UpperRight
+        })
+        .background_style(WHITE.mix(0.9))
+        .border_style(LIGHT_GREY)
+        .label_font(font(13.0))
+        .draw()?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::Duration;
+
+    fn record(progress: Vec<(usize, f64)>, evaluations: usize) -> RunRecord {
+        RunRecord {
+            optimizer: "gpso",
+            seed: 1,
+            objective: progress.last().map_or(0.0, |p| p.1),
+            feasible: !progress.is_empty(),
+            evaluations,
+            feasible_progress: progress,
+            wall_time: Duration::ZERO,
+        }
+    }
+
+    /// A step line holds each value until the next improvement and runs on to the last
+    /// evaluation.
+    #[test]
+    fn steps_hold_each_value() {
+        let r = record(vec![(3, 1.0), (7, 2.5)], 10);
+        assert_eq!(
+            steps(&r),
+            vec![(3.0, 1.0), (7.0, 1.0), (7.0, 2.5), (10.0, 2.5)]
+        );
+        assert!(steps(&record(Vec::new(), 5)).is_empty());
+    }
+
+    #[test]
+    fn seeds_read_as_a_range() {
+        assert_eq!(seed_list(&[11, 12, 13]), "seeds 11 to 13, 3 runs each");
+        assert_eq!(seed_list(&[4, 9]), "seeds 4, 9");
+        assert_eq!(seed_list(&[7]), "seed 7");
+    }
+}
