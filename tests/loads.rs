@@ -222,3 +222,29 @@ fn infeasible_spring_bounds_fail_as_one_line_with_no_report() {
     );
     assert!(!out.exists());
 }
+
+/// Power objectives need the loads, and a crank that drives the wings: refused without
+/// `[wing]`/`[flight]`, and on the bat wing, whose beat is prescribed.
+#[test]
+fn power_objectives_are_refused_where_they_mean_nothing() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let single = std::fs::read_to_string(root.join("problems/seed003_single_crank.toml"))
+        .unwrap()
+        .replacen(
+            "objective = \"maximize_flap_range\"",
+            "objective = \"minimize_mean_positive_power\"",
+            1,
+        );
+    let err = Problem::parse(&single, "a.toml").unwrap_err().to_string();
+    assert!(
+        err.contains("optimize.objective") && err.contains("[wing] and [flight]"),
+        "{err}"
+    );
+    let bat = std::fs::read_to_string(root.join("problems/seed000_bat_lift.toml")).unwrap()
+        + "\n[optimize]\nobjective = \"minimize_peak_torque\"\n\n[optimize.optimizer]\nkind = \"nelder_mead\"\n\n[[optimize.variables]]\nname = \"crank_mm\"\nmin = 10\nmax = 20\n";
+    let err = Problem::parse(&bat, "b.toml").unwrap_err().to_string();
+    assert!(
+        err.contains("optimize.objective") && err.contains("prescribed"),
+        "{err}"
+    );
+}

@@ -185,13 +185,12 @@ impl Objective {
     /// loads are not modelled for the folding wing).
     pub fn applies_to(self, kind: &str) -> bool {
         match self {
-            Objective::MaximizeFlapRange
-            | Objective::MinimizeMeanPositivePower
-            | Objective::MinimizePeakTorque => {
-                kind != "bat_wing" && (!self.needs_loads() || kind != "fold_wing")
+            Objective::MinimizeTransmissionDeviation => true,
+            Objective::MaximizeFlapRange => kind != "bat_wing",
+            Objective::MinimizeMeanPositivePower | Objective::MinimizePeakTorque => {
+                kind != "bat_wing" && kind != "fold_wing"
             }
             Objective::MaximizeMeanLift => kind != "fold_wing",
-            Objective::MinimizeTransmissionDeviation => true,
         }
     }
 
