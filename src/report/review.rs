@@ -551,33 +551,28 @@ pub fn loads(out: &mut String, study: &Study) -> std::fmt::Result {
         writeln!(out, "| {name} | {} |", cells.join(" | "))
     };
     use crate::aero::Term;
+    // The three model terms' share of a cycle-mean force, every wing together.
+    let by_term = |out: &mut String, pick: fn(&crate::aero::CycleMeans) -> f64| {
+        [
+            (Term::Translational, "translational"),
+            (Term::Rotational, "rotational"),
+            (Term::AddedMass, "added mass"),
+        ]
+        .into_iter()
+        .try_for_each(|(term, name)| {
+            row(
+                out,
+                &format!("&nbsp;&nbsp;of which {name} (N)"),
+                &|l| Some(l.wings as f64 * pick(&l.aero.term(term).mean)),
+                3,
+            )
+        })
+    };
     row(out, "mean lift (N)", &|l| Some(l.mean_lift()), 3)?;
-    for (term, name) in [
-        (Term::Translational, "translational"),
-        (Term::Rotational, "rotational"),
-        (Term::AddedMass, "added mass"),
-    ] {
-        row(
-            out,
-            &format!("&nbsp;&nbsp;of which {name} (N)"),
-            &|l| Some(l.wings as f64 * l.aero.term(term).mean.lift),
-            3,
-        )?;
-    }
+    by_term(out, |m| m.lift)?;
     row(out, "peak lift (N)", &|l| Some(l.peak_lift()), 3)?;
     row(out, "mean thrust (N)", &|l| Some(l.mean_thrust()), 3)?;
-    for (term, name) in [
-        (Term::Translational, "translational"),
-        (Term::Rotational, "rotational"),
-        (Term::AddedMass, "added mass"),
-    ] {
-        row(
-            out,
-            &format!("&nbsp;&nbsp;of which {name} (N)"),
-            &|l| Some(l.wings as f64 * l.aero.term(term).mean.thrust),
-            3,
-        )?;
-    }
+    by_term(out, |m| m.thrust)?;
     row(
         out,
         "mean aerodynamic power (W)",
