@@ -180,8 +180,7 @@ impl Constraint {
             Constraint::FoldUpstroke { .. }
             | Constraint::FoldDownstroke { .. }
             | Constraint::SideClearance { .. } => kind == "fold_wing",
-            // Loads are modelled for every kind but the folding wing.
-            Constraint::LiftSupportsWeight | Constraint::ThrustOvercomesDrag => kind != "fold_wing",
+            Constraint::LiftSupportsWeight | Constraint::ThrustOvercomesDrag => true,
         }
     }
 

@@ -96,6 +96,30 @@ pub struct WingMotion {
     pub angle: Vec<f64>,
     pub rate: Vec<f64>,
     pub acceleration: Vec<f64>,
+    /// The motion of the axis the wing (or wing panel) turns about, when it is not fixed to
+    /// the body: an outer wing hinged at the tip of an inner one. `None`: a fixed flap axis.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub root: Option<RootMotion>,
+}
+
+/// The velocity and acceleration of a moving flap axis (its point in the stroke plane), body
+/// (y, z) components, m/s and m/s², at each sample of a [`WingMotion`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RootMotion {
+    pub velocity: Vec<[f64; 2]>,
+    pub acceleration: Vec<[f64; 2]>,
+}
+
+impl RootMotion {
+    /// At sample `k` for flap angle `theta` and rate `rate`: the axis's velocity along n̂
+    /// and along the span ŝ, and the rate of the first, d(v·n̂)/dt = a·n̂ − θ̇ v·ŝ.
+    pub(crate) fn components(&self, k: usize, theta: f64, rate: f64) -> (f64, f64, f64) {
+        let (st, ct) = theta.sin_cos();
+        let ([vy, vz], [ay, az]) = (self.velocity[k], self.acceleration[k]);
+        let normal = -vy * st + vz * ct;
+        let span = vy * ct + vz * st;
+        (normal, span, -ay * st + az * ct - rate * span)
+    }
 }
 
 impl WingMotion {
@@ -115,6 +139,7 @@ impl WingMotion {
             angle,
             rate,
             acceleration,
+            root: None,
         }
     }
 
@@ -150,6 +175,23 @@ impl WingMotion {
                 return Err(AeroError::MotionNotFinite { index, what });
             }
         }
+        if let Some(root) = &self.root {
+            for (what, values) in [
+                ("axis velocity", &root.velocity),
+                ("axis acceleration", &root.acceleration),
+            ] {
+                if values.len() != n {
+                    return Err(AeroError::RootSamples {
+                        what,
+                        found: values.len(),
+                        expected: n,
+                    });
+                }
+                if let Some(index) = values.iter().position(|v| !v.iter().all(|c| c.is_finite())) {
+                    return Err(AeroError::MotionNotFinite { index, what });
+                }
+            }
+        }
         Ok(())
     }
 }
@@ -164,36 +206,61 @@ pub struct CycleMeans {
     pub power: f64,
 }
 
-/// One term's loads at every sample (N, N, N, N m, W) and their cycle means.
+/// One term's loads at every sample (N, N, N, N, N m, W) and their cycle means.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TermLoads {
     pub lift: Vec<f64>,
     pub thrust: Vec<f64>,
     /// −thrust.
     pub drag: Vec<f64>,
+    /// The force along the body's y axis (out along the wing); a mirrored pair cancels it,
+    /// but it does work on a moving flap axis and has a moment about the body's.
+    pub side: Vec<f64>,
     pub moment: Vec<f64>,
     pub power: Vec<f64>,
     pub mean: CycleMeans,
 }
 
 impl TermLoads {
-    /// From the per-sample body-axis force components along x and z and the moment.
-    fn from_body(x: &[f64], z: &[f64], moment: &[f64], rate: &[f64], flow: &Flow) -> TermLoads {
+    /// From the per-sample body-axis force components and the moment about the wing's own
+    /// flap axis: the power into the air is −(M θ̇ + F·v_axis).
+    fn from_body(sums: &BodySums, motion: &WingMotion, flow: &Flow) -> TermLoads {
+        let (x, z) = (&sums.x, &sums.z);
         let (sa, ca) = flow.angle_of_attack.sin_cos();
         let lift: Vec<f64> = x.iter().zip(z).map(|(x, z)| x * sa + z * ca).collect();
         let thrust: Vec<f64> = x.iter().zip(z).map(|(x, z)| x * ca - z * sa).collect();
         let drag = thrust.iter().map(|t| -t).collect();
-        let power = moment.iter().zip(rate).map(|(m, r)| -m * r).collect();
+        let power = (0..motion.samples())
+            .map(|k| {
+                let axis = motion.root.as_ref().map_or(0.0, |r| {
+                    sums.y[k] * r.velocity[k][0] + z[k] * r.velocity[k][1]
+                });
+                -(sums.moment[k] * motion.rate[k] + axis)
+            })
+            .collect();
         let mut loads = TermLoads {
             lift,
             thrust,
             drag,
-            moment: moment.to_vec(),
+            side: sums.y.clone(),
+            moment: sums.moment.clone(),
             power,
             mean: CycleMeans::default(),
         };
         loads.mean = loads.means();
         loads
+    }
+
+    /// The moment taken about the body's flap axis instead of the wing's own moving axis,
+    /// which sits at `axis[k]` (body y, z) from it at sample `k`: M + y F_z − z F_y.
+    pub(crate) fn move_moment_to_body_axis(&mut self, axis: &[[f64; 2]], flow: &Flow) {
+        let (sa, ca) = flow.angle_of_attack.sin_cos();
+        for (k, m) in self.moment.iter_mut().enumerate() {
+            // Body z from lift and thrust: z = lift cos a − thrust sin a.
+            let fz = self.lift[k] * ca - self.thrust[k] * sa;
+            *m += axis[k][0] * fz - axis[k][1] * self.side[k];
+        }
+        self.mean = self.means();
     }
 
     fn means(&self) -> CycleMeans {
@@ -211,6 +278,7 @@ impl TermLoads {
             lift: vec![0.0; n],
             thrust: vec![0.0; n],
             drag: vec![0.0; n],
+            side: vec![0.0; n],
             moment: vec![0.0; n],
             power: vec![0.0; n],
             mean: CycleMeans::default(),
@@ -222,6 +290,7 @@ impl TermLoads {
             (&mut self.lift, &other.lift),
             (&mut self.thrust, &other.thrust),
             (&mut self.drag, &other.drag),
+            (&mut self.side, &other.side),
             (&mut self.moment, &other.moment),
             (&mut self.power, &other.power),
         ] {
@@ -257,6 +326,46 @@ pub struct AeroLoads {
 }
 
 impl AeroLoads {
+    /// The loads of a wing made of panels (an inner wing on the body's flap axis and an outer
+    /// one hinged to it): each panel's loads, with the moment of a panel on a moving axis
+    /// taken about the body's flap axis (`axis`: where the panel's own axis is, body y and z,
+    /// at each sample; `None` for a panel on the body's axis), summed term by term. Forces
+    /// and power add as they are.
+    pub fn combine(panels: &[(&AeroLoads, Option<&[[f64; 2]]>)], flow: &Flow) -> AeroLoads {
+        let n = panels.first().map_or(0, |(p, _)| p.total.lift.len());
+        let mut sum = AeroLoads {
+            terms: panels.first().map_or(Terms::default(), |(p, _)| p.terms),
+            translational: TermLoads::zeros(n),
+            rotational: TermLoads::zeros(n),
+            added_mass: TermLoads::zeros(n),
+            total: TermLoads::zeros(n),
+        };
+        for (panel, axis) in panels {
+            for term in [
+                Term::Translational,
+                Term::Rotational,
+                Term::AddedMass,
+                Term::Total,
+            ] {
+                let mut part = panel.term(term).clone();
+                if let Some(axis) = axis {
+                    part.move_moment_to_body_axis(axis, flow);
+                }
+                sum.term_mut(term).add(&part);
+            }
+        }
+        sum
+    }
+
+    fn term_mut(&mut self, term: Term) -> &mut TermLoads {
+        match term {
+            Term::Translational => &mut self.translational,
+            Term::Rotational => &mut self.rotational,
+            Term::AddedMass => &mut self.added_mass,
+            Term::Total => &mut self.total,
+        }
+    }
+
     pub fn term(&self, term: Term) -> &TermLoads {
         match term {
             Term::Translational => &self.translational,
@@ -267,25 +376,29 @@ impl AeroLoads {
     }
 }
 
-/// The strips of a wing, precomputed: N equal strips from root to tip, evaluated at their
+/// The strips of a wing or of a part of it, precomputed: N equal strips, evaluated at their
 /// midpoints (the fast path relies on the twist being equally spaced from strip to strip).
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Strips {
     /// Δ, m.
     pub width: f64,
-    /// r_j, m.
+    /// r_j, m: the distance from the axis the strips turn about.
     pub radius: Vec<f64>,
     /// c_j, m.
     pub chord: Vec<f64>,
-    /// y_j / L.
+    /// y_j / L, the strip's share of the tip twist.
     pub span_fraction: Vec<f64>,
+    /// y_0 / L and Δ / L: the first strip's share of the tip twist and the step to the next.
+    pub first_fraction: f64,
+    pub fraction_step: f64,
 }
 
-/// Per-sample sums over the strips of one term: body-axis force along x and z, and the
+/// Per-sample sums over the strips of one term: body-axis force along x, y and z, and the
 /// moment about the flap axis.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct BodySums {
     pub x: Vec<f64>,
+    pub y: Vec<f64>,
     pub z: Vec<f64>,
     pub moment: Vec<f64>,
 }
@@ -294,6 +407,7 @@ impl BodySums {
     pub fn zeros(n: usize) -> BodySums {
         BodySums {
             x: vec![0.0; n],
+            y: vec![0.0; n],
             z: vec![0.0; n],
             moment: vec![0.0; n],
         }
@@ -318,18 +432,56 @@ impl BladeElement {
         model: CoefficientModel,
         terms: Terms,
     ) -> Result<BladeElement, AeroError> {
+        BladeElement::panel(
+            wing,
+            0.0..wing.length,
+            -wing.root_offset,
+            strips,
+            model,
+            terms,
+        )
+    }
+
+    /// Cut the part of `wing` from `span.start` to `span.end` (distances from the root) into
+    /// `strips` equal strips that turn about an axis at distance `axis` from the root (at or
+    /// inboard of the part): an outer wing hinged at `span.start` has `axis = span.start`.
+    /// The chord and the pitch twist are the whole wing's at each strip.
+    pub fn panel(
+        wing: &Wing,
+        span: std::ops::Range<f64>,
+        axis: f64,
+        strips: usize,
+        model: CoefficientModel,
+        terms: Terms,
+    ) -> Result<BladeElement, AeroError> {
         wing.validate()?;
         if strips == 0 {
             return Err(AeroError::NoStrips);
         }
-        let width = wing.length / strips as f64;
-        let midpoints: Vec<f64> = (0..strips).map(|j| (j as f64 + 0.5) * width).collect();
+        let l = wing.length;
+        // Allow rounding at the ends (spans come from linkage geometry).
+        let inside = |y: f64| y.is_finite() && (-1e-12 * l..=l * (1.0 + 1e-12)).contains(&y);
+        if !(inside(span.start) && inside(span.end) && span.start < span.end && axis <= span.start)
+        {
+            return Err(AeroError::Panel {
+                start: span.start,
+                end: span.end,
+                axis,
+                length: l,
+            });
+        }
+        let width = (span.end - span.start) / strips as f64;
+        let midpoints: Vec<f64> = (0..strips)
+            .map(|j| span.start + (j as f64 + 0.5) * width)
+            .collect();
         Ok(BladeElement {
             strips: Strips {
                 width,
-                radius: midpoints.iter().map(|y| wing.root_offset + y).collect(),
+                radius: midpoints.iter().map(|y| y - axis).collect(),
                 chord: midpoints.iter().map(|&y| wing.chord_at(y)).collect(),
-                span_fraction: midpoints.iter().map(|y| y / wing.length).collect(),
+                span_fraction: midpoints.iter().map(|y| y / l).collect(),
+                first_fraction: midpoints[0] / l,
+                fraction_step: width / l,
             },
             model,
             terms,
@@ -382,7 +534,7 @@ impl BladeElement {
         ];
         let part = |s: &BodySums, on: bool| {
             if on {
-                TermLoads::from_body(&s.x, &s.z, &s.moment, &motion.rate, flow)
+                TermLoads::from_body(s, motion, flow)
             } else {
                 TermLoads::zeros(n)
             }
@@ -416,6 +568,11 @@ impl BladeElement {
             let (theta, rate, accel) = (motion.angle[k], motion.rate[k], motion.acceleration[k]);
             let (st, ct) = theta.sin_cos();
             let (tip, tip_rate, tip_accel) = self.pitch.tip(motion.time(k), motion.frequency);
+            // A moving axis: its velocity along n̂ and the rate of that.
+            let (axis_normal, _, axis_normal_rate) = motion
+                .root
+                .as_ref()
+                .map_or((0.0, 0.0, 0.0), |r| r.components(k, theta, rate));
             for j in 0..self.strip_count() {
                 let r = self.strips.radius[j];
                 let c = self.strips.chord[j];
@@ -425,8 +582,8 @@ impl BladeElement {
                 let chord_dir = [cb, sb];
                 let normal = [-sb, cb];
                 // Air relative to the strip, (X, N), and its time derivative.
-                let w = [-u * ca, u * sa * ct - r * rate];
-                let w_rate = [0.0, -u * sa * st * rate - r * accel];
+                let w = [-u * ca, u * sa * ct - r * rate - axis_normal];
+                let w_rate = [0.0, -u * sa * st * rate - r * accel - axis_normal_rate];
                 let speed = w[0].hypot(w[1]);
                 let dot = |a: [f64; 2], b: [f64; 2]| a[0] * b[0] + a[1] * b[1];
                 let along = -dot(w, chord_dir);
@@ -479,8 +636,9 @@ impl BladeElement {
                     (2, am_section, am_span),
                 ] {
                     let s = &mut sums[sum];
-                    // Section (X, N) plus spanwise S to body (x, z): N n̂ + S ŝ.
+                    // Section (X, N) plus spanwise S to body (x, y, z): N n̂ + S ŝ.
                     s.x[k] += f[0];
+                    s.y[k] += -f[1] * st + span * ct;
                     s.z[k] += f[1] * ct + span * st;
                     // Moment about x of the force at r ŝ + ξ ĉ: r N − ξ sin β S (the spanwise
                     // force acts at the plate centre).
@@ -533,6 +691,7 @@ mod tests {
             angle: vec![0.0; samples],
             rate: vec![0.0; samples],
             acceleration: vec![0.0; samples],
+            root: None,
         }
     }
 
@@ -788,6 +947,7 @@ mod tests {
             angle: vec![],
             rate: vec![],
             acceleration: vec![],
+            root: None,
         };
         for k in 0..n {
             let p = 2.0 * PI * k as f64 / n as f64;
@@ -1017,6 +1177,37 @@ mod tests {
         }
     }
 
+    /// Every term's every series of `a` within `tolerance` of `b`'s, relative to the mean
+    /// magnitude of `b`'s series.
+    fn assert_loads_agree(a: &AeroLoads, b: &AeroLoads, tolerance: f64, label: &str) {
+        for term in [
+            Term::Translational,
+            Term::Rotational,
+            Term::AddedMass,
+            Term::Total,
+        ] {
+            let (a, b) = (a.term(term), b.term(term));
+            for (what, x, y) in [
+                ("lift", &a.lift, &b.lift),
+                ("thrust", &a.thrust, &b.thrust),
+                ("side", &a.side, &b.side),
+                ("moment", &a.moment, &b.moment),
+                ("power", &a.power, &b.power),
+            ] {
+                let scale = mean_abs(y);
+                let worst = x
+                    .iter()
+                    .zip(y)
+                    .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+                assert!(
+                    worst <= tolerance * scale,
+                    "{label} {term:?} {what}: {:e}",
+                    worst / scale
+                );
+            }
+        }
+    }
+
     #[test]
     fn fast_path_agrees_with_the_direct_evaluation() {
         let (wing, motion, flow) = general_case();
@@ -1033,32 +1224,74 @@ mod tests {
                     // Within the coefficients' error (relative to the dynamic pressure's
                     // scale, a fraction of the series' typical size) and the recurrence's.
                     let tolerance = 10.0 * coefficient_error(model) + 1e-12;
-                    for term in [
-                        Term::Translational,
-                        Term::Rotational,
-                        Term::AddedMass,
-                        Term::Total,
-                    ] {
-                        let (a, b) = (fast.term(term), direct.term(term));
-                        for (x, y) in [
-                            (&a.lift, &b.lift),
-                            (&a.thrust, &b.thrust),
-                            (&a.moment, &b.moment),
-                            (&a.power, &b.power),
-                        ] {
-                            let scale = mean_abs(y);
-                            let worst = x
-                                .iter()
-                                .zip(y)
-                                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-                            assert!(
-                                worst <= tolerance * scale,
-                                "{model:?} {strips} {term:?}: {:e}",
-                                worst / scale
-                            );
-                        }
-                    }
+                    assert_loads_agree(&fast, &direct, tolerance, &format!("{model:?} {strips}"));
                 }
+            }
+        }
+    }
+
+    /// A rigid wing cut at a hinge into an inner panel on the flap axis and an outer panel
+    /// turning about the hinge, the hinge carried round by the inner panel (velocity
+    /// r_h θ̇ n̂, acceleration r_h (θ̈ n̂ − θ̇² ŝ)), is the same wing: with the cut on a strip
+    /// boundary the panels' strips are the wing's, and their combined loads (every term,
+    /// moment about the flap axis, power through the moving hinge, side force) are the whole
+    /// wing's to rounding, in both evaluations.
+    #[test]
+    fn a_wing_cut_at_a_hinge_carried_round_rigidly_is_the_whole_wing() {
+        let (wing, motion, flow) = general_case();
+        let (strips, inner_strips) = (50usize, 30usize);
+        let cut = wing.length * inner_strips as f64 / strips as f64;
+        let hinge_radius = wing.root_offset + cut;
+        let n = motion.samples();
+        let (mut position, mut velocity, mut acceleration) = (vec![], vec![], vec![]);
+        for k in 0..n {
+            let (st, ct) = motion.angle[k].sin_cos();
+            let (rate, accel) = (motion.rate[k], motion.acceleration[k]);
+            position.push([hinge_radius * ct, hinge_radius * st]);
+            velocity.push([-hinge_radius * rate * st, hinge_radius * rate * ct]);
+            acceleration.push([
+                hinge_radius * (-accel * st - rate * rate * ct),
+                hinge_radius * (accel * ct - rate * rate * st),
+            ]);
+        }
+        let outer_motion = WingMotion {
+            root: Some(RootMotion {
+                velocity,
+                acceleration,
+            }),
+            ..motion.clone()
+        };
+        for model in MODELS {
+            let whole = BladeElement::new(&wing, strips, model, Terms::default()).unwrap();
+            let inner = BladeElement::panel(
+                &wing,
+                0.0..cut,
+                -wing.root_offset,
+                inner_strips,
+                model,
+                Terms::default(),
+            )
+            .unwrap();
+            let outer = BladeElement::panel(
+                &wing,
+                cut..wing.length,
+                cut,
+                strips - inner_strips,
+                model,
+                Terms::default(),
+            )
+            .unwrap();
+            type Evaluation = fn(&BladeElement, &WingMotion, &Flow) -> Result<AeroLoads, AeroError>;
+            let evaluations: [Evaluation; 2] = [BladeElement::loads, BladeElement::loads_direct];
+            for evaluate in evaluations {
+                let expected = evaluate(&whole, &motion, &flow).unwrap();
+                let inner_loads = evaluate(&inner, &motion, &flow).unwrap();
+                let outer_loads = evaluate(&outer, &outer_motion, &flow).unwrap();
+                let combined = AeroLoads::combine(
+                    &[(&inner_loads, None), (&outer_loads, Some(&position))],
+                    &flow,
+                );
+                assert_loads_agree(&combined, &expected, 1e-11, &format!("{model:?}"));
             }
         }
     }
@@ -1139,6 +1372,7 @@ mod tests {
                 angle: vec![],
                 rate: vec![],
                 acceleration: vec![],
+                root: None,
             },
             short,
             nan,

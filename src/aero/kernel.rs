@@ -6,7 +6,8 @@
 //!   and its derivatives, the freestream's normal component) is computed once per sample;
 //!   the pitch law's phase advances by a fixed rotation per sample, restarted from an exact
 //!   sine and cosine every [`RESTART`] samples.
-//! - The twist of strip j at sample k is β_jk = (j + ½) δ_k with δ_k = β_tip,k / N: equally
+//! - The twist of strip j at sample k is β_jk = β_0k + j δ_k with δ_k = β_tip,k Δ / L and the
+//!   first strip's β_0k = β_tip,k y_0 / L (for a whole wing, δ_k / 2): equally
 //!   spaced along the span, so (cos β, sin β) advance from strip to strip by the rotation
 //!   through δ_k.
 //! - The angle of attack enters only through (cos α, sin α) = (−w·ĉ, w·m̂) / |w|, and the
@@ -50,7 +51,7 @@ struct Block {
     /// cos and sin of the twist step δ_k between neighbouring strips.
     step_cos: Lanes,
     step_sin: Lanes,
-    /// cos and sin of the first strip's twist, δ_k / 2.
+    /// cos and sin of the first strip's twist (δ_k / 2 for a whole wing).
     twist_cos: Lanes,
     twist_sin: Lanes,
     /// cos θ, sin θ, for turning section forces into body axes.
@@ -174,14 +175,18 @@ fn run<C: FromComponents>(
             let k = start + l;
             let (c, s) = (block.cos_theta[l], block.sin_theta[l]);
             let [tr, ro, am] = &mut sums;
-            // Section (X, N, S) to body (x, z): x = X, z = N cos θ + S sin θ.
+            // Section (X, N, S) to body (x, y, z): x = X, y = −N sin θ + S cos θ,
+            // z = N cos θ + S sin θ.
             tr.x[k] = out.tr_x[l];
+            tr.y[k] = -out.tr_n[l] * s;
             tr.z[k] = out.tr_n[l] * c;
             tr.moment[k] = out.tr_m[l];
             ro.x[k] = out.ro_x[l];
+            ro.y[k] = -out.ro_n[l] * s;
             ro.z[k] = out.ro_n[l] * c;
             ro.moment[k] = out.ro_m[l];
             am.x[k] = out.am_x[l];
+            am.y[k] = -out.am_n[l] * s + out.am_s[l] * c;
             am.z[k] = out.am_n[l] * c + out.am_s[l] * s;
             am.moment[k] = out.am_m[l];
         }
@@ -192,7 +197,7 @@ fn run<C: FromComponents>(
 /// The per-sample inputs, a block of [`LANES`] samples at a time.
 fn blocks(model: &BladeElement, motion: &WingMotion, flow: &Flow) -> Vec<Block> {
     let n = motion.samples();
-    let strips = model.strip_count() as f64;
+    let (first, step) = (model.strips.first_fraction, model.strips.fraction_step);
     let u_normal = flow.freestream * flow.angle_of_attack.sin();
     let omega = 2.0 * PI * motion.frequency;
     let law = model.pitch;
@@ -209,6 +214,12 @@ fn blocks(model: &BladeElement, motion: &WingMotion, flow: &Flow) -> Vec<Block> 
         block.accel[l] = motion.acceleration[k];
         block.normal_wind[l] = u_normal * ct;
         block.normal_wind_rate[l] = -u_normal * st * motion.rate[k];
+        if let Some(root) = &motion.root {
+            // A moving axis: the air meets the strips less its velocity along n̂.
+            let (normal, _, normal_rate) = root.components(k, motion.angle[k], motion.rate[k]);
+            block.normal_wind[l] -= normal;
+            block.normal_wind_rate[l] -= normal_rate;
+        }
         // Phase 2 pi k / n + phi of the pitch law.
         if k % RESTART == 0 {
             (ps, pc) = (2.0 * PI * k as f64 / n as f64 + law.phase).sin_cos();
@@ -218,11 +229,13 @@ fn blocks(model: &BladeElement, motion: &WingMotion, flow: &Flow) -> Vec<Block> 
         let tip = law.beta0 + law.beta_max * ps;
         block.tip_rate[l] = law.beta_max * omega * pc;
         block.tip_accel[l] = -law.beta_max * omega * omega * ps;
-        let (hs, hc) = sin_cos_small(0.5 * tip / strips);
+        let (hs, hc) = sin_cos_small(0.5 * tip * step);
         block.step_cos[l] = 1.0 - 2.0 * hs * hs;
         block.step_sin[l] = 2.0 * hs * hc;
-        block.twist_cos[l] = hc;
-        block.twist_sin[l] = hs;
+        // A whole wing's first strip is half a step out; a panel's starts further along.
+        let (fs, fc) = sin_cos_small(tip * first);
+        block.twist_cos[l] = fc;
+        block.twist_sin[l] = fs;
     }
     blocks
 }

@@ -19,6 +19,11 @@
 //! is normal to the span in the stroke plane. A strip at distance r from the flap axis moves
 //! with velocity r θ̇ n̂.
 //!
+//! A wing may also be one panel of a folding wing: an outer wing hinged to the tip of an inner
+//! one turns about an axis that itself moves in the stroke plane with velocity v_a
+//! ([`RootMotion`]). Its strips then move with v_a + r θ̇ n̂, where θ is the panel's own angle
+//! and r the distance from its hinge; strip theory keeps the part along n̂.
+//!
 //! Each strip is a two-dimensional section in the plane spanned by x̂ and n̂ (components
 //! written (X, N)). Its chord, untwisted, lies along x with the leading edge forward; the
 //! pitch twist β (leading edge up positive, rotating the chord towards n̂) gives the chord
@@ -30,8 +35,8 @@
 //! direction perpendicular to it in the plane of symmetry, upward, is ê_v = (sin a, 0, cos a);
 //! in level flight ê_v is vertical. (A hovering insect with a horizontal stroke plane is
 //! U = 0, a = 90°: its ê_v is the body axis.) The air velocity relative to a strip, with the
-//! spanwise component dropped (strip theory), is w = (−U cos a, U sin a cos θ − r θ̇) in
-//! (X, N). The strip's angle of attack α is the angle from the chord to the oncoming flow,
+//! spanwise component dropped (strip theory), is w = (−U cos a, U sin a cos θ − r θ̇ − v_a·n̂)
+//! in (X, N), v_a = 0 on a fixed axis. The strip's angle of attack α is the angle from the chord to the oncoming flow,
 //! positive when the air meets the face opposite m̂: cos α = −w·ĉ / |w|, sin α = w·m̂ / |w|.
 //!
 //! # Loads
@@ -42,11 +47,13 @@
 //!   definition, named because a gliding wing is judged by its drag and a flapping one by its
 //!   thrust;
 //! - moment: the aerodynamic moment about the flap axis, positive in +θ, N m;
-//! - power: the power the wing puts into the air through the flap axis, −moment · θ̇, W (the
-//!   pitch twist is prescribed and the work exchanged through it is not counted).
+//! - side: the force along y, N;
+//! - power: the power the wing puts into the air, −(moment · θ̇ + F·v_a), W (the pitch twist
+//!   is prescribed and the work exchanged through it is not counted).
 //!
-//! The side force (along y) is not reported: a symmetric pair of wings cancels it and
-//! doubles everything above.
+//! A symmetric pair of wings cancels the side force and doubles everything else.
+//! [`AeroLoads::combine`] sums the panels of a folding wing, moving each panel's moment to the
+//! body's flap axis.
 
 pub mod blade_element;
 pub mod coefficients;
@@ -54,10 +61,11 @@ mod kernel;
 pub mod wing;
 
 pub use blade_element::{
-    AeroLoads, BladeElement, CycleMeans, Flow, Term, TermLoads, Terms, WingMotion, DEFAULT_STRIPS,
+    AeroLoads, BladeElement, CycleMeans, Flow, RootMotion, Term, TermLoads, Terms, WingMotion,
+    DEFAULT_STRIPS,
 };
 pub use coefficients::CoefficientModel;
-pub use wing::{MassDistribution, PitchLaw, Planform, Wing};
+pub use wing::{MassDistribution, MassProperties, PitchLaw, Planform, Wing};
 
 /// Why a wing, a flow or a motion is refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -97,4 +105,20 @@ pub enum AeroError {
     },
     #[error("wing motion sample {index}: {what} is not finite")]
     MotionNotFinite { index: usize, what: &'static str },
+    #[error("the wing motion has {found} samples of its {what}, expected {expected}")]
+    RootSamples {
+        what: &'static str,
+        found: usize,
+        expected: usize,
+    },
+    #[error(
+        "a wing panel from {start} m to {end} m about an axis at {axis} m must lie within the \
+         wing (0 to {length} m), with its axis at or inboard of its start"
+    )]
+    Panel {
+        start: f64,
+        end: f64,
+        axis: f64,
+        length: f64,
+    },
 }

@@ -10,6 +10,7 @@
 use super::AeroError;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
+use std::ops::Range;
 
 /// Chord as a function of the distance from the root.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -160,22 +161,45 @@ impl Wing {
 
     /// ∫ y^n c(y) dy over the wing for n = 0, 1, 2 (m^(2+n)).
     fn chord_moments(&self) -> [f64; 3] {
+        self.chord_moments_between(0.0, self.length)
+    }
+
+    /// ∫ y^n c(y) dy over `from <= y <= to` (clipped to the wing) for n = 0, 1, 2.
+    fn chord_moments_between(&self, from: f64, to: f64) -> [f64; 3] {
         let l = self.length;
+        let (a, b) = (from.max(0.0), to.min(l));
+        if b <= a {
+            return [0.0; 3];
+        }
         match &self.planform {
             Planform::Rectangular { chord } => {
-                [chord * l, chord * l * l / 2.0, chord * l.powi(3) / 3.0]
+                [1, 2, 3].map(|p| chord * (b.powi(p) - a.powi(p)) / p as f64)
             }
-            // With y = L sin u: ∫ √(1−(y/L)²) dy = πL/4, ∫ y √… dy = L²/3, ∫ y² √… dy = πL³/16.
-            Planform::Elliptic { root_chord } => [
-                root_chord * PI * l / 4.0,
-                root_chord * l * l / 3.0,
-                root_chord * PI * l.powi(3) / 16.0,
-            ],
+            // With s = y / L and q = √(1 − s²), the antiderivatives of q, s q and s² q are
+            // (s q + asin s) / 2, −q³ / 3 and asin s / 8 − s q (1 − 2 s²) / 8.
+            Planform::Elliptic { root_chord } => {
+                let antiderivatives = |y: f64| {
+                    let s = (y / l).clamp(-1.0, 1.0);
+                    let q = (1.0 - s * s).max(0.0).sqrt();
+                    [
+                        0.5 * (s * q + s.asin()),
+                        -q * q * q / 3.0,
+                        s.asin() / 8.0 - s * q * (1.0 - 2.0 * s * s) / 8.0,
+                    ]
+                };
+                let (fa, fb) = (antiderivatives(a), antiderivatives(b));
+                [0, 1, 2].map(|n| root_chord * l.powi(n as i32 + 1) * (fb[n] - fa[n]))
+            }
             Planform::Stations(stations) => {
-                // Each segment's integrand is a polynomial of degree <= 3: Simpson is exact.
+                // Each segment's integrand, clipped to [a, b], is a polynomial of degree <= 3:
+                // Simpson is exact.
                 let mut m = [0.0; 3];
                 for pair in stations.windows(2) {
-                    let ((y0, c0), (y1, c1)) = (pair[0], pair[1]);
+                    let (y0, y1) = (pair[0].0.max(a), pair[1].0.min(b));
+                    if y1 <= y0 {
+                        continue;
+                    }
+                    let (c0, c1) = (station_chord(stations, y0), station_chord(stations, y1));
                     let h = y1 - y0;
                     let ym = 0.5 * (y0 + y1);
                     let cm = 0.5 * (c0 + c1);
@@ -206,32 +230,58 @@ impl Wing {
         self.length * self.length / self.area()
     }
 
-    /// ∫ r^n dm / m for n = 1, 2: the mean distance and mean squared distance of the wing's
-    /// mass from the flap axis.
-    fn mass_moments(&self) -> (f64, f64) {
-        let r0 = self.root_offset;
-        let l = self.length;
-        // Mean of y and y² over the mass.
-        let (mean_y, mean_y2) = match self.mass_distribution {
-            MassDistribution::Uniform => (l / 2.0, l * l / 3.0),
+    /// The mass of the part of the wing between `span.start` and `span.end` (distances from
+    /// the root, clipped to the wing) and its first and second moments about an axis
+    /// perpendicular to the span at distance `axis` from the root (negative: inboard of the
+    /// root). The whole wing about the flap axis is `0..length` about `-root_offset`.
+    pub fn mass_properties(&self, span: Range<f64>, axis: f64) -> MassProperties {
+        let (a, b) = (span.start.max(0.0), span.end.min(self.length));
+        if b <= a || self.mass == 0.0 {
+            return MassProperties::default();
+        }
+        // Mass per unit span is mu(y) = m w(y) / ∫ w over the wing, w = 1 or the chord.
+        let (part, whole) = match self.mass_distribution {
+            MassDistribution::Uniform => (
+                [1, 2, 3].map(|p| (b.powi(p) - a.powi(p)) / p as f64),
+                self.length,
+            ),
             MassDistribution::ProportionalToChord => {
-                let [m0, m1, m2] = self.chord_moments();
-                (m1 / m0, m2 / m0)
+                (self.chord_moments_between(a, b), self.chord_moments()[0])
             }
         };
-        (r0 + mean_y, r0 * r0 + 2.0 * r0 * mean_y + mean_y2)
+        let scale = self.mass / whole;
+        // ∫ (y - axis)^n mu dy from the moments of y.
+        let [m0, m1, m2] = part.map(|v| v * scale);
+        MassProperties {
+            mass: m0,
+            first_moment: m1 - axis * m0,
+            inertia: m2 - 2.0 * axis * m1 + axis * axis * m0,
+        }
     }
 
     /// Moment of inertia of the (flat, untwisted) wing about the flap axis, kg m².
     pub fn moment_of_inertia(&self) -> f64 {
-        self.mass * self.mass_moments().1
+        self.mass_properties(0.0..self.length, -self.root_offset)
+            .inertia
     }
 
     /// First mass moment about the flap axis, m · r_cg, kg m: gravity's moment on the wing at
     /// flap angle θ is −m g r_cg cos θ.
     pub fn first_mass_moment(&self) -> f64 {
-        self.mass * self.mass_moments().0
+        self.mass_properties(0.0..self.length, -self.root_offset)
+            .first_moment
     }
+}
+
+/// The mass of a part of a wing and its moments about an axis across the span.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct MassProperties {
+    /// kg.
+    pub mass: f64,
+    /// ∫ r dm, kg m.
+    pub first_moment: f64,
+    /// ∫ r² dm, kg m².
+    pub inertia: f64,
 }
 
 /// Chord of a station outline at `y`: linear between stations, zero outside them.
@@ -379,6 +429,62 @@ mod tests {
         assert!((w.area() - a).abs() < 1e-9 * a);
         assert!((w.first_mass_moment() - 0.012 * s1 / a).abs() < 1e-9 * w.first_mass_moment());
         assert!((w.moment_of_inertia() - 0.012 * s2 / a).abs() < 1e-9 * w.moment_of_inertia());
+    }
+
+    /// A part of the wing about its own hinge: mass and moments against a dense midpoint rule
+    /// over that part, for every planform and both distributions; and the two parts of a
+    /// wing cut at a hinge add up to the whole about the flap axis (parallel axes).
+    #[test]
+    fn parts_of_a_wing_match_quadrature_and_add_up() {
+        let (l, r0, cut) = (0.3, 0.04, 0.19);
+        let planforms = [
+            Planform::Rectangular { chord: 0.05 },
+            Planform::Elliptic { root_chord: 0.07 },
+            Planform::Stations(vec![(0.0, 0.05), (0.1, 0.12), (0.22, 0.1), (0.3, 0.02)]),
+        ];
+        for planform in planforms {
+            for distribution in [
+                MassDistribution::Uniform,
+                MassDistribution::ProportionalToChord,
+            ] {
+                let w = wing(planform.clone(), distribution);
+                let density = |y: f64| match distribution {
+                    MassDistribution::Uniform => 1.0,
+                    MassDistribution::ProportionalToChord => w.chord_at(y),
+                };
+                // Midpoint rule over [cut, L] about the hinge at the cut (the elliptic tip's
+                // square-root edge limits it to about 1e-9 at 4e5 cells).
+                let n = 400_000;
+                let h = (l - cut) / n as f64;
+                let (mut q0, mut q1, mut q2) = (0.0, 0.0, 0.0);
+                for k in 0..n {
+                    let y = cut + (k as f64 + 0.5) * h;
+                    let d = density(y) * h;
+                    q0 += d;
+                    q1 += (y - cut) * d;
+                    q2 += (y - cut).powi(2) * d;
+                }
+                let whole_density = midpoint(l, n, density);
+                let scale = w.mass / whole_density;
+                let outer = w.mass_properties(cut..l, cut);
+                assert!((outer.mass - scale * q0).abs() < 1e-8 * outer.mass);
+                assert!((outer.first_moment - scale * q1).abs() < 1e-8 * outer.first_moment);
+                assert!((outer.inertia - scale * q2).abs() < 1e-8 * outer.inertia);
+
+                // Inner part about the flap axis plus the outer part moved from the hinge
+                // (at r0 + cut from the axis) to the flap axis.
+                let inner = w.mass_properties(0.0..cut, -r0);
+                let d = r0 + cut;
+                let first = inner.first_moment + outer.first_moment + d * outer.mass;
+                let inertia = inner.inertia
+                    + outer.inertia
+                    + 2.0 * d * outer.first_moment
+                    + d * d * outer.mass;
+                assert!((inner.mass + outer.mass - w.mass).abs() < 1e-15);
+                assert!((first - w.first_mass_moment()).abs() < 1e-14);
+                assert!((inertia - w.moment_of_inertia()).abs() < 1e-15);
+            }
+        }
     }
 
     #[test]

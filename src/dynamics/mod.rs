@@ -13,8 +13,22 @@
 //! M_g = -m g r_cg cos(theta)
 //! ```
 //!
-//! (`m r_cg` is the wing's mass first moment about its axis). Each of the three terms can be
-//! switched off and is reported separately. The crank power is `P_k = tau_k omega`; because
+//! (`m r_cg` is the wing's mass first moment about its axis).
+//!
+//! A wing panel hinged to another (the outer wing of a folding wing) turns about an axis that
+//! moves: point `A` with velocity ratio `rho = dA / d phi` and acceleration `a_A`. With its
+//! mass `m`, first moment `S` and moment of inertia `I` about that axis, the span direction
+//! `s = (cos theta, sin theta)` and `n = (-sin theta, cos theta)`, and the aerodynamic force
+//! `F` on it, the power balance `tau omega = dT/dt + dV/dt - P_air` divided by `omega` gives
+//!
+//! ```text
+//! inertia: I theta'' r + m a_A . rho + S (theta'' n . rho + r a_A . n - theta'^2 s . rho)
+//! gravity: g (S r cos(theta) + m rho_z)
+//! aero:    -(M_aero r + F . rho)
+//! ```
+//!
+//! with `r = d theta / d phi`, which is the fixed-axis formula above when `rho = 0`. Each of
+//! the three terms can be switched off and is reported separately. The crank power is `P_k = tau_k omega`; because
 //! the samples are equally spaced in time over a whole period, a mean over samples is a mean
 //! over time.
 
@@ -43,6 +57,22 @@ pub struct WingDrive {
     /// Mass first moment `m r_cg` about the flap axis, kg m (the centre of mass lies along
     /// the wing at distance `r_cg` from the axis).
     pub mass_moment: f64,
+    /// The motion of the flap axis when it is not fixed to the body (see the module notes).
+    pub root: Option<RootDrive>,
+}
+
+/// The moving axis of a wing panel hinged to another, over the same samples as its
+/// [`WingDrive`]; vectors are (out along the wing's side, up) in the stroke plane.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RootDrive {
+    /// d(axis position) / d phi, m per radian of crank angle.
+    pub ratio: Vec<[f64; 2]>,
+    /// Axis acceleration, m/s^2.
+    pub acceleration: Vec<[f64; 2]>,
+    /// Aerodynamic force on the panel, N.
+    pub aero_force: Vec<[f64; 2]>,
+    /// The panel's mass, kg.
+    pub mass: f64,
 }
 
 impl WingDrive {
@@ -63,6 +93,7 @@ impl WingDrive {
             aero_moment: vec![0.0; signals.len()],
             inertia,
             mass_moment,
+            root: None,
         }
     }
 
@@ -80,6 +111,25 @@ impl WingDrive {
     }
 
     fn validate(&self, wing: usize, expected: usize) -> Result<(), DynamicsError> {
+        // Every per-sample field has one sample per crank angle, each of them finite.
+        let samples = |field: &'static str, found: usize, bad: Option<usize>| {
+            if found != expected {
+                Err(DynamicsError::LengthMismatch {
+                    wing,
+                    field,
+                    found,
+                    expected,
+                })
+            } else if let Some(index) = bad {
+                Err(DynamicsError::NotFinite {
+                    wing,
+                    field,
+                    index: Some(index),
+                })
+            } else {
+                Ok(())
+            }
+        };
         let fields: [(&'static str, &[f64]); 4] = [
             ("angle", &self.angle),
             ("ratio", &self.ratio),
@@ -87,21 +137,11 @@ impl WingDrive {
             ("aero_moment", &self.aero_moment),
         ];
         for (field, values) in fields {
-            if values.len() != expected {
-                return Err(DynamicsError::LengthMismatch {
-                    wing,
-                    field,
-                    found: values.len(),
-                    expected,
-                });
-            }
-            if let Some(index) = values.iter().position(|v| !v.is_finite()) {
-                return Err(DynamicsError::NotFinite {
-                    wing,
-                    field,
-                    index: Some(index),
-                });
-            }
+            samples(
+                field,
+                values.len(),
+                values.iter().position(|v| !v.is_finite()),
+            )?;
         }
         if !self.inertia.is_finite() || !self.mass_moment.is_finite() {
             let field = if self.inertia.is_finite() {
@@ -120,6 +160,27 @@ impl WingDrive {
                 wing,
                 inertia: self.inertia,
             });
+        }
+        if let Some(root) = &self.root {
+            let fields: [(&'static str, &[[f64; 2]]); 3] = [
+                ("root.ratio", &root.ratio),
+                ("root.acceleration", &root.acceleration),
+                ("root.aero_force", &root.aero_force),
+            ];
+            for (field, values) in fields {
+                samples(
+                    field,
+                    values.len(),
+                    values.iter().position(|v| !v.iter().all(|c| c.is_finite())),
+                )?;
+            }
+            if !(root.mass.is_finite() && root.mass >= 0.0) {
+                return Err(DynamicsError::NotFinite {
+                    wing,
+                    field: "root.mass",
+                    index: None,
+                });
+            }
         }
         Ok(())
     }
@@ -229,6 +290,25 @@ pub fn crank_torque(
             if terms.gravity {
                 // -M_g * ratio with M_g = -m g r_cg cos(theta).
                 gravity[k] += weight * wing.angle[k].cos() * r;
+            }
+            if let Some(root) = &wing.root {
+                let dot = |a: [f64; 2], b: [f64; 2]| a[0] * b[0] + a[1] * b[1];
+                let (st, ct) = wing.angle[k].sin_cos();
+                let (span, normal) = ([ct, st], [-st, ct]);
+                let (rho, a) = (root.ratio[k], root.acceleration[k]);
+                let theta_rate = r * crank_speed;
+                if terms.aero {
+                    aero[k] -= dot(root.aero_force[k], rho);
+                }
+                if terms.inertia {
+                    inertia[k] += root.mass * dot(a, rho)
+                        + wing.mass_moment
+                            * (wing.acceleration[k] * dot(normal, rho) + r * dot(a, normal)
+                                - theta_rate * theta_rate * dot(span, rho));
+                }
+                if terms.gravity {
+                    gravity[k] += STANDARD_GRAVITY * root.mass * rho[1];
+                }
             }
         }
     }

@@ -1,6 +1,7 @@
 //! A torsion spring at each wing root, sized by linear programming. The spring adds the moment
-//! `-k (theta - theta0)` on every wing (one spring design serves every wing: mirrored sides
-//! measure their flap angles alike), so with `m = k theta0` the crank torque is affine in
+//! `-k (theta - theta0)` on every wing that turns about an axis fixed to the body (one spring
+//! design serves every wing: mirrored sides measure their flap angles alike; the outer panel
+//! of a folding wing, hinged to the inner one, has no spring of its own), so with `m = k theta0` the crank torque is affine in
 //! `(k, m)`:
 //!
 //! ```text
@@ -136,6 +137,9 @@ fn coefficients(wings: &[WingDrive], base: &CrankLoads) -> Result<Coefficients, 
     let mut stiffness = vec![0.0; steps];
     let mut moment = vec![0.0; steps];
     for (w, wing) in wings.iter().enumerate() {
+        if wing.root.is_some() {
+            continue;
+        }
         for (field, values) in [("angle", &wing.angle), ("ratio", &wing.ratio)] {
             if values.len() != steps {
                 return Err(SpringError::LengthMismatch {

@@ -63,6 +63,7 @@ fn sinusoidal_wing(steps: usize, centre: f64, amplitude: f64, omega: f64) -> Win
         aero_moment: vec![0.0; steps],
         inertia: WING_INERTIA,
         mass_moment: WING_MASS_MOMENT,
+        root: None,
     }
 }
 
@@ -216,6 +217,7 @@ fn virtual_work_matches_the_statics_of_the_coupler_force() {
             aero_moment: vec![moment],
             inertia: 0.0,
             mass_moment: 0.0,
+            root: None,
         };
         let loads = crank_torque(&[wing], OMEGA, Terms::ALL).unwrap();
         assert!(
@@ -252,6 +254,7 @@ fn figures_and_motor_loads_by_hand() {
         aero_moment: vec![-2.0, -1.0],
         inertia: 0.0,
         mass_moment: 0.0,
+        root: None,
     };
     let loads = crank_torque(&[wing], 10.0, Terms::ALL).unwrap();
     assert_eq!(loads.total, vec![2.0, -1.0]);
@@ -315,4 +318,91 @@ fn bad_input_is_an_error_not_a_panic() {
         Err(DynamicsError::Efficiency(1.5))
     );
     assert!(loads.motor_with_efficiency(27.0, f64::NAN).is_err());
+}
+
+/// The seed four-bar's wing cut at a hinge into an inner wing on the flap axis and an outer
+/// wing on the moving hinge, carried round rigidly (hinge velocity ratio r_h theta' n,
+/// acceleration r_h (theta'' n - theta_dot^2 s)): with the outer panel's force and moment about
+/// the hinge making up the whole wing's moment (M = M_in + M_out + r_h F . n), the crank torque
+/// of the two panels equals the whole wing's, term by term, to rounding.
+#[test]
+fn a_wing_cut_at_a_hinge_needs_the_torque_of_the_whole_wing() {
+    use crate::aero::{MassDistribution, PitchLaw, Planform, Wing};
+    let steps = 180;
+    let wing = Wing {
+        length: 0.12,
+        root_offset: 0.01,
+        planform: Planform::Elliptic { root_chord: 0.06 },
+        mass: 0.02,
+        mass_distribution: MassDistribution::ProportionalToChord,
+        pitch_axis: 0.25,
+        pitch: PitchLaw::default(),
+    };
+    let cut = 0.07;
+    let hinge = wing.root_offset + cut;
+    let whole_mass = wing.mass_properties(0.0..wing.length, -wing.root_offset);
+    let inner_mass = wing.mass_properties(0.0..cut, -wing.root_offset);
+    let outer_mass = wing.mass_properties(cut..wing.length, cut);
+    let base = seed_wing(steps);
+    let phi = crank_angles(steps);
+    // Made-up aerodynamic loads: the inner moment, the outer moment about the hinge and the
+    // outer force.
+    let inner_moment: Vec<f64> = phi.iter().map(|p| 0.03 * (p + 0.4).sin()).collect();
+    let outer_moment: Vec<f64> = phi.iter().map(|p| -0.01 * (2.0 * p).cos()).collect();
+    let outer_force: Vec<[f64; 2]> = phi
+        .iter()
+        .map(|p| [0.2 * p.cos(), -0.7 + 0.5 * (p - 1.0).sin()])
+        .collect();
+    let mut whole = WingDrive {
+        inertia: whole_mass.inertia,
+        mass_moment: whole_mass.first_moment,
+        ..base.clone()
+    };
+    let mut inner = WingDrive {
+        inertia: inner_mass.inertia,
+        mass_moment: inner_mass.first_moment,
+        aero_moment: inner_moment.clone(),
+        ..base.clone()
+    };
+    let (mut ratio, mut acceleration) = (vec![], vec![]);
+    for k in 0..steps {
+        let (st, ct) = base.angle[k].sin_cos();
+        let (r, accel) = (base.ratio[k], base.acceleration[k]);
+        let rate = r * OMEGA;
+        ratio.push([-hinge * r * st, hinge * r * ct]);
+        acceleration.push([
+            hinge * (-accel * st - rate * rate * ct),
+            hinge * (accel * ct - rate * rate * st),
+        ]);
+        let normal_force = -outer_force[k][0] * st + outer_force[k][1] * ct;
+        whole.aero_moment[k] = inner_moment[k] + outer_moment[k] + hinge * normal_force;
+    }
+    let outer = WingDrive {
+        inertia: outer_mass.inertia,
+        mass_moment: outer_mass.first_moment,
+        aero_moment: outer_moment,
+        root: Some(RootDrive {
+            ratio,
+            acceleration,
+            aero_force: outer_force,
+            mass: outer_mass.mass,
+        }),
+        ..base.clone()
+    };
+    inner.root = None;
+    let expected = crank_torque(&[whole], OMEGA, Terms::ALL).unwrap();
+    let split = crank_torque(&[inner, outer], OMEGA, Terms::ALL).unwrap();
+    for (what, a, b) in [
+        ("aero", &split.aero, &expected.aero),
+        ("inertia", &split.inertia, &expected.inertia),
+        ("gravity", &split.gravity, &expected.gravity),
+        ("total", &split.total, &expected.total),
+    ] {
+        let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = a
+            .iter()
+            .zip(b)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        assert!(worst <= 1e-12 * scale, "{what}: {:e}", worst / scale);
+    }
 }

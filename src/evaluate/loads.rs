@@ -1,17 +1,20 @@
 //! The loads of an evaluated design, when its problem describes a wing and a flight
-//! condition: the wing's flap motion as the linkage makes it (angle, rate and acceleration from
-//! the velocity solution, sampled over one crank turn), the blade-element loads on it, the
+//! condition: the motion of every link that carries the wing as the linkage makes it (angle,
+//! rate and acceleration from the velocity solution, sampled over one crank turn; a folding
+//! wing's outer panel also with the motion of its hinge), the blade-element loads on each, the
 //! crank torque that drives every wing through the linkage by virtual work, and the wing-root
 //! spring sized for that torque curve.
 
 use super::Detail;
-use crate::aero::{AeroLoads, BladeElement, Planform, WingMotion};
+use crate::aero::{AeroLoads, BladeElement, Planform, RootMotion, Wing, WingMotion};
 use crate::analysis::extrema::Signal;
+use crate::analysis::signals::LineAngle;
 use crate::dynamics::spring::{size_spring, SpringDesign};
-use crate::dynamics::{crank_torque, CrankLoads, WingDrive};
-use crate::linkage::{CrankDrive, Pose, Vec2};
+use crate::dynamics::{crank_torque, CrankLoads, RootDrive, WingDrive};
+use crate::linkage::{CrankDrive, PointId, Pose, Vec2};
 use crate::problem::LoadSpec;
 use std::f64::consts::TAU;
+use std::ops::Range;
 
 /// Spanwise stations taken from a membrane outline.
 const MEMBRANE_STATIONS: usize = 200;
@@ -19,10 +22,13 @@ const MEMBRANE_STATIONS: usize = 200;
 /// Loads over one cycle.
 #[derive(Debug, Clone)]
 pub struct Loads {
-    /// One wing's flap motion.
+    /// One wing's flap motion (of its inner panel when it folds).
     pub motion: WingMotion,
-    /// One wing's aerodynamic loads, by term.
+    /// One wing's aerodynamic loads, by term, with the moment about its flap axis.
     pub aero: AeroLoads,
+    /// Each panel of one wing with its own loads (moments about its own axis); one panel
+    /// unless the wing folds.
+    pub panels: Vec<PanelLoads>,
     /// Wings driven (a mirrored pair: 2); forces and crank figures count all of them.
     pub wings: usize,
     /// Crank torque and power, `None` where the flapping is prescribed, not a linkage output.
@@ -30,6 +36,15 @@ pub struct Loads {
     /// The crank's loads with the spring, when the problem sizes one.
     pub spring: Option<SpringDesign>,
     pub gear_ratio: f64,
+}
+
+/// The loads on one panel of a wing.
+#[derive(Debug, Clone)]
+pub struct PanelLoads {
+    pub name: &'static str,
+    /// Root to tip, m.
+    pub length: f64,
+    pub aero: AeroLoads,
 }
 
 impl Loads {
@@ -83,48 +98,144 @@ impl Loads {
     }
 }
 
-/// The flap signal of the design's wing at `steps` crank angles (per radian of crank angle),
-/// and whether the linkage drives it (`false`: prescribed flapping).
-fn wing_signals(detail: &Detail, steps: usize) -> Result<(Vec<Signal>, bool), String> {
-    let angles = (0..steps).map(|k| TAU * k as f64 / steps as f64);
+/// One rigid part of a wing as the linkage moves it, sampled at the crank angles of one turn.
+struct Panel {
+    name: &'static str,
+    /// The panel's angle (per radian of crank angle).
+    signals: Vec<Signal>,
+    /// Where the panel lies along the wing's span (0 at the wing root) and the distance of
+    /// its axis from the root.
+    span: Range<f64>,
+    axis: f64,
+    /// A moving axis: its position relative to the flap axis, its velocity per radian and its
+    /// acceleration per radian squared, each (out, up), at every sample.
+    hinge: Option<[Vec<[f64; 2]>; 3]>,
+}
+
+/// The panels of the design's wing, and whether the linkage drives them (`false`: prescribed
+/// flapping). The wing's span, when the linkage sets it, is returned too.
+fn panels(
+    detail: &Detail,
+    wing: &Wing,
+    steps: usize,
+) -> Result<(Vec<Panel>, bool, Option<f64>), String> {
+    let angles = || (0..steps).map(|k| TAU * k as f64 / steps as f64);
     let mut pose = Pose::default();
-    let mut solved = |mechanism: &crate::linkage::Mechanism, angle: f64| {
-        mechanism
-            .solve(CrankDrive::PER_RADIAN.at(angle), &mut pose)
-            .map_err(|e| mechanism.describe(&e, angle))
-            .map(|_| pose.clone())
+    let mut poses = |mechanism: &crate::linkage::Mechanism| -> Result<Vec<Pose>, String> {
+        angles()
+            .map(|angle| {
+                mechanism
+                    .solve(CrankDrive::PER_RADIAN.at(angle), &mut pose)
+                    .map_err(|e| mechanism.describe(&e, angle))
+                    .map(|_| pose.clone())
+            })
+            .collect()
+    };
+    let whole = |signals: Vec<Signal>| Panel {
+        name: "wing",
+        signals,
+        span: 0.0..wing.length,
+        axis: -wing.root_offset,
+        hinge: None,
     };
     match detail {
-        Detail::FourBar(e) => angles
-            .map(|a| solved(&e.linkage.mechanism, a).map(|p| e.linkage.flap_signal(&p)))
-            .collect::<Result<_, _>>()
-            .map(|s| (s, true)),
+        Detail::FourBar(e) => {
+            let signals = poses(&e.linkage.mechanism)?
+                .iter()
+                .map(|p| e.linkage.flap_signal(p))
+                .collect();
+            Ok((vec![whole(signals)], true, None))
+        }
         Detail::Linkage(e) => {
             let line = e
                 .analysis
                 .wing
                 .map(|w| w.line)
                 .ok_or("loads need the linkage's wing line (mechanism.wing)")?;
-            angles
-                .map(|a| solved(&e.mechanism, a).map(|p| line.signal(&p)))
-                .collect::<Result<_, _>>()
-                .map(|s| (s, true))
+            let signals = poses(&e.mechanism)?
+                .iter()
+                .map(|p| line.signal(p))
+                .collect();
+            Ok((vec![whole(signals)], true, None))
         }
         Detail::BatWing(e) => {
             // The beat theta = A sin(crank - phase) is prescribed.
             let (amplitude, phase) = (e.wing.beat_amplitude, e.wing.crank_phase);
-            Ok((
-                angles
-                    .map(|a| Signal {
-                        value: amplitude * (a - phase).sin(),
-                        rate: amplitude * (a - phase).cos(),
-                        curvature: -amplitude * (a - phase).sin(),
+            let signals = angles()
+                .map(|a| Signal {
+                    value: amplitude * (a - phase).sin(),
+                    rate: amplitude * (a - phase).cos(),
+                    curvature: -amplitude * (a - phase).sin(),
+                })
+                .collect();
+            Ok((vec![whole(signals)], false, None))
+        }
+        Detail::FoldWing(e) => {
+            // The right wing (the left mirrors it): the inner wing D-E turns about the body's
+            // flap axis at D, the outer wing E-H about the hinge E.
+            let side = e.linkage.sides[0];
+            let poses = poses(&e.linkage.mechanism)?;
+            let distance = |p: PointId, q: PointId| {
+                let x = &poses[0].position;
+                (x[q.0] - x[p.0]).norm()
+            };
+            let (inner, outer) = (distance(side.d, side.e), distance(side.e, side.h));
+            let offset = wing.root_offset;
+            if offset >= inner {
+                return Err(format!(
+                    "wing.root_offset_mm {} mm reaches past the inner wing ({} mm)",
+                    offset * 1e3,
+                    inner * 1e3
+                ));
+            }
+            let hinge = inner - offset;
+            let line = |from: PointId, to: PointId| {
+                let reference = LineAngle::at(from, to, &poses[0].position);
+                poses.iter().map(|p| reference.signal(p)).collect()
+            };
+            let relative = |p: &Pose, pick: fn(&Pose) -> &Vec<Vec2>, point: PointId| {
+                let v = pick(p)[point.0];
+                [v.x, v.y]
+            };
+            let d = side.d;
+            let hinge_track = [
+                poses
+                    .iter()
+                    .map(|p| {
+                        let r = p.position[side.e.0] - p.position[d.0];
+                        [r.x, r.y]
                     })
                     .collect(),
-                false,
+                poses
+                    .iter()
+                    .map(|p| relative(p, |p| &p.velocity, side.e))
+                    .collect(),
+                poses
+                    .iter()
+                    .map(|p| relative(p, |p| &p.acceleration, side.e))
+                    .collect(),
+            ];
+            Ok((
+                vec![
+                    Panel {
+                        name: "inner_wing",
+                        signals: line(side.d, side.e),
+                        span: 0.0..hinge,
+                        axis: -offset,
+                        hinge: None,
+                    },
+                    Panel {
+                        name: "outer_wing",
+                        signals: line(side.e, side.h),
+                        span: hinge..hinge + outer,
+                        axis: hinge,
+                        hinge: Some(hinge_track),
+                    },
+                ],
+                true,
+                Some(hinge + outer),
             ))
         }
-        Detail::FoldWing(_) => Err("loads on a folding wing are not modelled".into()),
     }
 }
 
@@ -194,41 +305,91 @@ pub fn loads(
     frequency_hz: f64,
     steps: usize,
 ) -> Result<Loads, String> {
-    let (signals, driven) = wing_signals(detail, steps)?;
-    let omega = TAU * frequency_hz;
-    let motion = WingMotion {
-        frequency: frequency_hz,
-        angle: signals.iter().map(|s| s.value).collect(),
-        rate: signals.iter().map(|s| s.rate * omega).collect(),
-        acceleration: signals
-            .iter()
-            .map(|s| s.curvature * omega * omega)
-            .collect(),
-    };
     let mut wing = spec.wing.clone();
-    // The pitch law's phase is relative to the flapping (seed 003: flap sin(2 pi f t), pitch
-    // sin(2 pi f t + phase)); a linkage's flap starts wherever crank angle 0 puts it, so the
-    // phase is shifted by that of the flap's fundamental harmonic.
-    wing.pitch.phase += fundamental_phase(&motion.angle);
     if spec.membrane {
         let (span, planform) = membrane_planform(detail)?;
         wing.length = span;
         wing.planform = planform;
     }
-    let model = BladeElement::new(&wing, spec.strips, spec.model, spec.aero_terms)
+    let (panels, driven, span) = panels(detail, &wing, steps)?;
+    if let Some(span) = span {
+        wing.length = span;
+    }
+    let omega = TAU * frequency_hz;
+    let motion_of = |panel: &Panel| WingMotion {
+        frequency: frequency_hz,
+        angle: panel.signals.iter().map(|s| s.value).collect(),
+        rate: panel.signals.iter().map(|s| s.rate * omega).collect(),
+        acceleration: panel
+            .signals
+            .iter()
+            .map(|s| s.curvature * omega * omega)
+            .collect(),
+        root: panel
+            .hinge
+            .as_ref()
+            .map(|[_, velocity, acceleration]| RootMotion {
+                velocity: scaled(velocity, omega),
+                acceleration: scaled(acceleration, omega * omega),
+            }),
+    };
+    let motions: Vec<WingMotion> = panels.iter().map(motion_of).collect();
+    // The pitch law's phase is relative to the flapping (seed 003: flap sin(2 pi f t), pitch
+    // sin(2 pi f t + phase)); a linkage's flap starts wherever crank angle 0 puts it, so the
+    // phase is shifted by that of the flap's fundamental harmonic.
+    wing.pitch.phase += fundamental_phase(&motions[0].angle);
+    let mut panel_loads = Vec::with_capacity(panels.len());
+    let mut drives = Vec::with_capacity(panels.len());
+    for (panel, motion) in panels.iter().zip(&motions) {
+        let length = panel.span.end - panel.span.start;
+        // The strips are shared out along the span.
+        let strips = ((spec.strips as f64 * length / wing.length).round() as usize).max(1);
+        let model = BladeElement::panel(
+            &wing,
+            panel.span.clone(),
+            panel.axis,
+            strips,
+            spec.model,
+            spec.aero_terms,
+        )
         .map_err(|e| format!("wing: {e}"))?;
-    let aero = model
-        .loads(&motion, &spec.flow)
-        .map_err(|e| format!("wing: {e}"))?;
-    let (crank, spring) = if driven {
-        let mut drive = WingDrive::from_signals(
-            &signals,
-            omega,
-            wing.moment_of_inertia(),
-            wing.first_mass_moment(),
-        );
+        let aero = model
+            .loads(motion, &spec.flow)
+            .map_err(|e| format!("wing: {e}"))?;
+        let mass = wing.mass_properties(panel.span.clone(), panel.axis);
+        let mut drive =
+            WingDrive::from_signals(&panel.signals, omega, mass.inertia, mass.first_moment);
         drive.aero_moment = aero.total.moment.clone();
-        let drives = vec![drive; spec.wings];
+        drive.root = panel.hinge.as_ref().map(|[_, ratio, acceleration]| {
+            let total = &aero.total;
+            let (sa, ca) = spec.flow.angle_of_attack.sin_cos();
+            RootDrive {
+                ratio: ratio.clone(),
+                acceleration: scaled(acceleration, omega * omega),
+                // Body (y, z) is (out, up): z from lift and thrust.
+                aero_force: (0..steps)
+                    .map(|k| [total.side[k], total.lift[k] * ca - total.thrust[k] * sa])
+                    .collect(),
+                mass: mass.mass,
+            }
+        });
+        drives.push(drive);
+        panel_loads.push(PanelLoads {
+            name: panel.name,
+            length,
+            aero,
+        });
+    }
+    let aero = AeroLoads::combine(
+        &panels
+            .iter()
+            .zip(&panel_loads)
+            .map(|(panel, loads)| (&loads.aero, panel.hinge.as_ref().map(|h| h[0].as_slice())))
+            .collect::<Vec<_>>(),
+        &spec.flow,
+    );
+    let (crank, spring) = if driven {
+        let drives: Vec<WingDrive> = (0..spec.wings).flat_map(|_| drives.clone()).collect();
         let crank = crank_torque(&drives, omega, spec.drive_terms).map_err(|e| e.to_string())?;
         let spring = match &spec.spring {
             Some((bounds, objective)) => Some(
@@ -242,13 +403,21 @@ pub fn loads(
         (None, None)
     };
     Ok(Loads {
-        motion,
+        motion: motions.into_iter().next().expect("a wing has a panel"),
         aero,
+        panels: panel_loads,
         wings: spec.wings,
         crank,
         spring,
         gear_ratio: spec.gear_ratio,
     })
+}
+
+fn scaled(values: &[[f64; 2]], factor: f64) -> Vec<[f64; 2]> {
+    values
+        .iter()
+        .map(|[a, b]| [a * factor, b * factor])
+        .collect()
 }
 
 #[cfg(test)]

@@ -677,10 +677,17 @@ pub struct LoadFigures {
     pub mean_lift_N: f64,
     pub peak_lift_N: f64,
     pub mean_thrust_N: f64,
-    /// Cycle means of one wing's loads by term: translational, rotational, added_mass.
+    /// Cycle means of every wing's loads by term: translational, rotational, added_mass.
     pub mean_lift_by_term_N: std::collections::BTreeMap<&'static str, f64>,
     pub mean_thrust_by_term_N: std::collections::BTreeMap<&'static str, f64>,
     pub mean_aero_power_by_term_W: std::collections::BTreeMap<&'static str, f64>,
+    /// The same by panel, for a folding wing (inner wing, outer wing).
+    #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub mean_lift_by_panel_N: std::collections::BTreeMap<&'static str, f64>,
+    #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub mean_thrust_by_panel_N: std::collections::BTreeMap<&'static str, f64>,
+    #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub mean_aero_power_by_panel_W: std::collections::BTreeMap<&'static str, f64>,
     pub mean_crank_power_W: Option<f64>,
     pub mean_positive_crank_power_W: Option<f64>,
     pub peak_crank_torque_Nm: Option<f64>,
@@ -724,6 +731,13 @@ impl LoadFigures {
             .map(|(name, t)| (name, wings * f(&t.mean)))
             .collect()
         };
+        let by_panel = |f: fn(&crate::aero::CycleMeans) -> f64| {
+            l.panels
+                .iter()
+                .filter(|_| l.panels.len() > 1)
+                .map(|p| (p.name, wings * f(&p.aero.total.mean)))
+                .collect()
+        };
         let powers = l.mean_powers();
         let rms = l
             .torque()
@@ -736,6 +750,9 @@ impl LoadFigures {
             mean_lift_by_term_N: by(|m| m.lift),
             mean_thrust_by_term_N: by(|m| m.thrust),
             mean_aero_power_by_term_W: by(|m| m.power),
+            mean_lift_by_panel_N: by_panel(|m| m.lift),
+            mean_thrust_by_panel_N: by_panel(|m| m.thrust),
+            mean_aero_power_by_panel_W: by_panel(|m| m.power),
             mean_crank_power_W: powers.map(|p| p.0),
             mean_positive_crank_power_W: powers.map(|p| p.1),
             peak_crank_torque_Nm: l.peak_torque(),

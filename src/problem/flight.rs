@@ -34,7 +34,8 @@ pub enum MassKind {
 #[serde(deny_unknown_fields)]
 pub struct WingSpec {
     pub planform: PlanformKind,
-    /// Root to tip, mm (the membrane planform takes the outline's own length when omitted).
+    /// Root to tip, mm (the membrane planform takes the outline's own length when omitted; a
+    /// folding wing's is always its links').
     #[serde(default)]
     pub length_mm: Option<f64>,
     /// Root chord (elliptic) or chord (rectangular), mm; or give `mean_chord_mm` instead.
@@ -242,7 +243,16 @@ pub fn load_spec(
             format!("a membrane planform needs a bat_wing mechanism, not {kind}"),
         ));
     }
-    let length = match (wing.length_mm, membrane) {
+    // A folding wing's span is its inner and outer wing's, set by the linkage.
+    let folds = kind == "fold_wing";
+    let length = match (wing.length_mm, membrane || folds) {
+        (Some(_), _) if folds => {
+            return Err(field(
+                "wing.length_mm",
+                "a folding wing's length is its inner and outer wing's (the linkage sets it): \
+                 leave it out",
+            ))
+        }
         (Some(l), _) => check("wing.length_mm", l, true)? * mm,
         (None, true) => 0.0,
         (None, false) => return Err(field("wing.length_mm", "give the wing's length in mm")),

@@ -181,16 +181,13 @@ impl Objective {
     }
 
     /// Whether the objective means anything for a mechanism of this kind (the bat wing's
-    /// flapping is prescribed, so it has no flap range to maximise and no crank driving it;
-    /// loads are not modelled for the folding wing).
+    /// flapping is prescribed, so it has no flap range to maximise and no crank driving it).
     pub fn applies_to(self, kind: &str) -> bool {
         match self {
-            Objective::MinimizeTransmissionDeviation => true,
-            Objective::MaximizeFlapRange => kind != "bat_wing",
-            Objective::MinimizeMeanPositivePower | Objective::MinimizePeakTorque => {
-                kind != "bat_wing" && kind != "fold_wing"
-            }
-            Objective::MaximizeMeanLift => kind != "fold_wing",
+            Objective::MinimizeTransmissionDeviation | Objective::MaximizeMeanLift => true,
+            Objective::MaximizeFlapRange
+            | Objective::MinimizeMeanPositivePower
+            | Objective::MinimizePeakTorque => kind != "bat_wing",
         }
     }
 
@@ -531,22 +528,12 @@ impl Problem {
             }
             sweep.validate()?;
         }
-        if self.loads.is_some() {
-            match &self.mechanism {
-                MechanismSpec::FoldWing(_) => {
-                    return Err(field(
-                        "wing",
-                        "loads are not modelled for a folding wing (its outer wing moves \
-                         relative to the flap axis)",
-                    ))
-                }
-                MechanismSpec::Linkage(l) if l.wing.is_none() => {
-                    return Err(field(
-                        "wing",
-                        "loads need the linkage's wing line (mechanism.wing = { from, to })",
-                    ))
-                }
-                _ => {}
+        if let (Some(_), MechanismSpec::Linkage(l)) = (&self.loads, &self.mechanism) {
+            if l.wing.is_none() {
+                return Err(field(
+                    "wing",
+                    "loads need the linkage's wing line (mechanism.wing = { from, to })",
+                ));
             }
         }
         Ok(())
@@ -765,13 +752,12 @@ impl FourBarSpec {
 impl OptimizeSpec {
     fn validate(&self, mechanism: &MechanismSpec) -> Result<(), FieldError> {
         if !self.objective.applies_to(mechanism.kind()) {
-            let why = match mechanism.kind() {
-                "bat_wing" => "its flapping is prescribed",
-                _ => "loads are not modelled for it",
-            };
             return Err(field(
                 "optimize.objective",
-                format!("does not apply to a {} mechanism ({why})", mechanism.kind()),
+                format!(
+                    "does not apply to a {} mechanism (its flapping is prescribed)",
+                    mechanism.kind()
+                ),
             ));
         }
         if let MechanismSpec::Linkage(linkage) = mechanism {

@@ -568,17 +568,41 @@ pub fn loads(out: &mut String, study: &Study) -> std::fmt::Result {
             )
         })
     };
+    // A folding wing's panels' shares, every wing together.
+    let by_panel = |out: &mut String, unit: &str, pick: fn(&crate::aero::CycleMeans) -> f64| {
+        if nominal.panels.len() < 2 {
+            return Ok(());
+        }
+        (0..nominal.panels.len()).try_for_each(|i| {
+            row(
+                out,
+                &format!(
+                    "&nbsp;&nbsp;of which {} ({unit})",
+                    nominal.panels[i].name.replace('_', " ")
+                ),
+                &|l| {
+                    l.panels
+                        .get(i)
+                        .map(|p| l.wings as f64 * pick(&p.aero.total.mean))
+                },
+                3,
+            )
+        })
+    };
     row(out, "mean lift (N)", &|l| Some(l.mean_lift()), 3)?;
     by_term(out, |m| m.lift)?;
+    by_panel(out, "N", |m| m.lift)?;
     row(out, "peak lift (N)", &|l| Some(l.peak_lift()), 3)?;
     row(out, "mean thrust (N)", &|l| Some(l.mean_thrust()), 3)?;
     by_term(out, |m| m.thrust)?;
+    by_panel(out, "N", |m| m.thrust)?;
     row(
         out,
         "mean aerodynamic power (W)",
         &|l| Some(l.wings as f64 * l.aero.total.mean.power),
         3,
     )?;
+    by_panel(out, "W", |m| m.power)?;
     row(
         out,
         "mean crank power (W)",

@@ -27,6 +27,7 @@ fn sinusoidal_wing(steps: usize, centre: f64, amplitude: f64) -> WingDrive {
         aero_moment: vec![0.0; steps],
         inertia: INERTIA,
         mass_moment: MASS_MOMENT,
+        root: None,
     }
 }
 

@@ -1,0 +1,111 @@
+//! Loads on the folding wing (problems/seed001_fold_lift.toml): the crank's work against the
+//! aerodynamic work of both panels, the crank torque of the wings' inertia and weight against
+//! the rate of change of their energy computed point by point from the linkage's own motion,
+//! and a wing length the linkage sets refused from the file.
+
+use flapsynth::dynamics::STANDARD_GRAVITY;
+use flapsynth::evaluate::evaluate_in;
+use flapsynth::linkage::{CrankDrive, Pose, Vec2};
+use flapsynth::problem::Problem;
+use std::f64::consts::TAU;
+use std::path::Path;
+
+fn problem(edits: &[(&str, &str)]) -> Result<Problem, String> {
+    let mut text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed001_fold_lift.toml"),
+    )
+    .unwrap();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{from:?}");
+        text = text.replacen(from, to, 1);
+    }
+    Problem::parse(&text, "seed001_fold_lift.toml").map_err(|e| e.to_string())
+}
+
+/// With inertia and gravity off the crank supplies what the air takes from both panels of
+/// both wings, their hinge included (1e-6 relative).
+#[test]
+fn crank_work_is_the_aerodynamic_work_of_both_panels() {
+    let p = problem(&[("[flight]", "[flight]\ninertia = false\ngravity = false")]).unwrap();
+    let l = evaluate_in(&p.mechanism, &p).unwrap().loads.unwrap();
+    assert_eq!(l.panels.len(), 2);
+    let aero = l.wings as f64 * l.aero.total.mean.power;
+    let panels: f64 = l
+        .panels
+        .iter()
+        .map(|p| l.wings as f64 * p.aero.total.mean.power)
+        .sum();
+    let crank = l.crank.as_ref().unwrap().mean_power();
+    assert!(aero > 0.0);
+    assert!((crank - aero).abs() < 1e-6 * aero, "{crank} vs {aero}");
+    assert!((panels - aero).abs() < 1e-12 * aero);
+}
+
+/// The crank torque of inertia and gravity is dE/d(crank angle) of the wings' kinetic and
+/// potential energy. The energy here is summed over 2000 point masses along each link of
+/// each wing, left and right, placed and moved by the mechanism's own position and velocity
+/// solution, and differentiated by central differences (step 1e-4 rad): independent of the
+/// virtual-work formula. Tolerance 1e-5 of the peak torque (the point masses' midpoint error
+/// is about 1e-7, the difference's about 1e-8).
+#[test]
+fn inertia_and_gravity_torque_is_the_rate_of_the_wings_energy() {
+    let p = problem(&[]).unwrap();
+    let e = evaluate_in(&p.mechanism, &p).unwrap();
+    let crank = e.loads.as_ref().unwrap().crank.clone().unwrap();
+    let fold = e.fold_wing().unwrap();
+    let mechanism = &fold.linkage.mechanism;
+    let omega = crank.crank_speed;
+    let mass = 0.008; // mass_g = 8, uniform along the 195 + 80 mm span
+    let energy = |angle: f64| {
+        let mut pose = Pose::default();
+        mechanism
+            .solve(CrankDrive::PER_RADIAN.at(angle), &mut pose)
+            .unwrap();
+        let mut total = 0.0;
+        for side in &fold.linkage.sides {
+            let links = [(side.d, side.e), (side.e, side.h)];
+            let length = |(a, b): (flapsynth::linkage::PointId, flapsynth::linkage::PointId)| {
+                (pose.position[b.0] - pose.position[a.0]).norm()
+            };
+            let span: f64 = links.iter().map(|&l| length(l)).sum();
+            for (a, b) in links {
+                let n = 2000;
+                let dm = mass * length((a, b)) / span / n as f64;
+                for j in 0..n {
+                    let u = (j as f64 + 0.5) / n as f64;
+                    let at = |v: &[Vec2]| v[a.0] + (v[b.0] - v[a.0]) * u;
+                    let (x, v) = (at(&pose.position), at(&pose.velocity) * omega);
+                    total += dm * (0.5 * v.norm_squared() + STANDARD_GRAVITY * x.y);
+                }
+            }
+        }
+        total
+    };
+    let steps = crank.steps();
+    let peak = (0..steps)
+        .map(|k| (crank.inertia[k] + crank.gravity[k]).abs())
+        .fold(0.0, f64::max);
+    let h = 1e-4;
+    for k in (0..steps).step_by(9) {
+        let angle = TAU * k as f64 / steps as f64;
+        let rate = (energy(angle + h) - energy(angle - h)) / (2.0 * h);
+        let torque = crank.inertia[k] + crank.gravity[k];
+        assert!(
+            (torque - rate).abs() < 1e-5 * peak,
+            "crank angle {angle}: {torque} vs {rate} (peak {peak})"
+        );
+    }
+}
+
+/// The folding wing's span is its links': a length in `[wing]` is refused, naming the field.
+#[test]
+fn a_folding_wing_length_in_the_file_is_refused() {
+    let err = problem(&[(
+        "planform = \"rectangular\"",
+        "planform = \"rectangular\"\nlength_mm = 275",
+    )])
+    .unwrap_err();
+    assert!(err.contains("wing.length_mm"), "{err}");
+    assert!(err.contains("leave it out"), "{err}");
+    assert_eq!(err.lines().count(), 1);
+}
