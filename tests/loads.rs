@@ -70,6 +70,15 @@ fn minimum_power_search_lands_on_lift_and_thrust() {
     let without = l.crank.as_ref().unwrap().mean_positive_power();
     assert!(with_spring <= without + 1e-9, "{with_spring} vs {without}");
     assert!((s.objective - with_spring).abs() < 1e-12);
+    // The frequency is a design variable: the animation plays the optimum at its own
+    // frequency (its caption states the cycle in Hz to four significant figures).
+    let f = l.motion.frequency;
+    assert!((f - 5.0).abs() > 0.5, "{f}");
+    let dir = tempfile::tempdir().unwrap();
+    let folder = flapsynth::report::write_report(&study, dir.path()).unwrap();
+    let animation = std::fs::read_to_string(folder.join("animation.svg")).unwrap();
+    let hz = format!("{:.3} Hz)", f);
+    assert!(animation.contains(&hz), "{hz} not in the caption");
 }
 
 #[test]
@@ -185,42 +194,73 @@ fn elliptic_wing_by_mean_chord_has_the_area_of_its_mean() {
     );
 }
 
-/// Infeasible spring bounds through the binary: one line naming the field and its line, exit
-/// code 2, nothing written.
+/// Infeasible spring bounds through the binary: one line naming the field and its line, with
+/// the status the spring program's solver gives them, exit code 2, nothing written. An empty
+/// rest-angle interval with zero least stiffness is feasible (only at k = 0) and is refused
+/// as such.
 #[test]
 fn infeasible_spring_bounds_fail_as_one_line_with_no_report() {
-    let text = std::fs::read_to_string(
+    let original = std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed003_min_power.toml"),
     )
-    .unwrap()
-    .replacen("rest_min_deg = -30", "rest_min_deg = 70", 1);
-    let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("bad.toml");
-    std::fs::write(&file, &text).unwrap();
-    let out = dir.path().join("out");
-    let output = std::process::Command::new(env!("CARGO_BIN_EXE_flapsynth"))
-        .args([
-            "run",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert_eq!(output.status.code(), Some(2));
-    let stderr = String::from_utf8(output.stderr).unwrap();
-    assert_eq!(stderr.lines().count(), 1, "{stderr}");
-    let line = text
-        .lines()
-        .position(|l| l.starts_with("rest_min_deg"))
-        .unwrap()
-        + 1;
-    assert!(
-        stderr.contains(&format!("bad.toml:{line}: spring.rest_min_deg"))
-            && stderr.contains("infeasible"),
-        "{stderr}"
-    );
-    assert!(!out.exists());
+    .unwrap();
+    // (edits to the file, the key refused, what the error says)
+    type Case<'a> = (&'a [(&'a str, &'a str)], &'a str, &'a str);
+    let cases: [Case; 3] = [
+        (
+            &[(
+                "stiffness_min_nm_per_rad = 0",
+                "stiffness_min_nm_per_rad = 30",
+            )],
+            "stiffness_min_nm_per_rad",
+            "infeasible (solver status PrimalInfeasible)",
+        ),
+        (
+            &[
+                (
+                    "stiffness_min_nm_per_rad = 0",
+                    "stiffness_min_nm_per_rad = 1",
+                ),
+                ("rest_min_deg = -30", "rest_min_deg = 70"),
+            ],
+            "rest_min_deg",
+            "infeasible (solver status PrimalInfeasible)",
+        ),
+        (
+            &[("rest_min_deg = -30", "rest_min_deg = 70")],
+            "rest_min_deg",
+            "admits only zero stiffness",
+        ),
+    ];
+    for (edits, key, says) in cases {
+        let mut text = original.clone();
+        for (from, to) in edits {
+            assert!(text.contains(from));
+            text = text.replacen(from, to, 1);
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("bad.toml");
+        std::fs::write(&file, &text).unwrap();
+        let out = dir.path().join("out");
+        let output = std::process::Command::new(env!("CARGO_BIN_EXE_flapsynth"))
+            .args([
+                "run",
+                file.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        assert_eq!(output.status.code(), Some(2));
+        let stderr = String::from_utf8(output.stderr).unwrap();
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+        let line = text.lines().position(|l| l.starts_with(key)).unwrap() + 1;
+        assert!(
+            stderr.contains(&format!("bad.toml:{line}: spring.{key}")) && stderr.contains(says),
+            "{stderr}"
+        );
+        assert!(!out.exists());
+    }
 }
 
 /// Power objectives need the loads, and a crank that drives the wings: refused without

@@ -264,6 +264,21 @@ fn solve_program(
     Ok((x[STIFFNESS], x[MOMENT], status))
 }
 
+/// The solver's verdict on the bounds alone, for a cycle that needs no torque: `Solved` when
+/// some spring meets them, `PrimalInfeasible` when none does. The bounds are not checked
+/// first, so that a file's bounds can be judged by the same program that sizes the spring.
+pub fn bounds_status(bounds: &SpringBounds) -> Result<SolverStatus, SpringError> {
+    let idle = Coefficients {
+        base: vec![0.0],
+        stiffness: vec![0.0],
+        moment: vec![0.0],
+    };
+    match solve_program(&idle, 1.0, bounds, SpringObjective::PeakTorque) {
+        Ok((_, _, status)) | Err(SpringError::Solver { status, .. }) => Ok(status),
+        Err(e) => Err(e),
+    }
+}
+
 /// Crank torque with a spring of stiffness `k` and rest angle `rest_angle`.
 fn sprung_torque(c: &Coefficients, k: f64, rest_angle: f64) -> Vec<f64> {
     (0..c.base.len())

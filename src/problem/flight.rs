@@ -7,8 +7,9 @@ use super::{field, FieldError};
 use crate::aero::{
     CoefficientModel, Flow, MassDistribution, PitchLaw, Planform, Terms as AeroTerms, Wing,
 };
-use crate::dynamics::spring::{SpringBounds, SpringObjective};
+use crate::dynamics::spring::{bounds_status, SpringBounds, SpringObjective};
 use crate::dynamics::Terms as DriveTerms;
+use clarabel::solver::SolverStatus;
 use serde::{Deserialize, Serialize};
 
 /// The wing's planform as written.
@@ -338,33 +339,49 @@ pub fn load_spec(
             )?;
             let rest_min = finite("spring.rest_min_deg", s.rest_min_deg)?;
             let rest_max = finite("spring.rest_max_deg", s.rest_max_deg)?;
-            // Either pair the wrong way round leaves the linear program without a feasible
-            // point (for any stiffness above zero, the rest angle has nowhere to go).
-            if k_min > k_max {
+            let bounds = SpringBounds {
+                stiffness_min: k_min,
+                stiffness_max: k_max,
+                rest_angle_min: deg(rest_min),
+                rest_angle_max: deg(rest_max),
+            };
+            // The bounds are judged by the program that sizes the spring.
+            let status = bounds_status(&bounds)
+                .map_err(|e| field("spring", format!("the spring program: {e}")))?;
+            if !matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+                let (at, what) = if k_min > k_max {
+                    (
+                        "spring.stiffness_min_nm_per_rad",
+                        format!("{k_min} is above stiffness_max_nm_per_rad {k_max}"),
+                    )
+                } else if rest_min > rest_max {
+                    (
+                        "spring.rest_min_deg",
+                        format!(
+                            "{rest_min} is above rest_max_deg {rest_max} with a stiffness of at \
+                             least {k_min} N m/rad"
+                        ),
+                    )
+                } else {
+                    ("spring", "these bounds".to_string())
+                };
                 return Err(field(
-                    "spring.stiffness_min_nm_per_rad",
-                    format!(
-                        "{k_min} is above stiffness_max_nm_per_rad {k_max}: the spring program \
-                         is infeasible"
-                    ),
+                    at,
+                    format!("{what}: the spring program is infeasible (solver status {status:?})"),
                 ));
             }
             if rest_min > rest_max {
+                // Feasible only at zero stiffness, where the rest angle does not matter.
                 return Err(field(
                     "spring.rest_min_deg",
                     format!(
-                        "{rest_min} is above rest_max_deg {rest_max}: the spring program is \
-                         infeasible"
+                        "{rest_min} is above rest_max_deg {rest_max}: no rest angle to choose \
+                         (the spring program admits only zero stiffness)"
                     ),
                 ));
             }
             Some((
-                SpringBounds {
-                    stiffness_min: k_min,
-                    stiffness_max: k_max,
-                    rest_angle_min: deg(rest_min),
-                    rest_angle_max: deg(rest_max),
-                },
+                bounds,
                 match s.minimize {
                     SpringGoal::PeakTorque => SpringObjective::PeakTorque,
                     SpringGoal::MeanPositivePower => SpringObjective::MeanPositivePower,

@@ -171,8 +171,8 @@ fn best_part<'a, T>(
     }
 }
 
-/// `animation.svg` of `mechanism` over one cycle at the problem's frequency, the paths of
-/// `traced` drawn faintly in their colours.
+/// `animation.svg` of `mechanism` over one cycle at the shown design's frequency, the paths
+/// of `traced` drawn faintly in their colours.
 fn animation_file(
     study: &Study,
     mechanism: &Mechanism,
@@ -195,9 +195,23 @@ fn animation_file(
         frames: &frames,
         links: &links,
         traces: &traces,
-        period_s: fold_curves::period(study.problem.analysis.frequency_hz),
+        period_s: fold_curves::period(shown_frequency(study)),
     });
     ("animation.svg", svg)
+}
+
+/// The crank frequency of the design a report shows: the optimum's when the search varies the
+/// frequency, the problem's otherwise, Hz.
+fn shown_frequency(study: &Study) -> f64 {
+    study
+        .search
+        .as_ref()
+        .and_then(|s| {
+            s.variables
+                .iter()
+                .find(|v| v.name == crate::problem::FREQUENCY_VARIABLE)
+        })
+        .map_or(study.problem.analysis.frequency_hz, |v| v.value)
 }
 
 /// Colours of the wing-tip paths in the animations, as in the mechanism drawings.

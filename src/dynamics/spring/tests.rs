@@ -283,6 +283,18 @@ fn infeasible_bounds_are_errors_naming_them() {
             other => panic!("expected a solver error, got {other:?}"),
         }
     }
+    // The bounds alone: infeasible as above; an empty rest-angle interval is feasible when
+    // zero stiffness is allowed (a spring of k = 0 has no rest angle to place).
+    for (b, feasible) in [
+        (bounds(2.0, 1.0, -1.0, 1.0), false),
+        (bounds(1.0, 2.0, 0.5, -0.5), false),
+        (bounds(0.0, 1.0, 0.5, -0.5), true),
+        (bounds(0.5, 3.0, -1.0, 1.0), true),
+    ] {
+        let status = bounds_status(&b).unwrap();
+        let solved = matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved);
+        assert_eq!(solved, feasible, "{b:?}: {status:?}");
+    }
     // Unbounded stiffness is allowed; wings must match the loads.
     assert!(size_spring(
         wings,
