@@ -14,13 +14,16 @@ pub mod sqp;
 
 use crate::constraints::Margin;
 use crate::evaluate::{evaluate_in, Evaluation, EvaluationError};
-use crate::problem::{OptimizerSpec, Problem};
+use crate::problem::synthesis::WantedMotion;
+use crate::problem::{MechanismSpec, OptimizerSpec, Problem};
+use crate::synthesis::freudenstein::{StructuralErrorSample, Synthesis, SynthesisError};
 use drivers::Search;
 use history::HistoryPoint;
 use merit::Merit;
 pub use merit::Progress;
 use serde::Serialize;
 use space::SearchSpace;
+use std::borrow::Cow;
 use std::time::{Duration, Instant};
 
 /// Margins within this distance of zero (in their own unit: deg, mm or ratio) are reported
@@ -35,6 +38,93 @@ pub struct Study {
     pub search: Option<SearchResult>,
     /// The reported design's loads at the problem's sweep of operating points.
     pub sweep: Vec<crate::evaluate::sweep::SweepPoint>,
+    /// The four-bar synthesised from the problem's `[synthesis]` section: it is the nominal
+    /// design (and `problem.mechanism` carries its lengths and circuit).
+    pub synthesis: Option<SynthesisOutcome>,
+}
+
+/// Crank-angle samples of the structural error over a target's input range.
+pub const STRUCTURAL_ERROR_SAMPLES: usize = 721;
+
+/// A synthesised function generator and how well it does what was wanted.
+#[derive(Debug, Clone)]
+pub struct SynthesisOutcome {
+    /// The coefficients (with their residuals, active bounds and solver status), lengths and
+    /// circuit.
+    pub synthesis: Synthesis,
+    /// At each precision pair: the crank angle, the rocker angle wanted and the linkage's.
+    pub pairs: Vec<StructuralErrorSample>,
+    /// The structural error over the input range: a target sampled at
+    /// [`STRUCTURAL_ERROR_SAMPLES`] equally spaced crank angles; for explicit pairs, the pairs
+    /// themselves in crank-angle order (the wanted function is known nowhere else).
+    pub curve: Vec<StructuralErrorSample>,
+    /// The file's names of the length bounds the fit sits on (`crank_mm.min`, ...).
+    pub active_bounds: Vec<&'static str>,
+}
+
+impl SynthesisOutcome {
+    /// Synthesise the four-bar of `spec` and measure its structural error.
+    pub fn of(spec: &crate::problem::SynthesisSpec) -> Result<SynthesisOutcome, SynthesisError> {
+        let synthesis = spec.synthesize()?;
+        let points = spec.precision_points();
+        let pairs = synthesis.at_points(&points)?;
+        let curve = match &spec.wanted {
+            WantedMotion::Sine(target) => synthesis.structural_error(
+                |crank| target.rocker_angle(crank),
+                target.from,
+                target.to,
+                STRUCTURAL_ERROR_SAMPLES,
+            )?,
+            WantedMotion::Pairs(_) => {
+                let mut sorted = pairs.clone();
+                sorted.sort_by(|a, b| a.input.total_cmp(&b.input));
+                sorted
+            }
+        };
+        Ok(SynthesisOutcome {
+            active_bounds: spec.active_bounds(&synthesis),
+            synthesis,
+            pairs,
+            curve,
+        })
+    }
+
+    /// Largest absolute structural error over the assembled samples of the curve, radians
+    /// (`None` if none assembles).
+    pub fn max_structural_error(&self) -> Option<f64> {
+        self.curve
+            .iter()
+            .filter_map(|s| s.error())
+            .map(f64::abs)
+            .reduce(f64::max)
+    }
+
+    /// Root-mean-square structural error over the assembled samples of the curve, radians.
+    pub fn rms_structural_error(&self) -> Option<f64> {
+        let errors: Vec<f64> = self.curve.iter().filter_map(|s| s.error()).collect();
+        (!errors.is_empty())
+            .then(|| (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt())
+    }
+
+    /// Samples of the curve at which the linkage cannot be assembled.
+    pub fn unassembled_samples(&self) -> usize {
+        self.curve.iter().filter(|s| s.actual.is_none()).count()
+    }
+}
+
+/// `problem` with its mechanism replaced by the four-bar its `[synthesis]` section gives, and
+/// that synthesis (the problem unchanged without one).
+fn synthesised(
+    problem: &Problem,
+) -> Result<(Cow<'_, Problem>, Option<SynthesisOutcome>), StudyError> {
+    let (Some(spec), MechanismSpec::FourBar(four_bar)) = (&problem.synthesis, &problem.mechanism)
+    else {
+        return Ok((Cow::Borrowed(problem), None));
+    };
+    let outcome = SynthesisOutcome::of(spec).map_err(StudyError::Synthesis)?;
+    let mut synthesised = problem.clone();
+    synthesised.mechanism = MechanismSpec::FourBar(spec.apply(four_bar, &outcome.synthesis));
+    Ok((Cow::Owned(synthesised), Some(outcome)))
 }
 
 /// What the design search found.
@@ -83,10 +173,13 @@ pub enum StudyError {
     Nominal(EvaluationError),
     #[error("sweep: {0}")]
     Sweep(EvaluationError),
+    #[error("synthesis: {0}")]
+    Synthesis(SynthesisError),
 }
 
 impl Study {
-    /// Analyse the nominal design and, when the problem has an `optimize` section, search.
+    /// Analyse the nominal design (first synthesised, when the problem has a `[synthesis]`
+    /// section) and, when the problem has an `optimize` section, search from it.
     pub fn run(problem: &Problem) -> Result<Study, StudyError> {
         Study::run_with_progress(problem, None)
     }
@@ -96,6 +189,8 @@ impl Study {
         problem: &Problem,
         progress: Option<&dyn Fn(&Progress)>,
     ) -> Result<Study, StudyError> {
+        let (problem, synthesis) = synthesised(problem)?;
+        let problem = problem.as_ref();
         let nominal = evaluate_in(&problem.mechanism, problem).map_err(StudyError::Nominal)?;
         let search = problem
             .optimize
@@ -108,11 +203,14 @@ impl Study {
             nominal,
             search,
             sweep,
+            synthesis,
         })
     }
 
-    /// Only the nominal design.
+    /// Only the nominal design (synthesised first, with a `[synthesis]` section).
     pub fn analyze(problem: &Problem) -> Result<Study, StudyError> {
+        let (problem, synthesis) = synthesised(problem)?;
+        let problem = problem.as_ref();
         let nominal = evaluate_in(&problem.mechanism, problem).map_err(StudyError::Nominal)?;
         let sweep = sweep_of(problem, &nominal)?;
         Ok(Study {
@@ -120,6 +218,7 @@ impl Study {
             nominal,
             search: None,
             sweep,
+            synthesis,
         })
     }
 }

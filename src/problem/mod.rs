@@ -7,11 +7,13 @@ pub mod flight;
 pub mod fold_wing;
 pub mod linkage;
 pub mod location;
+pub mod synthesis;
 
 pub use bat_wing::BatWingSpec;
 pub use flight::{FlightSpec, LoadSpec, SpringSpec, SweepSpec, WingSpec};
 pub use fold_wing::FoldWingSpec;
 pub use linkage::LinkageSpec;
+pub use synthesis::SynthesisSpec;
 
 use crate::constraints::Constraint;
 use crate::linkage::fourbar::{AttachedPoint, Circuit, FourBar};
@@ -35,6 +37,9 @@ pub struct Problem {
     pub loads: Option<LoadSpec>,
     /// Operating points at which the reported design's loads are tabulated.
     pub sweep: Option<SweepSpec>,
+    /// Function generation: the four-bar's lengths and circuit synthesised from precision
+    /// pairs, replacing the mechanism's.
+    pub synthesis: Option<SynthesisSpec>,
 }
 
 /// The file as written.
@@ -54,6 +59,7 @@ struct ProblemFile {
     flight: Option<FlightSpec>,
     spring: Option<SpringSpec>,
     sweep: Option<SweepSpec>,
+    synthesis: Option<synthesis::SynthesisFile>,
 }
 
 /// A mechanism's nominal dimensions in file units (`kind = "..."`).
@@ -420,6 +426,12 @@ impl Problem {
                 return Err(at(field("flight", "a [flight] needs a [wing] section")))
             }
         };
+        let synthesis = raw
+            .synthesis
+            .as_ref()
+            .map(|s| synthesis::synthesis_spec(s, raw.mechanism.kind()))
+            .transpose()
+            .map_err(at)?;
         let problem = Problem {
             name: raw.name,
             description: raw.description,
@@ -430,6 +442,7 @@ impl Problem {
             optimize: raw.optimize,
             loads,
             sweep: raw.sweep,
+            synthesis,
         };
         problem
             .validate()

@@ -14,8 +14,9 @@ use serde_json::{json, Map, Value};
 /// variables, or every mechanism key without a search), `objective` (number or null),
 /// `feasible`, `evaluations` (1 without a search), `seed`, `optimizer` and `wall_time_s`
 /// (null without a search), `active_constraints` (names of margins within
-/// [`ACTIVE_TOLERANCE`] of zero), `nominal` (the nominal design's figures) and, with a
-/// `[sweep]`, `sweep` (the reported design's loads at each operating point).
+/// [`ACTIVE_TOLERANCE`] of zero), `nominal` (the nominal design's figures), with a
+/// `[sweep]`, `sweep` (the reported design's loads at each operating point) and, with a
+/// `[synthesis]`, `synthesis` ([`super::synthesis::json`]).
 pub fn design_json(study: &Study) -> Value {
     let best = study
         .search
@@ -86,6 +87,9 @@ pub fn design_json(study: &Study) -> Value {
     }
     for (key, value) in extra {
         object.insert(key.to_string(), value);
+    }
+    if let Some(synthesis) = &study.synthesis {
+        object.insert("synthesis".into(), super::synthesis::json(synthesis));
     }
     Value::Object(object)
 }

@@ -53,6 +53,7 @@ fn write_report(
         .map(|e| circuit(e.bar.circuit).to_string())
         .collect();
     review::design(out, study, &[("circuit", circuits)])?;
+    super::synthesis::section(out, study)?;
 
     // ---- Figures
     writeln!(out, "## Analysis figures\n")?;

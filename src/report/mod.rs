@@ -29,6 +29,7 @@ pub mod markdown;
 pub mod plot;
 pub mod review;
 pub mod svg;
+pub mod synthesis;
 
 pub use json::design_json;
 
@@ -301,6 +302,7 @@ fn four_bar_files(
         &[(shown_design.linkage.tip, TIP_COLOUR)],
         design_name(study),
     ));
+    files.extend(synthesis::files(study)?);
     Ok(files)
 }
 

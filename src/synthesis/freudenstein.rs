@@ -463,6 +463,24 @@ impl Synthesis {
             })
             .collect())
     }
+
+    /// The actual rocker angle against the wanted one at each precision point.
+    pub fn at_points(
+        &self,
+        points: &[PrecisionPoint],
+    ) -> Result<Vec<StructuralErrorSample>, SynthesisError> {
+        let linkage = self.linkage()?;
+        Ok(points
+            .iter()
+            .map(|p| StructuralErrorSample {
+                input: p.input,
+                desired: p.output,
+                actual: self
+                    .output_angle(&linkage, p.input)
+                    .map(|psi| near_angle(psi, p.output)),
+            })
+            .collect())
+    }
 }
 
 /// Chebyshev spacing of `count` precision points over `[start, end]`:
