@@ -80,7 +80,7 @@ pub fn section(out: &mut String, study: &Study) -> std::fmt::Result {
          bounded least squares on a ground of {} mm (solver status: {}; sum of squared \
          equation residuals {:.3e}). Angles are in degrees, counter-clockwise from the ground \
          line O2 -> O4; the error is the linkage's rocker angle minus the one wanted.\n",
-        mm(s.lengths.ground),
+        num(s.lengths.ground * 1e3, 3),
         fit.status,
         fit.residual_norm_squared(),
     )?;
@@ -157,7 +157,7 @@ pub fn section(out: &mut String, study: &Study) -> std::fmt::Result {
     write!(
         out,
         "Structural error {over}: largest {} deg, RMS {} deg",
-        optional_deg(outcome.max_structural_error().map(f64::abs)),
+        optional_deg(outcome.max_structural_error()),
         optional_deg(outcome.rms_structural_error()),
     )?;
     match outcome.unassembled_samples() {
