@@ -170,10 +170,6 @@ const GOOD: &str = r#"name = "bad_synthesis"
 
 [mechanism]
 kind = "four_bar"
-crank_mm = 10
-coupler_mm = 60
-rocker_mm = 30
-ground_mm = 58
 ground_angle_deg = 90
 
 [analysis]
@@ -409,4 +405,28 @@ fn pairs_that_give_no_four_bar_are_refused() {
         ],
     ));
     assert_rejected(&text, "synthesis", line_containing(&text, "[synthesis]"));
+}
+
+/// The section fits the four lengths: writing one in `[mechanism]` as well is refused, and a
+/// four-bar with neither its lengths nor a `[synthesis]` section is told to give them.
+#[test]
+fn lengths_come_from_the_section_or_the_mechanism_not_both() {
+    let twice = edit(
+        GOOD,
+        &[(
+            "ground_angle_deg = 90",
+            "ground_angle_deg = 90\ncoupler_mm = 60",
+        )],
+    );
+    let line = line_containing(&twice, "coupler_mm = 60");
+    assert_rejected(&twice, "mechanism.coupler_mm", line);
+    let section = GOOD.find("[synthesis]").unwrap();
+    let neither = GOOD[..section].to_string();
+    let err = Problem::parse(&neither, "neither.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("mechanism.crank_mm") && err.contains("give the length in mm"),
+        "{err}"
+    );
 }

@@ -46,8 +46,11 @@ pub fn line_of_path(text: &str, path: &str) -> Option<usize> {
     for step in parse_path(path) {
         match step {
             Step::Key(k) => {
-                let table = item.as_table_like()?;
-                let (key, next) = table.get_key_value(&k)?;
+                // A key the file lacks is reported on the table that lacks it.
+                let Some((key, next)) = item.as_table_like().and_then(|t| t.get_key_value(&k))
+                else {
+                    break;
+                };
                 let span = key
                     .span()
                     .or_else(|| next.span())

@@ -73,13 +73,18 @@ pub enum MechanismSpec {
     Linkage(LinkageSpec),
 }
 
-/// A four-bar flapping linkage, file units.
+/// A four-bar flapping linkage, file units. The four lengths may be left out (read as NaN)
+/// only where a `[synthesis]` section fits them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FourBarSpec {
+    #[serde(default = "unset_length")]
     pub crank_mm: f64,
+    #[serde(default = "unset_length")]
     pub coupler_mm: f64,
+    #[serde(default = "unset_length")]
     pub rocker_mm: f64,
+    #[serde(default = "unset_length")]
     pub ground_mm: f64,
     /// Direction of the ground line O2 -> O4 from horizontal (toward the wing tip), deg.
     #[serde(default)]
@@ -96,6 +101,10 @@ pub struct FourBarSpec {
     pub coupler_points: Vec<PointSpec>,
     #[serde(default)]
     pub rocker_points: Vec<PointSpec>,
+}
+
+fn unset_length() -> f64 {
+    f64::NAN
 }
 
 fn default_circuit() -> Circuit {
@@ -432,11 +441,27 @@ impl Problem {
             .map(|s| synthesis::synthesis_spec(s, raw.mechanism.kind()))
             .transpose()
             .map_err(at)?;
+        let mut mechanism = raw.mechanism;
+        if let (Some(spec), MechanismSpec::FourBar(four_bar)) = (&synthesis, &mechanism) {
+            // The section fits the four lengths (and the circuit): they are not written twice.
+            for (key, value) in four_bar.lengths() {
+                if !value.is_nan() {
+                    return Err(at(field(
+                        format!("mechanism.{key}"),
+                        "the [synthesis] section fits this length: leave it out",
+                    )));
+                }
+            }
+            let fit = spec
+                .synthesize()
+                .map_err(|e| at(field("synthesis", e.to_string())))?;
+            mechanism = MechanismSpec::FourBar(spec.apply(four_bar, &fit));
+        }
         let problem = Problem {
             name: raw.name,
             description: raw.description,
             path: None,
-            mechanism: raw.mechanism,
+            mechanism,
             analysis: raw.analysis,
             constraints: raw.constraints,
             optimize: raw.optimize,
@@ -697,11 +722,27 @@ impl FourBarSpec {
         })
     }
 
+    /// The four link lengths with their keys.
+    fn lengths(&self) -> [(&'static str, f64); 4] {
+        [
+            ("crank_mm", self.crank_mm),
+            ("coupler_mm", self.coupler_mm),
+            ("rocker_mm", self.rocker_mm),
+            ("ground_mm", self.ground_mm),
+        ]
+    }
+
     fn validate(&self) -> Result<(), FieldError> {
-        positive("crank_mm", self.crank_mm)?;
-        positive("coupler_mm", self.coupler_mm)?;
-        positive("rocker_mm", self.rocker_mm)?;
-        positive("ground_mm", self.ground_mm)?;
+        for (key, value) in self.lengths() {
+            if value.is_nan() {
+                return Err(field(
+                    format!("mechanism.{key}"),
+                    "missing or NaN: give the length in mm (or a [synthesis] section that \
+                     fits it)",
+                ));
+            }
+            positive(key, value)?;
+        }
         finite("ground_angle_deg", self.ground_angle_deg)?;
         finite("spar_offset_deg", self.spar_offset_deg)?;
         if let Some(w) = self.wing_length_mm {
