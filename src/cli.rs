@@ -116,8 +116,67 @@ pub fn summary(study: &Study) -> String {
             &f.constraints
         }
     };
+    if let Some(outcome) = &study.synthesis {
+        s.push_str(&synthesis_lines(outcome));
+    }
+    if let Some(loads) = &study.nominal.loads {
+        s.push_str(&load_lines(loads));
+    }
     s.push('\n');
     s.push_str(&constraint_lines(constraints));
+    s
+}
+
+fn synthesis_lines(outcome: &crate::optimize::SynthesisOutcome) -> String {
+    let mut s = String::new();
+    let l = &outcome.synthesis.lengths;
+    let _ = writeln!(
+        s,
+        "  {:<20} {:.3} / {:.3} / {:.3} / {:.3} mm (crank / coupler / rocker / ground)",
+        "synthesised",
+        l.crank * 1e3,
+        l.coupler * 1e3,
+        l.rocker * 1e3,
+        l.ground * 1e3
+    );
+    if let (Some(max), Some(rms)) = (
+        outcome.max_structural_error(),
+        outcome.rms_structural_error(),
+    ) {
+        let _ = writeln!(
+            s,
+            "  {:<20} {:.4} deg at most, RMS {:.4} deg",
+            "structural error",
+            max.to_degrees(),
+            rms.to_degrees()
+        );
+    }
+    s
+}
+
+fn load_lines(loads: &crate::evaluate::Loads) -> String {
+    let mut s = String::new();
+    let mut row = |label: &str, value: String| {
+        let _ = writeln!(s, "  {label:<20} {value}");
+    };
+    row(
+        "mean lift",
+        format!(
+            "{:.4} N (peak {:.4} N), every wing",
+            loads.mean_lift(),
+            loads.peak_lift()
+        ),
+    );
+    row("mean thrust", format!("{:.4} N", loads.mean_thrust()));
+    if let Some((mean, positive)) = loads.mean_powers() {
+        row(
+            "crank power",
+            format!("{mean:.4} W mean, {positive:.4} W mean positive"),
+        );
+    }
+    if let Some(peak) = loads.peak_torque() {
+        row("peak crank torque", format!("{peak:.5} N m"));
+    }
     s
 }
 
