@@ -59,106 +59,40 @@ fn default_left() -> Branch {
     Branch::Left
 }
 
+// The keys a design variable may set, each with the check it must pass.
+design_parameters! {
+    BatWingSpec {
+        crank_mm: positive,
+        shoulder_x_mm: finite,
+        shoulder_y_mm: finite,
+        radius_pivot_x_mm: finite,
+        radius_pivot_y_mm: finite,
+        arm1_mm: positive,
+        arm2_mm: positive,
+        arm3_mm: positive,
+        arm4_mm: positive,
+        humerus_lever_mm: positive,
+        humerus_angle_deg: finite,
+        forearm_lever_mm: positive,
+        forearm_angle_deg: finite,
+        finger1_mm: positive,
+        finger2_mm: positive,
+        finger3_mm: positive,
+        finger1_angle_deg: finite,
+        finger2_angle_deg: finite,
+        finger3_angle_deg: finite,
+        body_front_x_mm: finite,
+        body_front_y_mm: finite,
+        body_rear_x_mm: finite,
+        body_rear_y_mm: finite,
+        beat_amplitude_deg: finite,
+        crank_phase_deg: finite,
+    }
+}
+
 impl BatWingSpec {
-    pub const PARAMETERS: [&'static str; 25] = [
-        "crank_mm",
-        "shoulder_x_mm",
-        "shoulder_y_mm",
-        "radius_pivot_x_mm",
-        "radius_pivot_y_mm",
-        "arm1_mm",
-        "arm2_mm",
-        "arm3_mm",
-        "arm4_mm",
-        "humerus_lever_mm",
-        "humerus_angle_deg",
-        "forearm_lever_mm",
-        "forearm_angle_deg",
-        "finger1_mm",
-        "finger2_mm",
-        "finger3_mm",
-        "finger1_angle_deg",
-        "finger2_angle_deg",
-        "finger3_angle_deg",
-        "body_front_x_mm",
-        "body_front_y_mm",
-        "body_rear_x_mm",
-        "body_rear_y_mm",
-        "beat_amplitude_deg",
-        "crank_phase_deg",
-    ];
-
-    pub fn parameter(&self, name: &str) -> Option<f64> {
-        let mut copy = self.clone();
-        copy.parameter_mut(name).map(|v| *v)
-    }
-
-    pub(super) fn parameter_mut(&mut self, name: &str) -> Option<&mut f64> {
-        Some(match name {
-            "crank_mm" => &mut self.crank_mm,
-            "shoulder_x_mm" => &mut self.shoulder_x_mm,
-            "shoulder_y_mm" => &mut self.shoulder_y_mm,
-            "radius_pivot_x_mm" => &mut self.radius_pivot_x_mm,
-            "radius_pivot_y_mm" => &mut self.radius_pivot_y_mm,
-            "arm1_mm" => &mut self.arm1_mm,
-            "arm2_mm" => &mut self.arm2_mm,
-            "arm3_mm" => &mut self.arm3_mm,
-            "arm4_mm" => &mut self.arm4_mm,
-            "humerus_lever_mm" => &mut self.humerus_lever_mm,
-            "humerus_angle_deg" => &mut self.humerus_angle_deg,
-            "forearm_lever_mm" => &mut self.forearm_lever_mm,
-            "forearm_angle_deg" => &mut self.forearm_angle_deg,
-            "finger1_mm" => &mut self.finger1_mm,
-            "finger2_mm" => &mut self.finger2_mm,
-            "finger3_mm" => &mut self.finger3_mm,
-            "finger1_angle_deg" => &mut self.finger1_angle_deg,
-            "finger2_angle_deg" => &mut self.finger2_angle_deg,
-            "finger3_angle_deg" => &mut self.finger3_angle_deg,
-            "body_front_x_mm" => &mut self.body_front_x_mm,
-            "body_front_y_mm" => &mut self.body_front_y_mm,
-            "body_rear_x_mm" => &mut self.body_rear_x_mm,
-            "body_rear_y_mm" => &mut self.body_rear_y_mm,
-            "beat_amplitude_deg" => &mut self.beat_amplitude_deg,
-            "crank_phase_deg" => &mut self.crank_phase_deg,
-            _ => return None,
-        })
-    }
-
     pub(super) fn validate(&self) -> Result<(), FieldError> {
-        let lengths = [
-            ("crank_mm", self.crank_mm),
-            ("arm1_mm", self.arm1_mm),
-            ("arm2_mm", self.arm2_mm),
-            ("arm3_mm", self.arm3_mm),
-            ("arm4_mm", self.arm4_mm),
-            ("humerus_lever_mm", self.humerus_lever_mm),
-            ("forearm_lever_mm", self.forearm_lever_mm),
-            ("finger1_mm", self.finger1_mm),
-            ("finger2_mm", self.finger2_mm),
-            ("finger3_mm", self.finger3_mm),
-        ];
-        for (name, v) in lengths {
-            super::positive(name, v)?;
-        }
-        let numbers = [
-            ("shoulder_x_mm", self.shoulder_x_mm),
-            ("shoulder_y_mm", self.shoulder_y_mm),
-            ("radius_pivot_x_mm", self.radius_pivot_x_mm),
-            ("radius_pivot_y_mm", self.radius_pivot_y_mm),
-            ("humerus_angle_deg", self.humerus_angle_deg),
-            ("forearm_angle_deg", self.forearm_angle_deg),
-            ("finger1_angle_deg", self.finger1_angle_deg),
-            ("finger2_angle_deg", self.finger2_angle_deg),
-            ("finger3_angle_deg", self.finger3_angle_deg),
-            ("body_front_x_mm", self.body_front_x_mm),
-            ("body_front_y_mm", self.body_front_y_mm),
-            ("body_rear_x_mm", self.body_rear_x_mm),
-            ("body_rear_y_mm", self.body_rear_y_mm),
-            ("crank_phase_deg", self.crank_phase_deg),
-        ];
-        for (name, v) in numbers {
-            super::finite(name, v)?;
-        }
+        self.check_parameters()?;
         let a = self.beat_amplitude_deg;
         if !(a.is_finite() && (0.0..=90.0).contains(&a)) {
             return Err(field(

@@ -57,83 +57,32 @@ fn default_left() -> Branch {
     Branch::Left
 }
 
+// The keys a design variable may set, each with the check it must pass.
+design_parameters! {
+    FoldWingSpec {
+        half_spacing_mm: finite,
+        crank_mm: positive,
+        coupler_mm: positive,
+        lever_mm: positive,
+        ground_mm: positive,
+        ground_angle_deg: finite,
+        inner_wing_mm: positive,
+        inner_offset_deg: finite,
+        anchor_along_mm: finite,
+        anchor_across_mm: finite,
+        anchor_distance_mm: finite,
+        anchor_angle_deg: finite,
+        fold_link_mm: positive,
+        outer_link_mm: positive,
+        outer_wing_mm: positive,
+        outer_angle_deg: finite,
+        crank_phase_deg: finite,
+    }
+}
+
 impl FoldWingSpec {
-    pub const PARAMETERS: [&'static str; 17] = [
-        "half_spacing_mm",
-        "crank_mm",
-        "coupler_mm",
-        "lever_mm",
-        "ground_mm",
-        "ground_angle_deg",
-        "inner_wing_mm",
-        "inner_offset_deg",
-        "anchor_along_mm",
-        "anchor_across_mm",
-        "anchor_distance_mm",
-        "anchor_angle_deg",
-        "fold_link_mm",
-        "outer_link_mm",
-        "outer_wing_mm",
-        "outer_angle_deg",
-        "crank_phase_deg",
-    ];
-
-    pub fn parameter(&self, name: &str) -> Option<f64> {
-        let mut copy = self.clone();
-        copy.parameter_mut(name).map(|v| *v)
-    }
-
-    pub(super) fn parameter_mut(&mut self, name: &str) -> Option<&mut f64> {
-        Some(match name {
-            "half_spacing_mm" => &mut self.half_spacing_mm,
-            "crank_mm" => &mut self.crank_mm,
-            "coupler_mm" => &mut self.coupler_mm,
-            "lever_mm" => &mut self.lever_mm,
-            "ground_mm" => &mut self.ground_mm,
-            "ground_angle_deg" => &mut self.ground_angle_deg,
-            "inner_wing_mm" => &mut self.inner_wing_mm,
-            "inner_offset_deg" => &mut self.inner_offset_deg,
-            "anchor_along_mm" => &mut self.anchor_along_mm,
-            "anchor_across_mm" => &mut self.anchor_across_mm,
-            "anchor_distance_mm" => &mut self.anchor_distance_mm,
-            "anchor_angle_deg" => &mut self.anchor_angle_deg,
-            "fold_link_mm" => &mut self.fold_link_mm,
-            "outer_link_mm" => &mut self.outer_link_mm,
-            "outer_wing_mm" => &mut self.outer_wing_mm,
-            "outer_angle_deg" => &mut self.outer_angle_deg,
-            "crank_phase_deg" => &mut self.crank_phase_deg,
-            _ => return None,
-        })
-    }
-
     pub(super) fn validate(&self) -> Result<(), FieldError> {
-        let lengths = [
-            ("crank_mm", self.crank_mm),
-            ("coupler_mm", self.coupler_mm),
-            ("lever_mm", self.lever_mm),
-            ("ground_mm", self.ground_mm),
-            ("inner_wing_mm", self.inner_wing_mm),
-            ("fold_link_mm", self.fold_link_mm),
-            ("outer_link_mm", self.outer_link_mm),
-            ("outer_wing_mm", self.outer_wing_mm),
-        ];
-        for (name, v) in lengths {
-            super::positive(name, v)?;
-        }
-        let numbers = [
-            ("half_spacing_mm", self.half_spacing_mm),
-            ("ground_angle_deg", self.ground_angle_deg),
-            ("inner_offset_deg", self.inner_offset_deg),
-            ("anchor_along_mm", self.anchor_along_mm),
-            ("anchor_across_mm", self.anchor_across_mm),
-            ("anchor_distance_mm", self.anchor_distance_mm),
-            ("anchor_angle_deg", self.anchor_angle_deg),
-            ("outer_angle_deg", self.outer_angle_deg),
-            ("crank_phase_deg", self.crank_phase_deg),
-        ];
-        for (name, v) in numbers {
-            super::finite(name, v)?;
-        }
+        self.check_parameters()?;
         if self.half_spacing_mm < 0.0 {
             return Err(field(
                 "mechanism.half_spacing_mm",

@@ -2,6 +2,38 @@
 //! name the field and its line, and the conversion from file units (mm, deg, Hz) to SI, done
 //! once, here.
 
+/// The design parameters of a mechanism section whose parameters are plain `f64` fields,
+/// declared once with the check each must pass (`positive` for a length, `finite` for any
+/// other number): their names (`PARAMETERS`), access by name (`parameter`,
+/// `parameter_mut`) and `check_parameters`.
+macro_rules! design_parameters {
+    ($spec:ty { $($name:ident: $check:ident),* $(,)? }) => {
+        impl $spec {
+            pub const PARAMETERS: &'static [&'static str] = &[$(stringify!($name)),*];
+
+            pub fn parameter(&self, name: &str) -> Option<f64> {
+                match name {
+                    $(stringify!($name) => Some(self.$name),)*
+                    _ => None,
+                }
+            }
+
+            pub(super) fn parameter_mut(&mut self, name: &str) -> Option<&mut f64> {
+                match name {
+                    $(stringify!($name) => Some(&mut self.$name),)*
+                    _ => None,
+                }
+            }
+
+            /// Each parameter passes its declared check.
+            fn check_parameters(&self) -> Result<(), super::FieldError> {
+                $(super::$check(stringify!($name), self.$name)?;)*
+                Ok(())
+            }
+        }
+    };
+}
+
 pub mod bat_wing;
 pub mod flight;
 pub mod fold_wing;
@@ -618,8 +650,8 @@ impl MechanismSpec {
     pub fn parameter_names(&self) -> &'static [&'static str] {
         match self {
             MechanismSpec::FourBar(_) => &FourBarSpec::PARAMETERS,
-            MechanismSpec::FoldWing(_) => &FoldWingSpec::PARAMETERS,
-            MechanismSpec::BatWing(_) => &BatWingSpec::PARAMETERS,
+            MechanismSpec::FoldWing(_) => FoldWingSpec::PARAMETERS,
+            MechanismSpec::BatWing(_) => BatWingSpec::PARAMETERS,
             MechanismSpec::Linkage(_) => &[],
         }
     }
