@@ -6,7 +6,7 @@
 
 use super::review::{self, deg, num};
 use crate::analysis::extrema::Extremum;
-use crate::evaluate::{BatWingEvaluation, Evaluation};
+use crate::evaluate::BatWingEvaluation;
 use crate::optimize::Study;
 use std::fmt::Write;
 
@@ -61,10 +61,7 @@ fn write_report(
     );
     review::problem(out, study, &mechanism)?;
     review::outcome(out, study)?;
-    let designs: Vec<(&Evaluation, &BatWingEvaluation)> =
-        std::iter::once((&study.nominal, nominal))
-            .chain(search.map(|s| &s.best).zip(best))
-            .collect();
+    let designs = review::designs(study, nominal, best);
     let per = |f: &dyn Fn(&BatWingEvaluation) -> String| -> Vec<String> {
         designs.iter().map(|(_, e)| f(e)).collect()
     };

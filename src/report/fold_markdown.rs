@@ -6,7 +6,7 @@
 
 use super::review::{self, deg, num};
 use crate::analysis::figure_eight::PathShape;
-use crate::evaluate::{Evaluation, FoldWingEvaluation};
+use crate::evaluate::FoldWingEvaluation;
 use crate::linkage::fold_wing::FoldAnchor;
 use crate::optimize::Study;
 use std::fmt::Write;
@@ -65,10 +65,7 @@ fn write_report(
     );
     review::problem(out, study, &mechanism)?;
     review::outcome(out, study)?;
-    let designs: Vec<(&Evaluation, &FoldWingEvaluation)> =
-        std::iter::once((&study.nominal, nominal))
-            .chain(search.map(|s| &s.best).zip(best))
-            .collect();
+    let designs = review::designs(study, nominal, best);
     let per = |f: fn(&FoldWingEvaluation) -> String| -> Vec<String> {
         designs.iter().map(|(_, e)| f(e)).collect()
     };

@@ -5,7 +5,7 @@
 //! in [`super::review`]).
 
 use super::review::{self, deg, num};
-use crate::evaluate::{Evaluation, LinkageEvaluation};
+use crate::evaluate::LinkageEvaluation;
 use crate::optimize::Study;
 use crate::problem::linkage::PointDefinition;
 use crate::problem::MechanismSpec;
@@ -124,10 +124,7 @@ fn write_report(
     review::design(out, study, &[])?;
 
     // ---- Figures
-    let designs: Vec<(&Evaluation, &LinkageEvaluation)> =
-        std::iter::once((&study.nominal, nominal))
-            .chain(search.map(|s| &s.best).zip(best))
-            .collect();
+    let designs = review::designs(study, nominal, best);
     let per = |f: &dyn Fn(&LinkageEvaluation) -> String| -> Vec<String> {
         designs.iter().map(|(_, e)| f(e)).collect()
     };

@@ -57,10 +57,7 @@ fn write_report(
 
     // ---- Figures
     writeln!(out, "## Analysis figures\n")?;
-    let designs: Vec<(&Evaluation, &FourBarEvaluation)> =
-        std::iter::once((&study.nominal, nominal))
-            .chain(search.map(|s| &s.best).zip(best))
-            .collect();
+    let designs = review::designs(study, nominal, best);
     if designs.len() > 1 {
         writeln!(out, "| figure | nominal | optimum |")?;
         writeln!(out, "| --- | ---: | ---: |")?;

@@ -165,6 +165,18 @@ pub fn outcome(out: &mut String, study: &Study) -> std::fmt::Result {
     )
 }
 
+/// The designs a report shows, each with its mechanism-specific part: the nominal design,
+/// then the optimum when there was a search.
+pub fn designs<'a, T>(
+    study: &'a Study,
+    nominal: &'a T,
+    best: Option<&'a T>,
+) -> Vec<(&'a Evaluation, &'a T)> {
+    std::iter::once((&study.nominal, nominal))
+        .chain(study.search.as_ref().map(|s| &s.best).zip(best))
+        .collect()
+}
+
 /// A row of the dimensions table that is not a numeric key: its name and one cell per
 /// design (nominal, then the optimum with a search).
 pub type ExtraRow = (&'static str, Vec<String>);
