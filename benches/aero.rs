@@ -4,6 +4,10 @@
 //!
 //! The wing and flow are seed 000's operating point in round numbers: a 0.3 m elliptic wing,
 //! 30 degree flap amplitude at 3 Hz, 5 m/s at 10 degrees, passive twist of 15 degrees.
+//!
+//! Besides, one whole evaluation of `problems/seed001_fold_lift.toml`: the folding wing's
+//! cycle and analysis, the loads of its inner and outer panels (360 samples, 60 strips) and
+//! the crank torque through both.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use flapsynth::aero::{
@@ -63,5 +67,22 @@ fn loads(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, loads);
+fn fold_wing_evaluation(c: &mut Criterion) {
+    let file =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed001_fold_lift.toml");
+    let problem = flapsynth::problem::Problem::load(&file).expect("the committed problem loads");
+    let mut group = c.benchmark_group("aero");
+    group.measurement_time(Duration::from_secs(10));
+    group.bench_function("evaluate_seed001_fold_lift", |b| {
+        b.iter(|| {
+            black_box(
+                flapsynth::evaluate::evaluate_in(&problem.mechanism, &problem)
+                    .expect("the design evaluates"),
+            )
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, loads, fold_wing_evaluation);
 criterion_main!(benches);

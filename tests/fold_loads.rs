@@ -109,3 +109,28 @@ fn a_folding_wing_length_in_the_file_is_refused() {
     assert!(err.contains("leave it out"), "{err}");
     assert_eq!(err.lines().count(), 1);
 }
+
+/// Load constraints and power objectives apply to the folding wing: the lift margin is the
+/// mean lift of both wings less the weight (1e-12 N), and a power objective is accepted.
+#[test]
+fn load_constraints_and_power_objectives_apply_to_the_folding_wing() {
+    let p = problem(&[
+        ("wings = 2", "wings = 2\nbody_mass_g = 10"),
+        (
+            "[sweep]",
+            "[[constraints]]\nkind = \"lift_supports_weight\"\n\n[optimize]\nobjective = \
+             \"minimize_mean_positive_power\"\n\n[optimize.optimizer]\nkind = \"nelder_mead\"\n\n\
+             [[optimize.variables]]\nname = \"crank_mm\"\nmin = 7\nmax = 9\n\n[sweep]",
+        ),
+    ])
+    .unwrap();
+    let e = evaluate_in(&p.mechanism, &p).unwrap();
+    let lift = e.loads.as_ref().unwrap().mean_lift();
+    let margin = e
+        .margins
+        .iter()
+        .find(|m| m.name == "lift_supports_weight")
+        .unwrap()
+        .margin;
+    assert!((margin - (lift - 0.010 * 9.80665)).abs() < 1e-12, "{margin} vs {lift}");
+}

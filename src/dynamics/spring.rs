@@ -79,7 +79,7 @@ pub enum SpringError {
     },
     #[error("the crank torque without a spring is not finite at sample {0}")]
     BaseNotFinite(usize),
-    #[error("no wings: a spring needs at least one wing to act on")]
+    #[error("no wings: a spring needs at least one wing turning about an axis fixed to the body")]
     NoWings,
     #[error("spring program not solved (solver status {status}) for stiffness {} to {} N m/rad, rest angle {} to {} rad",
         .bounds.stiffness_min, .bounds.stiffness_max, .bounds.rest_angle_min, .bounds.rest_angle_max)]
@@ -128,7 +128,7 @@ struct Coefficients {
 
 fn coefficients(wings: &[WingDrive], base: &CrankLoads) -> Result<Coefficients, SpringError> {
     let steps = base.steps();
-    if wings.is_empty() {
+    if wings.iter().all(|w| w.root.is_some()) {
         return Err(SpringError::NoWings);
     }
     if let Some(k) = base.total.iter().position(|t| !t.is_finite()) {

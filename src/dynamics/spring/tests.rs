@@ -295,6 +295,35 @@ fn infeasible_bounds_are_errors_naming_them() {
         let solved = matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved);
         assert_eq!(solved, feasible, "{b:?}: {status:?}");
     }
+    // A wing panel on a moving hinge carries no spring: alone it leaves nothing to size.
+    let hinged = WingDrive {
+        root: Some(crate::dynamics::RootDrive {
+            ratio: vec![[0.0, 0.01]; 36],
+            acceleration: vec![[0.0; 2]; 36],
+            aero_force: vec![[0.0; 2]; 36],
+            mass: 0.001,
+        }),
+        ..wing.clone()
+    };
+    assert!(matches!(
+        size_spring(
+            std::slice::from_ref(&hinged),
+            &base,
+            &bounds(0.0, 1.0, -1.0, 1.0),
+            objective
+        ),
+        Err(SpringError::NoWings)
+    ));
+    // Beside a wing on a fixed axis it changes nothing in the spring's program.
+    let alone = size_spring(wings, &base, &bounds(0.0, 1.0, -1.0, 1.0), objective).unwrap();
+    let both = size_spring(
+        &[wing.clone(), hinged],
+        &base,
+        &bounds(0.0, 1.0, -1.0, 1.0),
+        objective,
+    )
+    .unwrap();
+    assert_eq!(alone.torque, both.torque);
     // Unbounded stiffness is allowed; wings must match the loads.
     assert!(size_spring(
         wings,
