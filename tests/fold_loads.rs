@@ -132,5 +132,8 @@ fn load_constraints_and_power_objectives_apply_to_the_folding_wing() {
         .find(|m| m.name == "lift_supports_weight")
         .unwrap()
         .margin;
-    assert!((margin - (lift - 0.010 * 9.80665)).abs() < 1e-12, "{margin} vs {lift}");
+    assert!(
+        (margin - (lift - 0.010 * 9.80665)).abs() < 1e-12,
+        "{margin} vs {lift}"
+    );
 }

@@ -193,27 +193,14 @@ fn panels(
                 let reference = LineAngle::at(from, to, &poses[0].position);
                 poses.iter().map(|p| reference.signal(p)).collect()
             };
-            let relative = |p: &Pose, pick: fn(&Pose) -> &Vec<Vec2>, point: PointId| {
-                let v = pick(p)[point.0];
-                [v.x, v.y]
+            let (d, e) = (side.d, side.e);
+            let track = |of: &dyn Fn(&Pose) -> Vec2| -> Vec<[f64; 2]> {
+                poses.iter().map(of).map(|v| [v.x, v.y]).collect()
             };
-            let d = side.d;
             let hinge_track = [
-                poses
-                    .iter()
-                    .map(|p| {
-                        let r = p.position[side.e.0] - p.position[d.0];
-                        [r.x, r.y]
-                    })
-                    .collect(),
-                poses
-                    .iter()
-                    .map(|p| relative(p, |p| &p.velocity, side.e))
-                    .collect(),
-                poses
-                    .iter()
-                    .map(|p| relative(p, |p| &p.acceleration, side.e))
-                    .collect(),
+                track(&|p| p.position[e.0] - p.position[d.0]),
+                track(&|p| p.velocity[e.0]),
+                track(&|p| p.acceleration[e.0]),
             ];
             Ok((
                 vec![
