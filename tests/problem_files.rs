@@ -70,6 +70,41 @@ fn linkage_file_gives_the_published_figures_and_loop_json() {
     );
 }
 
+/// The four-bar synthesised from five of seed 003's own precision pairs flaps as the seed's
+/// single-crank design does (section 3.3).
+#[test]
+fn function_generation_file_gives_the_published_figures() {
+    assert_published(
+        "problems/seed003_function_generation.toml",
+        26.49,
+        28.65,
+        55.14,
+    );
+}
+
+/// Every committed problem loads, and its report is committed under `reports/<name>/`.
+#[test]
+fn every_problem_loads_and_has_its_report() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut count = 0;
+    for entry in std::fs::read_dir(root.join("problems")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let problem = Problem::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            let report = root.join("reports").join(&problem.name);
+            for file in ["report.md", "design.json"] {
+                assert!(
+                    report.join(file).is_file(),
+                    "{} lacks {file}",
+                    report.display()
+                );
+            }
+            count += 1;
+        }
+    }
+    assert!(count >= 12, "{count} problems");
+}
+
 #[test]
 fn single_crank_file_gives_the_published_figures() {
     assert_published("problems/seed003_single_crank.toml", 26.49, 28.65, 55.14);
