@@ -3,9 +3,11 @@
 //! panic, and nothing written under `--out`. Also the happy paths of `analyze --json`,
 //! `run`, `--help` and `--version`.
 
+mod common;
+
+use common::{edited, failure_line, flapsynth, line_containing};
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 use tempfile::TempDir;
 
 /// A valid problem, small enough to optimise in a moment; each bad case changes one thing.
@@ -56,29 +58,9 @@ max = 100
 /// The problem's name, which would name its report folder.
 const NAME: &str = "bad_problem";
 
-fn flapsynth(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_flapsynth"))
-        .args(args)
-        .output()
-        .expect("the flapsynth binary runs")
-}
-
 /// `GOOD` with each `(from, to)` replaced once; `from` must occur.
 fn edit(edits: &[(&str, &str)]) -> String {
-    let mut text = GOOD.to_string();
-    for (from, to) in edits {
-        assert!(text.contains(from), "{from:?} is not in the problem text");
-        text = text.replacen(from, to, 1);
-    }
-    text
-}
-
-/// 1-based line of the first line of `text` that contains `needle`.
-fn line_containing(text: &str, needle: &str) -> usize {
-    text.lines()
-        .position(|l| l.contains(needle))
-        .unwrap_or_else(|| panic!("no line contains {needle:?}"))
-        + 1
+    edited(GOOD, edits)
 }
 
 /// A problem file in a fresh temporary folder, with an empty `out/` beside it.
@@ -103,36 +85,6 @@ impl Case {
     fn out(&self, name: &str) -> PathBuf {
         self.dir.path().join(name)
     }
-}
-
-/// The one line of standard error of a failed run, checked for everything every failure
-/// shares: exit code 2, exactly one non-empty `error: ` line, no panic, nothing on stdout.
-fn failure_line(output: &Output, what: &str) -> String {
-    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    assert_eq!(
-        output.status.code(),
-        Some(2),
-        "{what}: exit code, stderr: {stderr}"
-    );
-    assert!(!stderr.contains("panicked"), "{what}: panic: {stderr}");
-    assert!(
-        !stderr.contains("internal error"),
-        "{what}: internal error: {stderr}"
-    );
-    let lines: Vec<&str> = stderr.lines().collect();
-    assert_eq!(lines.len(), 1, "{what}: not one line: {stderr:?}");
-    assert!(
-        stderr.ends_with('\n'),
-        "{what}: unterminated line {stderr:?}"
-    );
-    let line = lines[0];
-    assert!(
-        line.starts_with("error: ") && line.len() > "error: ".len(),
-        "{what}: {line:?}"
-    );
-    assert!(stdout.is_empty(), "{what}: wrote to stdout: {stdout:?}");
-    line.to_string()
 }
 
 /// No report for the problem under `out`: the folder holds nothing at all (or does not

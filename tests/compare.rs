@@ -2,10 +2,12 @@
 //! convergence curve is consistent with its result, no run beats the closed-form optimum of
 //! the dual-crank problem, and `flapsynth compare` writes its folder or fails in one line.
 
+mod common;
+
+use common::flapsynth;
 use flapsynth::optimize::compare::{better, compare, Comparison};
 use flapsynth::problem::{Objective, OptimizerSpec, Problem};
 use std::path::Path;
-use std::process::Command;
 use tempfile::TempDir;
 
 fn swarm(gpso: bool, particles: usize, iterations: u64, polish: bool) -> OptimizerSpec {
@@ -235,13 +237,6 @@ name = "rocker_mm"
 min = 20
 max = 100
 "#;
-
-fn flapsynth(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_flapsynth"))
-        .args(args)
-        .output()
-        .unwrap()
-}
 
 /// `flapsynth compare` writes `<name>_optimizers/` with both files and nothing else under
 /// `--out`; a file without a search, or no seeds, is one `error:` line and exit code 2 with

@@ -3,22 +3,17 @@
 //! the rate of change of their energy computed point by point from the linkage's own motion,
 //! and a wing length the linkage sets refused from the file.
 
+mod common;
+
+use common::{committed, edited};
 use flapsynth::dynamics::STANDARD_GRAVITY;
 use flapsynth::evaluate::evaluate_in;
 use flapsynth::linkage::{CrankDrive, Pose, Vec2};
 use flapsynth::problem::Problem;
 use std::f64::consts::TAU;
-use std::path::Path;
 
 fn problem(edits: &[(&str, &str)]) -> Result<Problem, String> {
-    let mut text = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed001_fold_lift.toml"),
-    )
-    .unwrap();
-    for (from, to) in edits {
-        assert!(text.contains(from), "{from:?}");
-        text = text.replacen(from, to, 1);
-    }
+    let text = edited(&committed("seed001_fold_lift.toml"), edits);
     Problem::parse(&text, "seed001_fold_lift.toml").map_err(|e| e.to_string())
 }
 

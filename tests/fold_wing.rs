@@ -3,6 +3,9 @@
 //! anchored to the ground for a figure-eight, and the figure-eight synthesis with the two
 //! wings kept apart across the centreline, checked at 20000 crank steps.
 
+mod common;
+
+use common::{committed, edited, line_containing, refused};
 use flapsynth::analysis::figure_eight::analyze_path;
 use flapsynth::analysis::fold::analyze_fold_wing;
 use flapsynth::analysis::mobility::mobility;
@@ -193,48 +196,25 @@ proptest! {
 #[test]
 fn a_fold_wing_that_cannot_close_names_the_point_and_the_crank_angle() {
     // A 100 mm fold link cannot reach from the coupler to the outer wing, ~200 mm out.
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/problems/seed001_fold_wing.toml"
-    ))
-    .unwrap()
-    .replace("fold_link_mm = 213", "fold_link_mm = 100");
-    let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("bad.toml");
-    std::fs::write(&file, &text).unwrap();
-    let out = dir.path().join("out");
-    let output = std::process::Command::new(env!("CARGO_BIN_EXE_flapsynth"))
-        .args([
-            "run",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert_eq!(output.status.code(), Some(2));
-    let stderr = String::from_utf8(output.stderr).unwrap();
-    assert_eq!(stderr.lines().count(), 1, "{stderr}");
-    assert!(
-        stderr.contains("point F1") && stderr.contains("crank angle"),
-        "{stderr}"
+    let text = edited(
+        &committed("seed001_fold_wing.toml"),
+        &[("fold_link_mm = 213", "fold_link_mm = 100")],
     );
-    let line = text
-        .lines()
-        .position(|l| l.trim() == "[mechanism]")
-        .unwrap()
-        + 1;
-    assert!(stderr.contains(&format!("bad.toml:{line}:")), "{stderr}");
-    assert!(!out.join("seed001_fold_wing").exists());
+    let refusal = refused(&text);
+    assert!(
+        refusal.message.contains("point F1") && refusal.message.contains("crank angle"),
+        "{}",
+        refusal.message
+    );
+    // Reported on the mechanism's table.
+    let line = line_containing(&text, "[mechanism]");
+    let at = format!("{}:{line}:", refusal.path);
+    assert!(refusal.message.contains(&at), "{}", refusal.message);
 }
 
 #[test]
 fn a_four_bar_constraint_on_a_fold_wing_is_refused() {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/problems/seed001_fold_wing.toml"
-    ))
-    .unwrap()
+    let text = committed("seed001_fold_wing.toml")
         + "\n[[constraints]]\nkind = \"grashof\"\nclass = \"crank_rocker\"\n";
     // The appended constraint's index: after every one the file already has.
     let index = text.matches("[[constraints]]").count() - 1;
@@ -329,19 +309,11 @@ fn the_figure_eight_synthesis_is_feasible_and_holds_at_20000_steps() {
 
 #[test]
 fn side_clearance_on_a_four_bar_is_refused() {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/problems/seed003_single_crank.toml"
-    ))
-    .unwrap()
+    let text = committed("seed003_single_crank.toml")
         + "\n[[constraints]]\nkind = \"side_clearance\"\nmin_gap_mm = 4\n";
     let err = Problem::parse(&text, "bad.toml").unwrap_err().to_string();
     assert!(err.contains("does not apply"), "{err}");
-    let negative = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/problems/seed001_fold_wing.toml"
-    ))
-    .unwrap()
+    let negative = committed("seed001_fold_wing.toml")
         + "\n[[constraints]]\nkind = \"side_clearance\"\nmin_gap_mm = -1\n";
     let err = Problem::parse(&negative, "bad.toml")
         .unwrap_err()
@@ -358,11 +330,7 @@ fn side_clearance_on_a_four_bar_is_refused() {
 /// 13 mm: the search ends there to 1e-9 mm, the margin at +1e-10 mm (never below zero).
 #[test]
 fn a_search_lands_exactly_on_the_side_clearance() {
-    let seed = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/problems/seed001_fold_wing.toml"
-    ))
-    .unwrap();
+    let seed = committed("seed001_fold_wing.toml");
     let mechanism = &seed[..seed.find("[[constraints]]").unwrap()];
     assert!(mechanism.contains("half_spacing_mm = 17"));
     let text = mechanism

@@ -2,20 +2,15 @@
 //! constraints met exactly, the spring never worse than none), the crank's work against the
 //! aerodynamic work with inertia and gravity off, and bad load input refused.
 
+mod common;
+
+use common::{committed, edited, line_containing, refused};
 use flapsynth::evaluate::evaluate_in;
 use flapsynth::optimize::Study;
 use flapsynth::problem::Problem;
-use std::path::Path;
 
 fn problem(edits: &[(&str, &str)]) -> Problem {
-    let mut text = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed003_min_power.toml"),
-    )
-    .unwrap();
-    for (from, to) in edits {
-        assert!(text.contains(from), "{from:?}");
-        text = text.replacen(from, to, 1);
-    }
+    let text = edited(&committed("seed003_min_power.toml"), edits);
     Problem::parse(&text, "seed003_min_power.toml").unwrap()
 }
 
@@ -83,10 +78,7 @@ fn minimum_power_search_lands_on_lift_and_thrust() {
 
 #[test]
 fn bad_load_input_is_refused_naming_the_field() {
-    let text = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed003_min_power.toml"),
-    )
-    .unwrap();
+    let text = committed("seed003_min_power.toml");
     for (from, to, field) in [
         ("mass_g = 15", "mass_g = -15", "wing.mass_g"),
         (
@@ -126,8 +118,7 @@ fn bad_load_input_is_refused_naming_the_field() {
             "wing.mean_chord_mm",
         ),
     ] {
-        let bad = text.replacen(from, to, 1);
-        assert_ne!(bad, text, "{from}");
+        let bad = edited(&text, &[(from, to)]);
         let err = Problem::parse(&bad, "bad.toml").unwrap_err().to_string();
         assert!(err.contains(field), "{field}: {err}");
         assert!(!err.contains('\n'), "{err}");
@@ -140,10 +131,7 @@ fn bad_load_input_is_refused_naming_the_field() {
 /// rounding); lift grows with the wind speed.
 #[test]
 fn bat_lift_sweep_is_consistent_with_its_nominal_point() {
-    let p = Problem::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed000_bat_lift.toml"),
-    )
-    .unwrap();
+    let p = Problem::parse(&committed("seed000_bat_lift.toml"), "seed000_bat_lift.toml").unwrap();
     let study = Study::analyze(&p).unwrap();
     let nominal = study.nominal.loads.as_ref().unwrap();
     assert_eq!(study.sweep.len(), 15);
@@ -200,10 +188,7 @@ fn elliptic_wing_by_mean_chord_has_the_area_of_its_mean() {
 /// as such.
 #[test]
 fn infeasible_spring_bounds_fail_as_one_line_with_no_report() {
-    let original = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed003_min_power.toml"),
-    )
-    .unwrap();
+    let original = committed("seed003_min_power.toml");
     // (edits to the file, the key refused, what the error says)
     type Case<'a> = (&'a [(&'a str, &'a str)], &'a str, &'a str);
     let cases: [Case; 3] = [
@@ -233,33 +218,15 @@ fn infeasible_spring_bounds_fail_as_one_line_with_no_report() {
         ),
     ];
     for (edits, key, says) in cases {
-        let mut text = original.clone();
-        for (from, to) in edits {
-            assert!(text.contains(from));
-            text = text.replacen(from, to, 1);
-        }
-        let dir = tempfile::tempdir().unwrap();
-        let file = dir.path().join("bad.toml");
-        std::fs::write(&file, &text).unwrap();
-        let out = dir.path().join("out");
-        let output = std::process::Command::new(env!("CARGO_BIN_EXE_flapsynth"))
-            .args([
-                "run",
-                file.to_str().unwrap(),
-                "--out",
-                out.to_str().unwrap(),
-            ])
-            .output()
-            .unwrap();
-        assert_eq!(output.status.code(), Some(2));
-        let stderr = String::from_utf8(output.stderr).unwrap();
-        assert_eq!(stderr.lines().count(), 1, "{stderr}");
-        let line = text.lines().position(|l| l.starts_with(key)).unwrap() + 1;
+        let text = edited(&original, edits);
+        let refusal = refused(&text);
+        let line = line_containing(&text, &format!("{key} ="));
+        let at = format!("{}:{line}: spring.{key}", refusal.path);
         assert!(
-            stderr.contains(&format!("bad.toml:{line}: spring.{key}")) && stderr.contains(says),
-            "{stderr}"
+            refusal.message.contains(&at) && refusal.message.contains(says),
+            "{}",
+            refusal.message
         );
-        assert!(!out.exists());
     }
 }
 
@@ -267,20 +234,19 @@ fn infeasible_spring_bounds_fail_as_one_line_with_no_report() {
 /// `[wing]`/`[flight]`, and on the bat wing, whose beat is prescribed.
 #[test]
 fn power_objectives_are_refused_where_they_mean_nothing() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let single = std::fs::read_to_string(root.join("problems/seed003_single_crank.toml"))
-        .unwrap()
-        .replacen(
+    let single = edited(
+        &committed("seed003_single_crank.toml"),
+        &[(
             "objective = \"maximize_flap_range\"",
             "objective = \"minimize_mean_positive_power\"",
-            1,
-        );
+        )],
+    );
     let err = Problem::parse(&single, "a.toml").unwrap_err().to_string();
     assert!(
         err.contains("optimize.objective") && err.contains("[wing] and [flight]"),
         "{err}"
     );
-    let bat = std::fs::read_to_string(root.join("problems/seed000_bat_lift.toml")).unwrap()
+    let bat = committed("seed000_bat_lift.toml")
         + "\n[optimize]\nobjective = \"minimize_peak_torque\"\n\n[optimize.optimizer]\nkind = \"nelder_mead\"\n\n[[optimize.variables]]\nname = \"crank_mm\"\nmin = 10\nmax = 20\n";
     let err = Problem::parse(&bat, "b.toml").unwrap_err().to_string();
     assert!(

@@ -3,6 +3,9 @@
 //! sinusoidal-flap problem against an independent solve, and the binary on bad `[synthesis]`
 //! sections (exit code 2, one line naming the field and its line, no report folder).
 
+mod common;
+
+use common::{committed, edited, flapsynth, line_containing, refused};
 use flapsynth::linkage::fourbar::{Circuit, FourBar};
 use flapsynth::linkage::{angle_of, Vec2};
 use flapsynth::optimize::{Study, STRUCTURAL_ERROR_SAMPLES};
@@ -12,7 +15,6 @@ use flapsynth::synthesis::freudenstein::{interpolate_three, PrecisionPoint};
 use std::f64::consts::TAU;
 use std::fs;
 use std::path::Path;
-use std::process::{Command, Output};
 
 /// Rocker angle O4 -> B from the ground line (deg) of `bar` at crank angle `crank_deg`, from
 /// the project's solver.
@@ -86,12 +88,13 @@ fn seed003_pairs_recover_its_four_bar() {
 /// through every pair.
 #[test]
 fn three_pairs_are_interpolated_exactly() {
-    let text = fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/sine_flap_synthesis.toml"),
-    )
-    .unwrap()
-    .replace("points = 7", "points = 3")
-    .replace("rocker_mm = { min = 25, max = 60 }\n", "");
+    let text = edited(
+        &committed("sine_flap_synthesis.toml"),
+        &[
+            ("points = 7", "points = 3"),
+            ("rocker_mm = { min = 25, max = 60 }\n", ""),
+        ],
+    );
     let problem = Problem::parse(&text, "three.toml").unwrap();
     let spec = problem.synthesis.as_ref().unwrap();
     let study = Study::analyze(&problem).unwrap();
@@ -191,58 +194,15 @@ points = [
 
 const NAME: &str = "bad_synthesis";
 
-fn flapsynth(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_flapsynth"))
-        .args(args)
-        .output()
-        .expect("the flapsynth binary runs")
-}
-
-fn edit(text: &str, edits: &[(&str, &str)]) -> String {
-    let mut text = text.to_string();
-    for (from, to) in edits {
-        assert!(text.contains(from), "{from:?} is not in the problem text");
-        text = text.replacen(from, to, 1);
-    }
-    text
-}
-
-fn line_containing(text: &str, needle: &str) -> usize {
-    text.lines()
-        .position(|l| l.contains(needle))
-        .unwrap_or_else(|| panic!("no line contains {needle:?}"))
-        + 1
-}
-
-/// `text` is refused by `run` and `analyze`: exit code 2, one `error: FILE:LINE: ` line on
-/// standard error naming `field`, nothing on standard output, no report folder.
+/// `text` is refused by `run` and `analyze` alike, nothing written, with one line that
+/// starts `error: FILE:LINE: FIELD: `.
 fn assert_rejected(text: &str, field: &str, line: usize) {
-    let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("bad.toml");
-    fs::write(&file, text).unwrap();
-    let out = dir.path().join("out");
-    let path = file.to_str().unwrap();
-    for args in [
-        vec!["run", path, "--out", out.to_str().unwrap(), "--quiet"],
-        vec!["analyze", path],
-    ] {
-        let output = flapsynth(&args);
-        let stderr = String::from_utf8_lossy(&output.stderr);
-        assert_eq!(output.status.code(), Some(2), "{field}: {stderr}");
-        assert!(output.stdout.is_empty(), "{field}: wrote to stdout");
-        let lines: Vec<&str> = stderr.lines().collect();
-        assert_eq!(lines.len(), 1, "{field}: {stderr:?}");
-        let prefix = format!("error: {path}:{line}: {field}: ");
-        assert!(
-            lines[0].starts_with(&prefix),
-            "{:?} does not start with {prefix:?}",
-            lines[0]
-        );
-        assert!(!stderr.contains("panicked"), "{field}: {stderr}");
-    }
+    let refusal = refused(text);
+    let prefix = format!("error: {}:{line}: {field}: ", refusal.path);
     assert!(
-        !out.join(NAME).exists() && !out.exists(),
-        "{field}: wrote a report"
+        refusal.message.starts_with(&prefix),
+        "{:?} does not start with {prefix:?}",
+        refusal.message
     );
 }
 
@@ -276,7 +236,7 @@ fn the_good_problem_runs() {
 
 #[test]
 fn fewer_than_three_pairs_are_refused() {
-    let text = edit(
+    let text = edited(
         GOOD,
         &[
             (
@@ -319,7 +279,7 @@ fn strip_pairs(text: &str) -> String {
 
 #[test]
 fn a_non_finite_angle_is_refused() {
-    let text = edit(
+    let text = edited(
         GOOD,
         &[("rocker_deg = -101.765288910834", "rocker_deg = nan")],
     );
@@ -328,7 +288,7 @@ fn a_non_finite_angle_is_refused() {
         "synthesis.points[1].rocker_deg",
         line_containing(&text, "nan"),
     );
-    let text = edit(GOOD, &[("crank_deg = 144", "crank_deg = inf")]);
+    let text = edited(GOOD, &[("crank_deg = 144", "crank_deg = inf")]);
     assert_rejected(
         &text,
         "synthesis.points[2].crank_deg",
@@ -338,7 +298,7 @@ fn a_non_finite_angle_is_refused() {
 
 #[test]
 fn an_empty_bound_interval_is_refused() {
-    let text = edit(
+    let text = edited(
         GOOD,
         &[(
             "crank_mm = { min = 5, max = 40 }",
@@ -354,10 +314,7 @@ fn an_empty_bound_interval_is_refused() {
 
 #[test]
 fn a_section_on_another_mechanism_is_refused() {
-    let fold = fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed001_fold_wing.toml"),
-    )
-    .unwrap();
+    let fold = committed("seed001_fold_wing.toml");
     let section = &GOOD[GOOD.find("[synthesis]").unwrap()..];
     let text = format!("{fold}\n{section}");
     assert_rejected(&text, "synthesis", line_containing(&text, "[synthesis]"));
@@ -365,7 +322,7 @@ fn a_section_on_another_mechanism_is_refused() {
 
 #[test]
 fn both_pairs_and_a_target_are_refused() {
-    let text = edit(
+    let text = edited(
         GOOD,
         &[(
             "points = [",
@@ -391,7 +348,7 @@ fn neither_pairs_nor_a_target_is_refused() {
 /// cos(rocker) = 1. The fit is exact, and K1 = ground / crank < 0 is no four-bar.
 #[test]
 fn pairs_that_give_no_four_bar_are_refused() {
-    let text = strip_pairs(&edit(
+    let text = strip_pairs(&edited(
         GOOD,
         &[
             ("crank_mm = { min = 5, max = 40 }\n", ""),
@@ -411,7 +368,7 @@ fn pairs_that_give_no_four_bar_are_refused() {
 /// four-bar with neither its lengths nor a `[synthesis]` section is told to give them.
 #[test]
 fn lengths_come_from_the_section_or_the_mechanism_not_both() {
-    let twice = edit(
+    let twice = edited(
         GOOD,
         &[(
             "ground_angle_deg = 90",

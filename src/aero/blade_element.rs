@@ -254,13 +254,20 @@ impl TermLoads {
     /// The moment taken about the body's flap axis instead of the wing's own moving axis,
     /// which sits at `axis[k]` (body y, z) from it at sample `k`: M + y F_z − z F_y.
     pub(crate) fn move_moment_to_body_axis(&mut self, axis: &[[f64; 2]], flow: &Flow) {
-        let (sa, ca) = flow.angle_of_attack.sin_cos();
-        for (k, m) in self.moment.iter_mut().enumerate() {
-            // Body z from lift and thrust: z = lift cos a − thrust sin a.
-            let fz = self.lift[k] * ca - self.thrust[k] * sa;
-            *m += axis[k][0] * fz - axis[k][1] * self.side[k];
+        let forces = self.stroke_plane_forces(flow);
+        for ((m, [fy, fz]), [y, z]) in self.moment.iter_mut().zip(forces).zip(axis) {
+            *m += y * fz - z * fy;
         }
         self.mean = self.means();
+    }
+
+    /// The force in the stroke plane, body (y, z), at each sample: the side force and, from
+    /// lift and thrust, z = lift cos a − thrust sin a.
+    pub fn stroke_plane_forces(&self, flow: &Flow) -> Vec<[f64; 2]> {
+        let (sa, ca) = flow.angle_of_attack.sin_cos();
+        (0..self.lift.len())
+            .map(|k| [self.side[k], self.lift[k] * ca - self.thrust[k] * sa])
+            .collect()
     }
 
     fn means(&self) -> CycleMeans {

@@ -347,19 +347,16 @@ pub fn loads(
         let mut drive =
             WingDrive::from_signals(&panel.signals, omega, mass.inertia, mass.first_moment);
         drive.aero_moment = aero.total.moment.clone();
-        drive.root = panel.hinge.as_ref().map(|[_, ratio, acceleration]| {
-            let total = &aero.total;
-            let (sa, ca) = spec.flow.angle_of_attack.sin_cos();
-            RootDrive {
+        // Body (y, z) is the mechanism's (out, up).
+        drive.root = panel
+            .hinge
+            .as_ref()
+            .map(|[_, ratio, acceleration]| RootDrive {
                 ratio: ratio.clone(),
                 acceleration: scaled(acceleration, omega * omega),
-                // Body (y, z) is (out, up): z from lift and thrust.
-                aero_force: (0..steps)
-                    .map(|k| [total.side[k], total.lift[k] * ca - total.thrust[k] * sa])
-                    .collect(),
+                aero_force: aero.total.stroke_plane_forces(&spec.flow),
                 mass: mass.mass,
-            }
-        });
+            });
         drives.push(drive);
         panel_loads.push(PanelLoads {
             name: panel.name,
