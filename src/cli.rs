@@ -1,11 +1,12 @@
-//! The command line's work behind `flapsynth analyze` and `flapsynth run`: loading a problem
-//! file into a study, the readable summary of a design, the line printed after a run, and
-//! failures as one-line messages (the file, the line where known, the field, what is wrong).
+//! The command line's work behind `flapsynth analyze`, `run` and `compare`: loading a problem
+//! file into a study, the JSON of `analyze --json`, the line printed after a run, writing a
+//! report without leaving anything behind when that fails, and failures as one-line messages
+//! (the file, the line where known, the field, what is wrong). The summary itself is the
+//! report's ([`flapsynth::report::summary`]).
 
-use crate::evaluate::{Figures, FoldWingFigures, FourBarFigures, LinkageFigures, MarginJson};
-use crate::optimize::{Study, StudyError};
-use crate::problem::{Problem, ProblemError};
-use crate::report::{self, ReportError};
+use flapsynth::optimize::{Progress, Study, StudyError};
+use flapsynth::problem::{Problem, ProblemError};
+use flapsynth::report::{self, ReportError};
 use std::collections::HashSet;
 use std::ffi::OsString;
 use std::fmt::Write as _;
@@ -57,7 +58,7 @@ pub fn study(path: &Path, mode: Mode) -> Result<Study, CliError> {
 pub fn study_with_progress(
     path: &Path,
     mode: Mode,
-    progress: Option<&dyn Fn(&crate::optimize::Progress)>,
+    progress: Option<&dyn Fn(&Progress)>,
 ) -> Result<Study, CliError> {
     let (problem, text) = Problem::load_with_source(path)?;
     let result = match mode {
@@ -88,276 +89,6 @@ pub fn figures_json(study: &Study) -> String {
     }
     serde_json::to_string_pretty(&value)
         .expect("figures serialise to JSON: plain numbers, strings and lists")
-}
-
-/// A readable summary of the nominal design: flap angles, transmission angle, time ratio,
-/// Grashof class, mobility, and every constraint with its margin.
-pub fn summary(study: &Study) -> String {
-    let p = &study.problem;
-    let figures = study.nominal.figures();
-    let mut s = String::new();
-    let _ = writeln!(s, "{} ({})", p.name, p.mechanism.kind());
-    if let Some(path) = &p.path {
-        let _ = writeln!(s, "  file: {}", path.display());
-    }
-    s.push('\n');
-    let constraints = match &figures {
-        Figures::FourBar(f) => {
-            s.push_str(&figure_lines(f));
-            &f.constraints
-        }
-        Figures::FoldWing(f) => {
-            s.push_str(&fold_wing_lines(f));
-            &f.constraints
-        }
-        Figures::BatWing(f) => &f.constraints,
-        Figures::Linkage(f) => {
-            s.push_str(&linkage_lines(f));
-            &f.constraints
-        }
-    };
-    if let Some(outcome) = &study.synthesis {
-        s.push_str(&synthesis_lines(outcome));
-    }
-    if let Some(loads) = &study.nominal.loads {
-        s.push_str(&load_lines(loads));
-    }
-    s.push('\n');
-    s.push_str(&constraint_lines(constraints));
-    s
-}
-
-fn synthesis_lines(outcome: &crate::optimize::SynthesisOutcome) -> String {
-    let mut s = String::new();
-    let l = &outcome.synthesis.lengths;
-    let _ = writeln!(
-        s,
-        "  {:<20} {:.3} / {:.3} / {:.3} / {:.3} mm (crank / coupler / rocker / ground)",
-        "synthesised",
-        l.crank * 1e3,
-        l.coupler * 1e3,
-        l.rocker * 1e3,
-        l.ground * 1e3
-    );
-    if let (Some(max), Some(rms)) = (
-        outcome.max_structural_error(),
-        outcome.rms_structural_error(),
-    ) {
-        let _ = writeln!(
-            s,
-            "  {:<20} {:.4} deg at most, RMS {:.4} deg",
-            "structural error",
-            max.to_degrees(),
-            rms.to_degrees()
-        );
-    }
-    s
-}
-
-fn load_lines(loads: &crate::evaluate::Loads) -> String {
-    let mut s = String::new();
-    let mut row = |label: &str, value: String| {
-        let _ = writeln!(s, "  {label:<20} {value}");
-    };
-    row(
-        "mean lift",
-        format!(
-            "{:.4} N (peak {:.4} N), every wing",
-            loads.mean_lift(),
-            loads.peak_lift()
-        ),
-    );
-    row("mean thrust", format!("{:.4} N", loads.mean_thrust()));
-    if let Some((mean, positive)) = loads.mean_powers() {
-        row(
-            "crank power",
-            format!("{mean:.4} W mean, {positive:.4} W mean positive"),
-        );
-    }
-    if let Some(peak) = loads.peak_torque() {
-        row("peak crank torque", format!("{peak:.5} N m"));
-    }
-    s
-}
-
-fn linkage_lines(f: &LinkageFigures) -> String {
-    let mut s = String::new();
-    let mut row = |label: &str, value: String| {
-        let _ = writeln!(s, "  {label:<20} {value}");
-    };
-    if let (Some(up), Some(down), Some(range)) = (f.flap_up_deg, f.flap_down_deg, f.flap_range_deg)
-    {
-        row("flap up", format!("{up:.2} deg above horizontal"));
-        row("flap down", format!("{down:.2} deg below horizontal"));
-        row("flap range", format!("{range:.2} deg"));
-    }
-    for l in &f.transmission_by_loop {
-        row(
-            &format!("transmission at {}", l.point),
-            format!(
-                "{:.2} to {:.2} deg ({:.2} deg from a toggle at crank {:.2} deg)",
-                l.min_deg, l.max_deg, l.toggle_clearance_deg, l.toggle_crank_angle_deg
-            ),
-        );
-    }
-    for t in &f.traces {
-        row(
-            &format!("path of {}", t.point),
-            if t.figure_eight.is_figure_eight {
-                "a figure-eight".to_string()
-            } else {
-                format!(
-                    "{} crossing(s), not a figure-eight",
-                    t.figure_eight.crossings.len()
-                )
-            },
-        );
-    }
-    row("mobility", f.mobility.to_string());
-    s
-}
-
-fn fold_wing_lines(f: &FoldWingFigures) -> String {
-    let mut s = String::new();
-    let mut row = |label: &str, value: String| {
-        let _ = writeln!(s, "  {label:<20} {value}");
-    };
-    row(
-        "inner flap up",
-        format!("{:.2} deg above horizontal", f.inner_flap_up_deg),
-    );
-    row(
-        "inner flap down",
-        format!("{:.2} deg below horizontal", f.inner_flap_down_deg),
-    );
-    row(
-        "inner flap range",
-        format!("{:.2} deg", f.inner_flap_range_deg),
-    );
-    row(
-        "fold",
-        format!(
-            "{:.2} to {:.2} deg (outer wing relative to inner)",
-            f.fold_min_deg, f.fold_max_deg
-        ),
-    );
-    row(
-        "fold on upstroke",
-        format!("up to {:.2} deg", f.fold_upstroke_deg),
-    );
-    row(
-        "fold on downstroke",
-        format!("up to {:.2} deg", f.fold_downstroke_deg),
-    );
-    for l in &f.transmission_by_loop {
-        row(
-            &format!("transmission at {}", l.point),
-            format!("{:.2} to {:.2} deg", l.min_deg, l.max_deg),
-        );
-    }
-    row(
-        "time ratio",
-        format!(
-            "{:.4} (downstroke {:.1} % of the cycle)",
-            f.time_ratio,
-            100.0 * f.downstroke_fraction
-        ),
-    );
-    let e = &f.figure_eight;
-    row(
-        "wing-tip path",
-        format!(
-            "{} ({} crossing(s), lobes {:?} mm2, {:.1} x {:.1} mm)",
-            if e.is_figure_eight {
-                "figure-eight"
-            } else {
-                "not a figure-eight"
-            },
-            e.crossings.len(),
-            e.lobe_areas_mm2
-                .iter()
-                .map(|a| (a * 10.0).round() / 10.0)
-                .collect::<Vec<_>>(),
-            e.width_mm,
-            e.height_mm
-        ),
-    );
-    row("mirror error", format!("{:.2e} mm", f.mirror_error_mm));
-    row("mobility", format!("{} degree(s) of freedom", f.mobility));
-    s
-}
-
-fn figure_lines(f: &FourBarFigures) -> String {
-    let mut s = String::new();
-    let mut row = |label: &str, value: String| {
-        let _ = writeln!(s, "  {label:<20} {value}");
-    };
-    row(
-        "flap up",
-        format!(
-            "{:.2} deg above horizontal (crank at {:.1} deg)",
-            f.flap_up_deg, f.flap_up_crank_angle_deg
-        ),
-    );
-    row(
-        "flap down",
-        format!(
-            "{:.2} deg below horizontal (crank at {:.1} deg)",
-            f.flap_down_deg, f.flap_down_crank_angle_deg
-        ),
-    );
-    row("flap range", format!("{:.2} deg", f.flap_range_deg));
-    row(
-        "transmission min",
-        format!(
-            "{:.2} deg (crank at {:.1} deg)",
-            f.transmission_angle_min_deg, f.transmission_angle_min_crank_angle_deg
-        ),
-    );
-    row(
-        "transmission max",
-        format!(
-            "{:.2} deg (crank at {:.1} deg)",
-            f.transmission_angle_max_deg, f.transmission_angle_max_crank_angle_deg
-        ),
-    );
-    row(
-        "time ratio",
-        format!(
-            "{:.4} (downstroke {:.1} % of the cycle)",
-            f.time_ratio,
-            100.0 * f.downstroke_fraction
-        ),
-    );
-    row("Grashof class", f.grashof.clone());
-    row("mobility", format!("{} degree(s) of freedom", f.mobility));
-    s
-}
-
-fn constraint_lines(constraints: &[MarginJson]) -> String {
-    let mut s = String::new();
-    if constraints.is_empty() {
-        s.push_str("constraints: none\n");
-        return s;
-    }
-    let violated = constraints.iter().filter(|c| !c.satisfied).count();
-    let verdict = match violated {
-        0 => "all satisfied".to_string(),
-        n => format!("{n} violated"),
-    };
-    let _ = writeln!(s, "constraints ({verdict}):");
-    let width = constraints.iter().map(|c| c.name.len()).max().unwrap_or(0);
-    for c in constraints {
-        let _ = writeln!(
-            s,
-            "  {:<width$}  {:>12.4} {:<5}  {}",
-            c.name,
-            c.margin,
-            c.unit,
-            if c.satisfied { "OK" } else { "VIOLATED" },
-        );
-    }
-    s
 }
 
 /// The line printed after a run: the folder written and, for a search, its best objective,
@@ -477,7 +208,7 @@ impl ProgressLine {
     }
 
     /// Show how far the search has come.
-    pub fn update(&self, progress: &crate::optimize::Progress) {
+    pub fn update(&self, progress: &Progress) {
         let best = progress
             .best_feasible
             .map_or("no feasible design yet".to_string(), |b| {

@@ -1,15 +1,56 @@
 //! Constraints as named signed margins: each margin is >= 0 when satisfied and is measured in
-//! the constraint's own unit (degrees, millimetres, or a plain ratio), so that a report can
-//! say how far a design is from every limit and an optimiser can tell which ones are active.
+//! the constraint's own unit (degrees, millimetres, newtons or a plain ratio), so that a
+//! report can say how far a design is from every limit and an optimiser can tell which ones
+//! are active. A constraint is data bound to figures: it names the quantities it reads
+//! ([`Constraint::quantities`]), and its margins are computed from the figure table alone.
 
-use crate::analysis::bat::BatWingAnalysis;
 use crate::analysis::figure_eight::PathShape;
-use crate::analysis::fold::FoldWingAnalysis;
-use crate::analysis::linkage::LinkageAnalysis;
-use crate::analysis::{FourBarAnalysis, GrashofClass};
-use crate::evaluate::Detail;
-use crate::linkage::fourbar::{FourBar, FourBarLink};
+use crate::analysis::{Figures, GrashofClass, GrashofTerms, TracedPath};
 use serde::{Deserialize, Serialize};
+
+/// Which link of a four-bar a length constraint reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FourBarLink {
+    /// O2-A.
+    Crank,
+    /// A-B.
+    Coupler,
+    /// O4-B.
+    Rocker,
+    /// O2-O4.
+    Ground,
+}
+
+impl FourBarLink {
+    /// The four links.
+    pub const ALL: [FourBarLink; 4] = [
+        FourBarLink::Crank,
+        FourBarLink::Coupler,
+        FourBarLink::Rocker,
+        FourBarLink::Ground,
+    ];
+
+    /// The link's name in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            FourBarLink::Crank => "crank",
+            FourBarLink::Coupler => "coupler",
+            FourBarLink::Rocker => "rocker",
+            FourBarLink::Ground => "ground",
+        }
+    }
+
+    /// The quantity of its length.
+    pub fn quantity(self) -> &'static str {
+        match self {
+            FourBarLink::Crank => "crank_length",
+            FourBarLink::Coupler => "coupler_length",
+            FourBarLink::Rocker => "rocker_length",
+            FourBarLink::Ground => "ground_length",
+        }
+    }
+}
 
 /// One requirement on a design, as written in a problem file (`kind = "..."`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -98,7 +139,13 @@ pub struct Margin {
 }
 
 impl Margin {
-    fn new(name: impl Into<String>, margin: f64, unit: &'static str) -> Self {
+    /// A margin; a number that is not one (a figure missing) counts as minus infinity.
+    pub fn new(name: impl Into<String>, margin: f64, unit: &'static str) -> Self {
+        let margin = if margin.is_nan() {
+            f64::NEG_INFINITY
+        } else {
+            margin
+        };
         Margin {
             name: name.into(),
             margin,
@@ -162,88 +209,31 @@ impl Constraint {
         }
     }
 
-    /// Whether the constraint means anything for a mechanism of this kind.
-    pub fn applies_to(&self, kind: &str) -> bool {
+    /// The quantities whose figures the constraint reads (the loads' aside).
+    pub fn quantities(&self) -> Vec<&'static str> {
+        let lengths = || FourBarLink::ALL.map(FourBarLink::quantity).to_vec();
         match self {
-            Constraint::TransmissionAngle { .. } => true,
-            // The bat wing's flapping is prescribed, not a linkage output.
-            Constraint::FlapUp { .. }
-            | Constraint::FlapDown { .. }
-            | Constraint::MinFlapRange { .. } => kind != "bat_wing",
             Constraint::Grashof { .. }
             | Constraint::ShortestLink { .. }
-            | Constraint::LongestLink { .. }
-            | Constraint::Length { .. }
-            | Constraint::LengthRatio { .. }
-            | Constraint::Clash { .. } => kind == "four_bar",
-            Constraint::FigureEight { .. } => kind == "fold_wing" || kind == "linkage",
-            Constraint::FoldUpstroke { .. }
-            | Constraint::FoldDownstroke { .. }
-            | Constraint::SideClearance { .. } => kind == "fold_wing",
-            Constraint::LiftSupportsWeight | Constraint::ThrustOvercomesDrag => true,
-        }
-    }
-
-    /// The margins of this constraint for an evaluated design (none where it does not apply).
-    pub fn margins(&self, detail: &Detail) -> Vec<Margin> {
-        match detail {
-            Detail::FourBar(e) => self.four_bar_margins(&e.bar, &e.analysis),
-            Detail::FoldWing(e) => self.fold_wing_margins(&e.analysis),
-            Detail::BatWing(e) => self.bat_wing_margins(&e.analysis),
-            Detail::Linkage(e) => self.linkage_margins(&e.analysis),
-        }
-    }
-
-    /// The flap margins (`flap_up`, `flap_down`, `flap_range_min`, deg) of a wing whose flap
-    /// limits are `up` above and `down` below horizontal (rad); `None` for other constraints.
-    fn flap_margins(&self, up: f64, down: f64) -> Option<Vec<Margin>> {
-        let deg = f64::to_degrees;
-        let near = |name, value: f64, target: f64, tolerance: f64| {
-            Margin::new(name, tolerance - (deg(value) - target).abs(), "deg")
-        };
-        Some(vec![match *self {
-            Constraint::FlapUp {
-                target_deg,
-                tolerance_deg,
-            } => near("flap_up", up, target_deg, tolerance_deg),
-            Constraint::FlapDown {
-                target_deg,
-                tolerance_deg,
-            } => near("flap_down", down, target_deg, tolerance_deg),
-            Constraint::MinFlapRange { min_deg } => {
-                Margin::new("flap_range_min", deg(up + down) - min_deg, "deg")
+            | Constraint::LongestLink { .. } => lengths(),
+            Constraint::Length { link, .. } => vec![link.quantity()],
+            Constraint::LengthRatio {
+                numerator,
+                denominator,
+                ..
+            } => vec![numerator.quantity(), denominator.quantity()],
+            Constraint::TransmissionAngle { .. } => {
+                vec!["transmission_angle_min", "transmission_angle_max"]
             }
-            _ => return None,
-        }])
-    }
-
-    /// The margins of this constraint for a linkage written point by point: the transmission
-    /// window over every loop, the flap limits of its wing line, the figure-eight shape of its
-    /// first traced point.
-    pub fn linkage_margins(&self, a: &LinkageAnalysis) -> Vec<Margin> {
-        match *self {
-            Constraint::TransmissionAngle { min_deg, max_deg } => {
-                let (lo, hi) = a.transmission_extremes();
-                transmission_margins(lo, hi, min_deg, max_deg)
-            }
-            Constraint::FlapUp { .. }
-            | Constraint::FlapDown { .. }
-            | Constraint::MinFlapRange { .. } => a
-                .wing
-                .and_then(|w| self.flap_margins(w.up.value, w.down.value))
-                .unwrap_or_default(),
-            Constraint::FigureEight { min_lobe_fraction } => a
-                .traces
-                .first()
-                .map(|t| {
-                    vec![Margin::new(
-                        "figure_eight",
-                        figure_eight_margin(&t.shape, min_lobe_fraction),
-                        "fraction",
-                    )]
-                })
-                .unwrap_or_default(),
-            _ => Vec::new(),
+            Constraint::Clash { .. } => vec!["rocker_gap_min"],
+            Constraint::FlapUp { .. } => vec!["flap_up"],
+            Constraint::FlapDown { .. } => vec!["flap_down"],
+            Constraint::MinFlapRange { .. } => vec!["flap_range"],
+            Constraint::FoldUpstroke { .. } => vec!["fold_upstroke"],
+            Constraint::FoldDownstroke { .. } => vec!["fold_downstroke"],
+            Constraint::FigureEight { .. } => vec!["figure_eight"],
+            Constraint::SideClearance { .. } => vec!["side_gap_min"],
+            Constraint::LiftSupportsWeight | Constraint::ThrustOvercomesDrag => Vec::new(),
         }
     }
 
@@ -255,105 +245,175 @@ impl Constraint {
         )
     }
 
-    /// The margins of this constraint that come from the loads (none for the others).
-    pub fn load_margins(
-        &self,
-        loads: &crate::evaluate::Loads,
-        spec: &crate::problem::LoadSpec,
-    ) -> Vec<Margin> {
-        match self {
-            Constraint::LiftSupportsWeight => vec![Margin::new(
-                "lift_supports_weight",
-                loads.mean_lift() - spec.weight,
-                "N",
-            )],
-            Constraint::ThrustOvercomesDrag => vec![Margin::new(
-                "thrust_overcomes_drag",
-                loads.mean_thrust() - spec.body_drag,
-                "N",
-            )],
-            _ => Vec::new(),
-        }
+    /// Whether it reads the shape of the first traced path.
+    pub fn reads_path_shape(&self) -> bool {
+        matches!(self, Constraint::FigureEight { .. })
     }
 
-    /// The margins of this constraint for a bat wing: the transmission window over both
-    /// loops (the others do not apply).
-    pub fn bat_wing_margins(&self, a: &BatWingAnalysis) -> Vec<Margin> {
+    /// The margins of this constraint for a design with `figures` and traced paths `traces`.
+    /// A figure the constraint reads that is missing gives a margin of minus infinity: the
+    /// design is never called feasible for want of it.
+    pub fn margins(&self, figures: &Figures, traces: &[TracedPath]) -> Vec<Margin> {
+        let si = |q: &str| figures.si(q).unwrap_or(f64::NAN);
+        let deg = |q: &str| si(q).to_degrees();
+        let length = |link: FourBarLink| si(link.quantity());
         match *self {
-            Constraint::TransmissionAngle { min_deg, max_deg } => {
-                let (lo, hi) = a.transmission_extremes();
-                transmission_margins(lo, hi, min_deg, max_deg)
+            Constraint::Grashof { class } => {
+                let [a, h, b, g] = FourBarLink::ALL.map(length);
+                vec![Margin::new(
+                    format!("grashof_{}", class_key(class)),
+                    GrashofTerms::new(a, h, b, g).margin_to(class) * MM,
+                    "mm",
+                )]
             }
-            _ => Vec::new(),
-        }
-    }
-
-    /// The margins of this constraint for a folding wing.
-    pub fn fold_wing_margins(&self, a: &FoldWingAnalysis) -> Vec<Margin> {
-        let deg = f64::to_degrees;
-        match *self {
-            Constraint::TransmissionAngle { min_deg, max_deg } => {
-                let (lo, hi) = a.transmission_extremes();
-                transmission_margins(lo, hi, min_deg, max_deg)
+            Constraint::TransmissionAngle { min_deg, max_deg } => vec![
+                Margin::new(
+                    "transmission_angle_min",
+                    deg("transmission_angle_min") - min_deg,
+                    "deg",
+                ),
+                Margin::new(
+                    "transmission_angle_max",
+                    max_deg - deg("transmission_angle_max"),
+                    "deg",
+                ),
+            ],
+            Constraint::ShortestLink { link } | Constraint::LongestLink { link } => {
+                let others = FourBarLink::ALL
+                    .into_iter()
+                    .filter(|&l| l != link)
+                    .map(length);
+                let (name, value) = if matches!(self, Constraint::ShortestLink { .. }) {
+                    let next = others.fold(f64::INFINITY, f64::min);
+                    ("shortest", next - length(link))
+                } else {
+                    let next = others.fold(f64::NEG_INFINITY, f64::max);
+                    ("longest", length(link) - next)
+                };
+                vec![Margin::new(
+                    format!("{name}_{}", link.name()),
+                    value * MM,
+                    "mm",
+                )]
             }
-            Constraint::FlapUp { .. }
-            | Constraint::FlapDown { .. }
-            | Constraint::MinFlapRange { .. } => self
-                .flap_margins(a.inner_flap_up.value, a.inner_flap_down.value)
-                .unwrap_or_default(),
+            Constraint::Length {
+                link,
+                min_mm,
+                max_mm,
+            } => {
+                let l = length(link) * MM;
+                let name = |bound: &str| format!("{}_{bound}_mm", link.name());
+                min_mm
+                    .map(|min| Margin::new(name("min"), l - min, "mm"))
+                    .into_iter()
+                    .chain(max_mm.map(|max| Margin::new(name("max"), max - l, "mm")))
+                    .collect()
+            }
+            Constraint::LengthRatio {
+                numerator,
+                denominator,
+                min,
+                max,
+            } => {
+                let r = length(numerator) / length(denominator);
+                let name = format!("{}_over_{}", numerator.name(), denominator.name());
+                min.map(|min| Margin::new(format!("{name}_min"), r - min, "ratio"))
+                    .into_iter()
+                    .chain(max.map(|max| Margin::new(format!("{name}_max"), max - r, "ratio")))
+                    .collect()
+            }
+            Constraint::Clash { mirror_offset_mm } => {
+                // The crank pivot O2 sits at the origin and the plane at x = -offset; the
+                // rocker comes nearest it at half its gap to its own mirror image across x = 0.
+                let plane = -mirror_offset_mm / MM;
+                let nearest = 0.5 * si("rocker_gap_min");
+                vec![Margin::new("clash", (nearest - plane) * MM, "mm")]
+            }
+            Constraint::FlapUp {
+                target_deg,
+                tolerance_deg,
+            } => vec![Margin::new(
+                "flap_up",
+                tolerance_deg - (deg("flap_up") - target_deg).abs(),
+                "deg",
+            )],
+            Constraint::FlapDown {
+                target_deg,
+                tolerance_deg,
+            } => vec![Margin::new(
+                "flap_down",
+                tolerance_deg - (deg("flap_down") - target_deg).abs(),
+                "deg",
+            )],
+            Constraint::MinFlapRange { min_deg } => {
+                vec![Margin::new(
+                    "flap_range_min",
+                    deg("flap_range") - min_deg,
+                    "deg",
+                )]
+            }
             Constraint::FoldUpstroke { min_deg } => {
                 vec![Margin::new(
                     "fold_upstroke",
-                    deg(a.fold_upstroke) - min_deg,
+                    deg("fold_upstroke") - min_deg,
                     "deg",
                 )]
             }
-            Constraint::FoldDownstroke { max_deg } => {
-                vec![Margin::new(
-                    "fold_downstroke",
-                    max_deg - deg(a.fold_downstroke),
-                    "deg",
-                )]
-            }
+            Constraint::FoldDownstroke { max_deg } => vec![Margin::new(
+                "fold_downstroke",
+                max_deg - deg("fold_downstroke"),
+                "deg",
+            )],
             Constraint::FigureEight { min_lobe_fraction } => {
+                let shape = traces.first().and_then(|t| t.shape.as_ref());
                 vec![Margin::new(
                     "figure_eight",
-                    figure_eight_margin(&a.tip_path, min_lobe_fraction),
+                    shape.map_or(f64::NAN, |s| figure_eight_margin(s, min_lobe_fraction)),
                     "fraction",
                 )]
             }
             Constraint::SideClearance { min_gap_mm } => vec![Margin::new(
                 "side_clearance",
-                a.side_gap.gap * MM - min_gap_mm,
+                si("side_gap_min") * MM - min_gap_mm,
                 "mm",
             )],
-            _ => Vec::new(),
+            Constraint::LiftSupportsWeight => vec![Margin::new(
+                "lift_supports_weight",
+                si("mean_lift") - si("weight"),
+                "N",
+            )],
+            Constraint::ThrustOvercomesDrag => vec![Margin::new(
+                "thrust_overcomes_drag",
+                si("mean_thrust") - si("body_drag"),
+                "N",
+            )],
         }
     }
 
     /// Check the constraint's own numbers (a window with min above max, a negative tolerance).
-    pub fn validate(&self) -> Result<(), String> {
-        let finite = |v: f64, what: &str| {
-            if v.is_finite() {
+    pub fn validate(&self) -> Result<(), InvalidConstraint> {
+        use InvalidConstraint::*;
+        let finite = |key: &'static str, value: f64| {
+            if value.is_finite() {
                 Ok(())
             } else {
-                Err(format!("{what} must be finite"))
+                Err(NotFinite { key, value })
             }
         };
-        let ordered = |lo: Option<f64>, hi: Option<f64>, what: &str| match (lo, hi) {
-            (Some(v), _) | (_, Some(v)) if !v.is_finite() => {
-                Err(format!("{what}: bounds must be finite, got {v}"))
+        let ordered = |lo: Option<f64>, hi: Option<f64>, what: &'static str| match (lo, hi) {
+            (Some(value), _) | (_, Some(value)) if !value.is_finite() => {
+                Err(BoundNotFinite { what, value })
             }
-            (Some(l), Some(h)) if l > h => Err(format!("{what}: min {l} is above max {h}")),
-            (None, None) => Err(format!("{what}: give min, max or both")),
+            (Some(min), Some(max)) if min > max => Err(BoundsReversed { what, min, max }),
+            (None, None) => Err(NoBound { what }),
             _ => Ok(()),
         };
         match *self {
             Constraint::TransmissionAngle { min_deg, max_deg } => {
-                finite(min_deg, "min_deg")?;
-                finite(max_deg, "max_deg")?;
+                finite("min_deg", min_deg)?;
+                finite("max_deg", max_deg)?;
                 if min_deg > max_deg {
-                    return Err(format!("min_deg {min_deg} is above max_deg {max_deg}"));
+                    return Err(WindowReversed { min_deg, max_deg });
                 }
                 Ok(())
             }
@@ -365,11 +425,11 @@ impl Constraint {
                 denominator,
             } => {
                 if numerator == denominator {
-                    return Err("numerator and denominator are the same link".into());
+                    return Err(SameLink);
                 }
                 ordered(min, max, "ratio")
             }
-            Constraint::Clash { mirror_offset_mm } => finite(mirror_offset_mm, "mirror_offset_mm"),
+            Constraint::Clash { mirror_offset_mm } => finite("mirror_offset_mm", mirror_offset_mm),
             Constraint::FlapUp {
                 target_deg,
                 tolerance_deg,
@@ -378,17 +438,19 @@ impl Constraint {
                 target_deg,
                 tolerance_deg,
             } => {
-                finite(target_deg, "target_deg")?;
+                finite("target_deg", target_deg)?;
                 if !(tolerance_deg.is_finite() && tolerance_deg >= 0.0) {
-                    return Err(format!(
-                        "tolerance_deg must be a non-negative number, got {tolerance_deg}"
-                    ));
+                    return Err(Negative {
+                        key: "tolerance_deg",
+                        value: tolerance_deg,
+                    });
                 }
                 Ok(())
             }
-            Constraint::MinFlapRange { min_deg } => finite(min_deg, "min_deg"),
-            Constraint::FoldUpstroke { min_deg } => finite(min_deg, "min_deg"),
-            Constraint::FoldDownstroke { max_deg } => finite(max_deg, "max_deg"),
+            Constraint::MinFlapRange { min_deg } | Constraint::FoldUpstroke { min_deg } => {
+                finite("min_deg", min_deg)
+            }
+            Constraint::FoldDownstroke { max_deg } => finite("max_deg", max_deg),
             Constraint::FigureEight { min_lobe_fraction } => {
                 // Zero would let a path that winds one way only pass: the margin is then 0.
                 if min_lobe_fraction.is_finite()
@@ -397,9 +459,7 @@ impl Constraint {
                 {
                     Ok(())
                 } else {
-                    Err(format!(
-                        "min_lobe_fraction must be in (0, 1), got {min_lobe_fraction}"
-                    ))
+                    Err(LobeFraction(min_lobe_fraction))
                 }
             }
             Constraint::SideClearance { min_gap_mm } => {
@@ -407,9 +467,10 @@ impl Constraint {
                 if min_gap_mm.is_finite() && min_gap_mm >= 0.0 {
                     Ok(())
                 } else {
-                    Err(format!(
-                        "min_gap_mm must be a non-negative number, got {min_gap_mm}"
-                    ))
+                    Err(Negative {
+                        key: "min_gap_mm",
+                        value: min_gap_mm,
+                    })
                 }
             }
             Constraint::Grashof { .. }
@@ -419,111 +480,66 @@ impl Constraint {
             | Constraint::ThrustOvercomesDrag => Ok(()),
         }
     }
-
-    /// The margins of this constraint (one or two) for a four-bar and its analysis.
-    pub fn four_bar_margins(&self, bar: &FourBar, analysis: &FourBarAnalysis) -> Vec<Margin> {
-        let others = |link: FourBarLink| {
-            FourBarLink::ALL
-                .into_iter()
-                .filter(move |&l| l != link)
-                .map(|l| bar.length(l))
-        };
-        match *self {
-            Constraint::Grashof { class } => {
-                vec![Margin::new(
-                    format!("grashof_{}", class_key(class)),
-                    analysis.grashof_terms.margin_to(class) * MM,
-                    "mm",
-                )]
-            }
-            Constraint::TransmissionAngle { min_deg, max_deg } => {
-                let t = &analysis.transmission;
-                transmission_margins(t.min.value, t.max.value, min_deg, max_deg)
-            }
-            Constraint::ShortestLink { link } => {
-                let next = others(link).fold(f64::INFINITY, f64::min);
-                vec![Margin::new(
-                    format!("shortest_{}", link.name()),
-                    (next - bar.length(link)) * MM,
-                    "mm",
-                )]
-            }
-            Constraint::LongestLink { link } => {
-                let next = others(link).fold(f64::NEG_INFINITY, f64::max);
-                vec![Margin::new(
-                    format!("longest_{}", link.name()),
-                    (bar.length(link) - next) * MM,
-                    "mm",
-                )]
-            }
-            Constraint::Length {
-                link,
-                min_mm,
-                max_mm,
-            } => {
-                let l = bar.length(link) * MM;
-                let mut v = Vec::new();
-                if let Some(min) = min_mm {
-                    v.push(Margin::new(
-                        format!("{}_min_mm", link.name()),
-                        l - min,
-                        "mm",
-                    ));
-                }
-                if let Some(max) = max_mm {
-                    v.push(Margin::new(
-                        format!("{}_max_mm", link.name()),
-                        max - l,
-                        "mm",
-                    ));
-                }
-                v
-            }
-            Constraint::LengthRatio {
-                numerator,
-                denominator,
-                min,
-                max,
-            } => {
-                let r = bar.length(numerator) / bar.length(denominator);
-                let name = format!("{}_over_{}", numerator.name(), denominator.name());
-                let mut v = Vec::new();
-                if let Some(min) = min {
-                    v.push(Margin::new(format!("{name}_min"), r - min, "ratio"));
-                }
-                if let Some(max) = max {
-                    v.push(Margin::new(format!("{name}_max"), max - r, "ratio"));
-                }
-                v
-            }
-            Constraint::Clash { mirror_offset_mm } => {
-                // O2 sits at the origin; the plane is at x = -offset.
-                let plane = -mirror_offset_mm / MM;
-                let o4_x = bar.ground * bar.ground_angle.cos();
-                let nearest = o4_x.min(analysis.rocker_joint_min_x.value);
-                vec![Margin::new("clash", (nearest - plane) * MM, "mm")]
-            }
-            Constraint::FlapUp { .. }
-            | Constraint::FlapDown { .. }
-            | Constraint::MinFlapRange { .. } => self
-                .flap_margins(analysis.flap_up.value, analysis.flap_down.value)
-                .unwrap_or_default(),
-            Constraint::FoldUpstroke { .. }
-            | Constraint::FoldDownstroke { .. }
-            | Constraint::FigureEight { .. }
-            | Constraint::SideClearance { .. }
-            | Constraint::LiftSupportsWeight
-            | Constraint::ThrustOvercomesDrag => Vec::new(),
-        }
-    }
 }
 
-/// The two margins of a transmission-angle window, for extremes `lo` and `hi` (radians).
-fn transmission_margins(lo: f64, hi: f64, min_deg: f64, max_deg: f64) -> Vec<Margin> {
-    vec![
-        Margin::new("transmission_angle_min", lo.to_degrees() - min_deg, "deg"),
-        Margin::new("transmission_angle_max", max_deg - hi.to_degrees(), "deg"),
-    ]
+/// Why a constraint's own numbers are refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum InvalidConstraint {
+    /// A number that must be finite is not.
+    #[error("{key} must be finite")]
+    NotFinite {
+        /// The key.
+        key: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A bound that must be finite is not.
+    #[error("{what}: bounds must be finite, got {value}")]
+    BoundNotFinite {
+        /// What is bounded.
+        what: &'static str,
+        /// The bound.
+        value: f64,
+    },
+    /// The lower bound is above the upper.
+    #[error("{what}: min {min} is above max {max}")]
+    BoundsReversed {
+        /// What is bounded.
+        what: &'static str,
+        /// The lower bound.
+        min: f64,
+        /// The upper bound.
+        max: f64,
+    },
+    /// Neither bound is given.
+    #[error("{what}: give min, max or both")]
+    NoBound {
+        /// What is bounded.
+        what: &'static str,
+    },
+    /// A transmission window whose minimum is above its maximum.
+    #[error("min_deg {min_deg} is above max_deg {max_deg}")]
+    WindowReversed {
+        /// The window's minimum.
+        min_deg: f64,
+        /// The window's maximum.
+        max_deg: f64,
+    },
+    /// A ratio of a link to itself.
+    #[error("numerator and denominator are the same link")]
+    SameLink,
+    /// A number that must not be negative is.
+    #[error("{key} must be a non-negative number, got {value}")]
+    Negative {
+        /// The key.
+        key: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A lobe fraction outside (0, 1).
+    #[error("min_lobe_fraction must be in (0, 1), got {0}")]
+    LobeFraction(f64),
 }
 
 /// How far a closed path is from being a figure-eight whose smaller lobe covers

@@ -1,11 +1,13 @@
 //! `flapsynth`: analyse and optimise flapping-wing mechanisms from TOML problem files.
 //!
-//! Thin: argument parsing and printing; the work is in [`flapsynth::cli`]. Every failure is
-//! one `error: ` line on standard error and exit code 2.
+//! Thin: argument parsing and printing; the command line's own work is in `cli`, the rest in
+//! the library. Every failure is one `error: ` line on standard error and exit code 2.
+
+mod cli;
 
 use clap::error::ErrorKind;
 use clap::{Parser, Subcommand};
-use flapsynth::cli::{self, CliError, Mode};
+use cli::{CliError, Mode};
 use flapsynth::optimize::compare::{self, CompareError};
 use flapsynth::problem::{Problem, ProblemError};
 use flapsynth::report::comparison;
@@ -95,7 +97,7 @@ fn execute(command: Command) -> Result<(), CliError> {
             if json {
                 writeln!(stdout, "{}", cli::figures_json(&study))?;
             } else {
-                write!(stdout, "{}", cli::summary(&study))?;
+                write!(stdout, "{}", flapsynth::report::summary::summary(&study))?;
             }
         }
         Command::Run { file, out, quiet } => {

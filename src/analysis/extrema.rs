@@ -4,27 +4,24 @@
 //! bisection inside the bracket between neighbouring samples. A handful of kinematic solves
 //! per extreme: the optimisers call this hundreds of thousands of times.
 
+pub use crate::linkage::Signal;
 use std::f64::consts::TAU;
-
-/// A signal's value and its first and second derivatives with respect to crank angle.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Signal {
-    pub value: f64,
-    pub rate: f64,
-    pub curvature: f64,
-}
 
 /// A signal's extreme value and the crank angle (radians, in [0, 2 pi)) where it occurs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Extremum {
+    /// Crank angle, radians in [0, 2 pi).
     pub angle: f64,
+    /// The signal's value there.
     pub value: f64,
 }
 
 /// Both extremes of one signal.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Range {
+    /// The largest value.
     pub max: Extremum,
+    /// The least value.
     pub min: Extremum,
 }
 

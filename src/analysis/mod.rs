@@ -1,16 +1,382 @@
-//! Analysis figures of a mechanism: Grashof class, limit positions and flap range, time
-//! ratio, transmission angle extremes, mobility. Everything here reads a mechanism or a
-//! [`crate::linkage::Cycle`]; nothing here changes one.
+//! One analysis for every model: it reads the sampled motion and fills the figure table from
+//! the model's outputs (wing lines, joint angles, extents, areas, coordinates, mirror gaps,
+//! traced paths) and loops (every dyad's transmission angle and toggle clearance, every crank
+//! loop's Grashof class), with the mobility count. Extremes are located on the samples and
+//! refined between them with the linkage's analytic rates ([`extrema`]).
 
-pub mod bat;
 pub mod extrema;
 pub mod figure_eight;
-pub mod flapping;
-pub mod fold;
+pub mod figures;
 pub mod grashof;
-pub mod linkage;
-pub mod mobility;
-pub mod signals;
+mod outputs;
 
-pub use flapping::{analyze_four_bar, FourBarAnalysis};
+pub use crate::linkage::mobility;
+
+pub use figures::{Figure, Figures, Group, Origin, Value};
 pub use grashof::{GrashofClass, GrashofTerms};
+
+use crate::linkage::signals::{dyad_transmission_key, dyad_transmission_signal, dyads};
+use crate::linkage::{angle_of, Mechanism, PointId, Unassembled};
+use crate::model::{crank_loop, Model, Unit};
+use crate::motion::Motion;
+use extrema::{periodic_range, Range};
+use figure_eight::PathShape;
+use mobility::Mobility;
+use std::f64::consts::{PI, TAU};
+
+/// A transmission angle within this of 0 or pi (radians) is a toggle: the dyad's two links are
+/// collinear, its velocity is undefined there, and the mechanism could switch branch.
+pub const TOGGLE_TOLERANCE: f64 = 1e-6;
+
+/// Which traced paths have their shape analysed (self-crossings, lobes): every one for a
+/// report, only what a constraint reads during a search (a path that swings back along
+/// itself costs more than the rest of a four-bar's analysis).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shapes {
+    /// Every traced path.
+    All,
+    /// The first traced path (the one a figure-eight constraint reads).
+    First,
+    /// None.
+    None,
+}
+
+/// Everything the analysis reads off one design.
+#[derive(Debug, Clone)]
+pub struct Analysis {
+    /// The figure table.
+    pub figures: Figures,
+    /// Each traced point with its path's shape, where analysed.
+    pub traces: Vec<TracedPath>,
+    /// The counts behind the mobility figure.
+    pub mobility: Mobility,
+}
+
+/// A traced point's path over the cycle and its shape.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TracedPath {
+    /// The point.
+    pub point: PointId,
+    /// Its name.
+    pub name: String,
+    /// The path's shape (`None` where not analysed).
+    pub shape: Option<PathShape>,
+}
+
+/// Why a design cannot be analysed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum AnalysisError {
+    /// It cannot be placed somewhere on the cycle.
+    #[error("{0}")]
+    NotAssembled(#[from] Unassembled),
+    /// Every sample closed, yet a crank loop is a four-bar whose crank cannot turn fully: it
+    /// fails between two samples.
+    #[error(
+        "the crank {pin} cannot turn fully: the loop closed at {dyad} forms a {class} four-bar"
+    )]
+    CrankCannotTurn {
+        /// The crank pin.
+        pin: String,
+        /// The loop's dyad point.
+        dyad: String,
+        /// The loop's class.
+        class: GrashofClass,
+    },
+    /// A crank loop is a change-point four-bar.
+    #[error(
+        "the crank {pin} passes a toggle at crank angle {crank_angle_deg:.2} deg: the loop \
+         closed at {dyad} forms a change-point four-bar, whose dyad can switch branch there"
+    )]
+    ChangePoint {
+        /// The crank pin.
+        pin: String,
+        /// The loop's dyad point.
+        dyad: String,
+        /// Where the toggle is, deg.
+        crank_angle_deg: f64,
+    },
+    /// A wing line turns fully: it has no flap limits.
+    #[error("{wing} turns fully over the cycle: it has no flap limits")]
+    NoFlapLimits {
+        /// The wing.
+        wing: String,
+    },
+    /// A wing line swings about a direction on the -x side.
+    #[error(
+        "{wing} swings about {middle_deg:.1} deg, toward -x: flap angles are measured for a \
+         wing pointing toward +x (a right wing); mirror the design{hint}"
+    )]
+    WingPointsInboard {
+        /// The wing.
+        wing: String,
+        /// The middle of its swing, deg.
+        middle_deg: f64,
+        /// How to mirror it (" (...)", or empty).
+        hint: String,
+    },
+    /// An extent or area falls to zero or below, so it has no ratio.
+    #[error("the {what} falls to {least} at its least: it has no ratio of largest to least")]
+    NoRatio {
+        /// The output.
+        what: String,
+        /// Its least value, with its unit.
+        least: String,
+    },
+}
+
+/// Sample `model` over `steps` crank angles (positions only, at 1 Hz) and analyse it, every
+/// traced path's shape included: the figures of a design without loads, in one call.
+///
+/// ```
+/// use flapsynth::{analyze_cycle, Kind};
+/// use flapsynth::linkage::fourbar::Circuit;
+/// use flapsynth::problem::kinds::FourBarSpec;
+///
+/// // Seed 003's single crank: 13, 64, 31, 58 mm, the base vertical, crossed circuit.
+/// let model = FourBarSpec::new(13.0, 64.0, 31.0, 58.0, 90.0, Circuit::Crossed).build()?;
+/// let (_, analysis) = analyze_cycle(&model, 360)?;
+/// let range = analysis.figures.shown("flap_range").unwrap();
+/// assert!((range - 55.14).abs() < 0.01, "{range}");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn analyze_cycle(model: &Model, steps: usize) -> Result<(Motion, Analysis), AnalysisError> {
+    let motion = Motion::sample(model, steps, 1.0, false)?;
+    let analysis = analyze(model, &motion, Shapes::All)?;
+    Ok((motion, analysis))
+}
+
+/// Analyse `model` over its sampled `motion`, the shapes of `shapes` traced paths included.
+pub fn analyze(model: &Model, motion: &Motion, shapes: Shapes) -> Result<Analysis, AnalysisError> {
+    let mechanism = &model.mechanism;
+    crank_loops_turn_fully(mechanism)?;
+    let mut figures = Figures::default();
+    let reading = outputs::Reading::new(model, motion);
+    let strokes = reading.wings(&mut figures)?;
+    reading.joint_angles(&mut figures, strokes);
+    reading.extents(&mut figures)?;
+    reading.areas(&mut figures)?;
+    reading.coordinates(&mut figures);
+    reading.phases(&mut figures)?;
+    reading.gaps(&mut figures);
+    reading.mirror(&mut figures);
+    loops(&reading, mechanism, motion, &mut figures);
+    let mobility = mobility::mobility(mechanism);
+    figures.push(Figure::number(
+        "mobility",
+        "mobility (degrees of freedom)",
+        Unit::Count,
+        mobility.degrees_of_freedom() as f64,
+    ));
+    for c in &model.constants {
+        figures.push(
+            Figure::number(c.key.clone(), c.label.clone(), c.unit, c.value).from(Origin::Design),
+        );
+    }
+    let analysed = match shapes {
+        Shapes::All => usize::MAX,
+        Shapes::First => 1,
+        Shapes::None => 0,
+    };
+    let traces = model
+        .outputs
+        .traces
+        .iter()
+        .enumerate()
+        .map(|(k, &point)| TracedPath {
+            point,
+            name: mechanism.name(point).to_string(),
+            shape: (k < analysed).then(|| figure_eight::analyze_path(&motion.path(point))),
+        })
+        .collect();
+    Ok(Analysis {
+        figures,
+        traces,
+        mobility,
+    })
+}
+
+/// Every loop's transmission-angle range and closest approach to a toggle, every crank loop's
+/// Grashof class, and the extremes over all loops.
+fn loops(
+    reading: &outputs::Reading,
+    mechanism: &Mechanism,
+    motion: &Motion,
+    figures: &mut Figures,
+) {
+    let loops = dyads(mechanism);
+    let angles = motion.angles();
+    let mut extremes: Option<Range> = None;
+    let mut grashof = None;
+    for &p in &loops {
+        let keys: Vec<f64> = motion
+            .samples()
+            .map(|x| dyad_transmission_key(mechanism, p, x))
+            .collect();
+        let range = periodic_range(angles, &keys, |a| {
+            reading
+                .at(a, |pose| dyad_transmission_signal(mechanism, p, pose))
+                .flatten()
+        });
+        let name = mechanism.name(p).to_string();
+        let group = Group::Loop(name.clone());
+        let of_loop = |f: Figure| f.in_group(group.clone());
+        figures.push(of_loop(
+            Figure::number(
+                "transmission_angle_min",
+                format!("transmission angle at {name}, least"),
+                Unit::Angle,
+                range.min.value,
+            )
+            .at(range.min.angle),
+        ));
+        figures.push(of_loop(
+            Figure::number(
+                "transmission_angle_max",
+                format!("transmission angle at {name}, largest"),
+                Unit::Angle,
+                range.max.value,
+            )
+            .at(range.max.angle),
+        ));
+        let (clearance, at) = toggle_clearance(&range);
+        figures.push(of_loop(
+            Figure::number(
+                "toggle_clearance",
+                format!("toggle clearance at {name}"),
+                Unit::Angle,
+                clearance,
+            )
+            .at(at),
+        ));
+        if let Some((lengths, _)) = crank_loop(mechanism, p) {
+            let class = GrashofTerms::new(lengths[0], lengths[1], lengths[2], lengths[3]).class();
+            grashof.get_or_insert(class);
+            figures.push(of_loop(Figure::text(
+                "grashof",
+                format!("Grashof class of the loop closed at {name}"),
+                class.name(),
+            )));
+        }
+        extremes = Some(match extremes {
+            None => range,
+            Some(mut e) => {
+                if range.min.value < e.min.value {
+                    e.min = range.min;
+                }
+                if range.max.value > e.max.value {
+                    e.max = range.max;
+                }
+                e
+            }
+        });
+    }
+    if let Some(e) = extremes {
+        figures.push(
+            Figure::number(
+                "transmission_angle_min",
+                "transmission angle, least over every loop",
+                Unit::Angle,
+                e.min.value,
+            )
+            .at(e.min.angle),
+        );
+        figures.push(
+            Figure::number(
+                "transmission_angle_max",
+                "transmission angle, largest over every loop",
+                Unit::Angle,
+                e.max.value,
+            )
+            .at(e.max.angle),
+        );
+    }
+    if let Some(class) = grashof {
+        figures.push(Figure::text(
+            "grashof",
+            "Grashof class (of the first crank loop)",
+            class.name(),
+        ));
+    }
+}
+
+/// A loop's closest approach to a toggle over the turn: how far its transmission angle stays
+/// from 0 or pi (radians), and the crank angle where it comes closest.
+pub fn toggle_clearance(range: &Range) -> (f64, f64) {
+    let (low, high) = (&range.min, &range.max);
+    if low.value <= PI - high.value {
+        (low.value, low.angle)
+    } else {
+        (PI - high.value, high.angle)
+    }
+}
+
+/// Every dyad closed between a crank pin and a ground point makes a four-bar loop with the
+/// crank: samples that all close can still miss a gap between them when that four-bar's crank
+/// cannot turn fully, or passes a change point. The first such loop, as an error.
+fn crank_loops_turn_fully(mechanism: &Mechanism) -> Result<(), AnalysisError> {
+    use crate::linkage::Placement::{Crank, Fixed};
+    for p in dyads(mechanism) {
+        let Some(([radius, pin_link, ground_link, ground_length], pin)) = crank_loop(mechanism, p)
+        else {
+            continue;
+        };
+        let terms = GrashofTerms::new(radius, pin_link, ground_link, ground_length);
+        let class = terms.class();
+        let (pin_name, dyad) = (
+            mechanism.name(pin).to_string(),
+            mechanism.name(p).to_string(),
+        );
+        if class == GrashofClass::ChangePoint {
+            let (
+                Crank {
+                    pivot,
+                    ratio,
+                    phase,
+                    ..
+                },
+                crate::linkage::Placement::Dyad { first, second, .. },
+            ) = (mechanism.placement(pin), mechanism.placement(p))
+            else {
+                continue;
+            };
+            let ground = if first == &pin { *second } else { *first };
+            let (Fixed(pivot_at), Fixed(ground_at)) =
+                (mechanism.placement(*pivot), mechanism.placement(ground))
+            else {
+                continue;
+            };
+            // The dyad's links fall in line when the pin is farthest from the ground point or
+            // nearest to it, whichever distance equals their sum or difference.
+            let far = ground_length + radius;
+            let near = (ground_length - radius).abs();
+            let collinear = [pin_link + ground_link, (pin_link - ground_link).abs()];
+            let gap = |d: f64| {
+                collinear
+                    .iter()
+                    .map(|c| (c - d).abs())
+                    .fold(f64::MAX, f64::min)
+            };
+            let away = angle_of(&(pivot_at - ground_at));
+            let direction = if gap(far) <= gap(near) {
+                away
+            } else {
+                away + PI
+            };
+            let crank_angle = ((direction - phase) / ratio).rem_euclid(TAU / ratio.abs());
+            return Err(AnalysisError::ChangePoint {
+                pin: pin_name,
+                dyad,
+                crank_angle_deg: crank_angle.to_degrees(),
+            });
+        }
+        if !class.input_turns_fully() {
+            return Err(AnalysisError::CrankCannotTurn {
+                pin: pin_name,
+                dyad,
+                class,
+            });
+        }
+    }
+    Ok(())
+}

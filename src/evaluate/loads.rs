@@ -1,20 +1,52 @@
 //! The loads of an evaluated design, when its problem describes a wing and a flight
-//! condition: the motion of every link that carries the wing as the linkage makes it (angle,
-//! rate and acceleration from the velocity solution, sampled over one crank turn; a folding
-//! wing's outer panel also with the motion of its hinge), the blade-element loads on each, the
-//! crank torque that drives every wing through the linkage by virtual work, and the wing-root
-//! spring sized for that torque curve.
+//! condition: the motion of every panel of the wing as the linkage makes it (angle, rate and
+//! acceleration from the sampled cycle's velocity solution; a hinged panel also with the
+//! motion of its hinge), the blade-element loads on each, the crank torque that drives every
+//! wing through the linkage by virtual work, the wing-root spring sized for that torque curve,
+//! and the figures of all that.
 
-use super::Detail;
 use crate::aero::{AeroLoads, BladeElement, Planform, RootMotion, Wing, WingMotion};
-use crate::analysis::extrema::Signal;
-use crate::analysis::signals::LineAngle;
+use crate::analysis::{Figure, Figures, Group};
 use crate::dynamics::spring::{size_spring, SpringDesign};
 use crate::dynamics::{crank_torque, CrankLoads, RootDrive, WingDrive};
-use crate::linkage::{CrankDrive, PointId, Pose, Vec2};
+use crate::linkage::{Signal, Vec2};
+use crate::model::{Flap, Model, PanelLength, Unit};
+use crate::motion::Motion;
 use crate::problem::LoadSpec;
+use serde::Serialize;
 use std::f64::consts::TAU;
 use std::ops::Range;
+
+/// Why the loads of a design cannot be found.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum LoadsError {
+    /// The root offset leaves nothing of the wing's first panel.
+    #[error("wing.root_offset_mm {offset_mm} mm reaches past the {panel} ({length_mm} mm)")]
+    OffsetPastPanel {
+        /// The offset, mm.
+        offset_mm: f64,
+        /// The panel.
+        panel: String,
+        /// Its length, mm.
+        length_mm: f64,
+    },
+    /// The membrane cannot be the planform.
+    #[error("the membrane does not reach outboard of the body")]
+    NoMembrane,
+    /// The motion was sampled without velocities.
+    #[error("the loads need the cycle's velocities")]
+    NoRates,
+    /// The blade-element model refuses the wing.
+    #[error("wing: {0}")]
+    Wing(#[from] crate::aero::AeroError),
+    /// The crank torque cannot be found.
+    #[error("{0}")]
+    Torque(#[from] crate::dynamics::DynamicsError),
+    /// The spring cannot be sized.
+    #[error("spring: {0}")]
+    Spring(#[from] crate::dynamics::spring::SpringError),
+}
 
 /// Spanwise stations taken from a membrane outline.
 const MEMBRANE_STATIONS: usize = 200;
@@ -35,15 +67,18 @@ pub struct Loads {
     pub crank: Option<CrankLoads>,
     /// The crank's loads with the spring, when the problem sizes one.
     pub spring: Option<SpringDesign>,
+    /// Motor turns per crank turn.
     pub gear_ratio: f64,
 }
 
 /// The loads on one panel of a wing.
 #[derive(Debug, Clone)]
 pub struct PanelLoads {
-    pub name: &'static str,
+    /// The panel's name.
+    pub name: String,
     /// Root to tip, m.
     pub length: f64,
+    /// Its loads, moments about its own axis.
     pub aero: AeroLoads,
 }
 
@@ -98,9 +133,218 @@ impl Loads {
     }
 }
 
+impl Loads {
+    /// The loads' figures: lift, thrust and aerodynamic power of every wing together, by model
+    /// term and (for a wing of several panels) by panel; the crank's power and torque, the
+    /// motor's, the spring's, with the spring's effect (missing where no crank drives the
+    /// wings or no spring is sized); the weight and body drag the flight asks for.
+    pub fn figures(&self, spec: &LoadSpec) -> Vec<Figure> {
+        let wings = self.wings as f64;
+        let mut figures = vec![
+            Figure::number(
+                "mean_lift",
+                "mean lift, every wing",
+                Unit::Force,
+                self.mean_lift(),
+            ),
+            Figure::number(
+                "peak_lift",
+                "peak lift, every wing",
+                Unit::Force,
+                self.peak_lift(),
+            ),
+            Figure::number(
+                "mean_thrust",
+                "mean thrust, every wing",
+                Unit::Force,
+                self.mean_thrust(),
+            ),
+        ];
+        let terms = [
+            ("translational", &self.aero.translational),
+            ("rotational", &self.aero.rotational),
+            ("added_mass", &self.aero.added_mass),
+        ];
+        type Pick = fn(&crate::aero::CycleMeans) -> f64;
+        let breakdowns: [(&str, &str, Unit, Pick); 3] = [
+            ("mean_lift", "mean lift", Unit::Force, |m| m.lift),
+            ("mean_thrust", "mean thrust", Unit::Force, |m| m.thrust),
+            (
+                "mean_aero_power",
+                "mean aerodynamic power",
+                Unit::Power,
+                |m| m.power,
+            ),
+        ];
+        for (key, label, unit, pick) in breakdowns {
+            let group = Group::Breakdown(format!("{key}_by_term"));
+            for (term, loads) in terms {
+                figures.push(
+                    Figure::number(
+                        term,
+                        format!("{label}, of which {}", term.replace('_', " ")),
+                        unit,
+                        wings * pick(&loads.mean),
+                    )
+                    .in_group(group.clone()),
+                );
+            }
+            if self.panels.len() > 1 {
+                let group = Group::Breakdown(format!("{key}_by_panel"));
+                for panel in &self.panels {
+                    figures.push(
+                        Figure::number(
+                            panel.name.clone(),
+                            format!("{label}, of which {}", panel.name.replace('_', " ")),
+                            unit,
+                            wings * pick(&panel.aero.total.mean),
+                        )
+                        .in_group(group.clone()),
+                    );
+                }
+            }
+        }
+        figures.push(Figure::number(
+            "mean_aero_power",
+            "mean aerodynamic power, every wing",
+            Unit::Power,
+            wings * self.aero.total.mean.power,
+        ));
+        let powers = self.mean_powers();
+        let rms = self
+            .torque()
+            .map(|t| (t.iter().map(|v| v * v).sum::<f64>() / t.len().max(1) as f64).sqrt());
+        let unsprung = self.spring.as_ref().and(self.crank.as_ref());
+        let optional: [(&str, &str, Unit, Option<f64>); 11] = [
+            (
+                "mean_crank_power",
+                "mean crank power (perfect elastic storage)",
+                Unit::Power,
+                powers.map(|p| p.0),
+            ),
+            (
+                "mean_positive_crank_power",
+                "mean positive crank power (no storage)",
+                Unit::Power,
+                powers.map(|p| p.1),
+            ),
+            (
+                "peak_crank_torque",
+                "peak crank torque",
+                Unit::Torque,
+                self.peak_torque(),
+            ),
+            ("rms_crank_torque", "RMS crank torque", Unit::Torque, rms),
+            (
+                "motor_speed",
+                "motor speed",
+                Unit::Speed,
+                self.crank.as_ref().map(|c| c.crank_speed * self.gear_ratio),
+            ),
+            (
+                "peak_motor_torque",
+                "peak motor torque",
+                Unit::Torque,
+                self.peak_torque().map(|t| t / self.gear_ratio),
+            ),
+            (
+                "spring_stiffness",
+                "spring stiffness",
+                Unit::Stiffness,
+                self.spring.as_ref().map(|s| s.stiffness),
+            ),
+            (
+                "spring_rest_angle",
+                "spring rest angle",
+                Unit::Angle,
+                self.spring.as_ref().map(|s| s.rest_angle),
+            ),
+            (
+                "peak_crank_torque_without_spring",
+                "peak crank torque without the spring",
+                Unit::Torque,
+                unsprung.map(|c| c.peak_torque()),
+            ),
+            (
+                "mean_positive_crank_power_without_spring",
+                "mean positive crank power without the spring",
+                Unit::Power,
+                unsprung.map(|c| c.mean_positive_power()),
+            ),
+            (
+                "flapping_frequency",
+                "flapping frequency",
+                Unit::Frequency,
+                Some(self.motion.frequency),
+            ),
+        ];
+        for (key, label, unit, value) in optional {
+            let figure = Figure::number(key, label, unit, value.unwrap_or(0.0));
+            figures.push(if value.is_some() {
+                figure
+            } else {
+                figure.missing()
+            });
+        }
+        figures.push(Figure::number(
+            "weight",
+            "flying weight",
+            Unit::Force,
+            spec.weight,
+        ));
+        figures.push(Figure::number(
+            "body_drag",
+            "body drag at the flight speed",
+            Unit::Force,
+            spec.body_drag,
+        ));
+        figures
+    }
+
+    /// The loads at each sample of the cycle, every wing together (the moment about one
+    /// wing's root, positive in +flap), as JSON.
+    pub fn cycle_json(&self) -> serde_json::Value {
+        let t = &self.aero.total;
+        let wings = self.wings as f64;
+        let n = t.lift.len().max(1) as f64;
+        let all = |v: &[f64]| v.iter().map(|x| wings * x).collect::<Vec<_>>();
+        let cycle = LoadCycle {
+            crank_angle_deg: (0..t.lift.len()).map(|k| 360.0 * k as f64 / n).collect(),
+            flap_angle_deg: self.motion.angle.iter().map(|a| a.to_degrees()).collect(),
+            lift_n: all(&t.lift),
+            thrust_n: all(&t.thrust),
+            drag_n: all(&t.drag),
+            root_moment_nm: t.moment.clone(),
+            aero_power_w: all(&t.power),
+            crank_torque_nm: self.torque().map(<[f64]>::to_vec),
+        };
+        serde_json::to_value(cycle).unwrap_or(serde_json::Value::Null)
+    }
+}
+
+/// The loads at each sampled crank angle.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+struct LoadCycle {
+    crank_angle_deg: Vec<f64>,
+    flap_angle_deg: Vec<f64>,
+    #[serde(rename = "lift_N")]
+    lift_n: Vec<f64>,
+    #[serde(rename = "thrust_N")]
+    thrust_n: Vec<f64>,
+    #[serde(rename = "drag_N")]
+    drag_n: Vec<f64>,
+    #[serde(rename = "root_moment_Nm")]
+    root_moment_nm: Vec<f64>,
+    #[serde(rename = "aero_power_W")]
+    aero_power_w: Vec<f64>,
+    /// With the spring when there is one; absent where no crank drives the wings.
+    #[serde(rename = "crank_torque_Nm")]
+    crank_torque_nm: Option<Vec<f64>>,
+}
+
 /// One rigid part of a wing as the linkage moves it, sampled at the crank angles of one turn.
-struct Panel {
-    name: &'static str,
+struct PanelMotion {
+    name: String,
     /// The panel's angle (per radian of crank angle).
     signals: Vec<Signal>,
     /// Where the panel lies along the wing's span (0 at the wing root) and the distance of
@@ -112,135 +356,110 @@ struct Panel {
     hinge: Option<[Vec<[f64; 2]>; 3]>,
 }
 
-/// The panels of the design's wing, and whether the linkage drives them (`false`: prescribed
-/// flapping). The wing's span, when the linkage sets it, is returned too.
+/// The motion of every panel of the model's wing over the sampled cycle, root to tip: the
+/// first turns about the flap axis (its line's first point), each hinged one about the first
+/// point of its line, which moves. Returns the panels, whether the linkage drives them (else
+/// the beat is prescribed) and the span the linkage sets, when it does.
 fn panels(
-    detail: &Detail,
+    model: &Model,
+    motion: &Motion,
     wing: &Wing,
-    steps: usize,
-) -> Result<(Vec<Panel>, bool, Option<f64>), String> {
-    let angles = || (0..steps).map(|k| TAU * k as f64 / steps as f64);
-    let mut pose = Pose::default();
-    let mut poses = |mechanism: &crate::linkage::Mechanism| -> Result<Vec<Pose>, String> {
-        angles()
-            .map(|angle| {
-                mechanism
-                    .solve(CrankDrive::PER_RADIAN.at(angle), &mut pose)
-                    .map_err(|e| mechanism.describe(&e, angle))
-                    .map(|_| pose.clone())
-            })
-            .collect()
-    };
-    let whole = |signals: Vec<Signal>| Panel {
-        name: "wing",
-        signals,
-        span: 0.0..wing.length,
-        axis: -wing.root_offset,
-        hinge: None,
-    };
-    match detail {
-        Detail::FourBar(e) => {
-            let signals = poses(&e.linkage.mechanism)?
-                .iter()
-                .map(|p| e.linkage.flap_signal(p))
-                .collect();
-            Ok((vec![whole(signals)], true, None))
-        }
-        Detail::Linkage(e) => {
-            let line = e
-                .analysis
-                .wing
-                .map(|w| w.line)
-                .ok_or("loads need the linkage's wing line (mechanism.wing)")?;
-            let signals = poses(&e.mechanism)?
-                .iter()
-                .map(|p| line.signal(p))
-                .collect();
-            Ok((vec![whole(signals)], true, None))
-        }
-        Detail::BatWing(e) => {
-            // The beat theta = A sin(crank - phase) is prescribed.
-            let (amplitude, phase) = (e.wing.beat_amplitude, e.wing.crank_phase);
-            let signals = angles()
-                .map(|a| Signal {
-                    value: amplitude * (a - phase).sin(),
-                    rate: amplitude * (a - phase).cos(),
-                    curvature: -amplitude * (a - phase).sin(),
+) -> Result<(Vec<PanelMotion>, bool, Option<f64>), LoadsError> {
+    let poses: Vec<_> = (0..motion.steps())
+        .map(|k| motion.pose(k).ok_or(LoadsError::NoRates))
+        .collect::<Result<_, _>>()?;
+    let offset = wing.root_offset;
+    let axis_point = model.outputs.panels.first().and_then(|p| match p.flap {
+        Flap::Line(line) => Some(line.from),
+        _ => None,
+    });
+    let mut result = Vec::with_capacity(model.outputs.panels.len());
+    let mut start = 0.0;
+    let mut driven = true;
+    let mut linked = false;
+    for (i, panel) in model.outputs.panels.iter().enumerate() {
+        let signals: Vec<Signal> = poses
+            .iter()
+            .enumerate()
+            .map(|(k, pose)| {
+                panel.flap.signal(pose, motion.angle(k)).unwrap_or(Signal {
+                    value: 0.0,
+                    rate: 0.0,
+                    curvature: 0.0,
                 })
-                .collect();
-            Ok((vec![whole(signals)], false, None))
-        }
-        Detail::FoldWing(e) => {
-            // The right wing (the left mirrors it): the inner wing D-E turns about the body's
-            // flap axis at D, the outer wing E-H about the hinge E.
-            let side = e.linkage.sides[0];
-            let poses = poses(&e.linkage.mechanism)?;
-            let distance = |p: PointId, q: PointId| {
+            })
+            .collect();
+        driven &= matches!(panel.flap, Flap::Line(_));
+        let length = match (panel.length, panel.flap) {
+            (PanelLength::Line, Flap::Line(line)) => {
+                linked = true;
                 let x = &poses[0].position;
-                (x[q.0] - x[p.0]).norm()
-            };
-            let (inner, outer) = (distance(side.d, side.e), distance(side.e, side.h));
-            let offset = wing.root_offset;
-            if offset >= inner {
-                return Err(format!(
-                    "wing.root_offset_mm {} mm reaches past the inner wing ({} mm)",
-                    offset * 1e3,
-                    inner * 1e3
-                ));
+                (x[line.to.0] - x[line.from.0]).norm()
             }
-            let hinge = inner - offset;
-            let line = |from: PointId, to: PointId| {
-                let reference = LineAngle::at(from, to, &poses[0].position);
-                poses.iter().map(|p| reference.signal(p)).collect()
+            _ => wing.length,
+        };
+        let (span, axis) = if i == 0 {
+            if panel.length == PanelLength::Line && offset >= length {
+                return Err(LoadsError::OffsetPastPanel {
+                    offset_mm: offset * 1e3,
+                    panel: panel.name.replace('_', " "),
+                    length_mm: length * 1e3,
+                });
+            }
+            let end = if panel.length == PanelLength::Line {
+                length - offset
+            } else {
+                length
             };
-            let (d, e) = (side.d, side.e);
-            let track = |of: &dyn Fn(&Pose) -> Vec2| -> Vec<[f64; 2]> {
-                poses.iter().map(of).map(|v| [v.x, v.y]).collect()
-            };
-            let hinge_track = [
-                track(&|p| p.position[e.0] - p.position[d.0]),
-                track(&|p| p.velocity[e.0]),
-                track(&|p| p.acceleration[e.0]),
-            ];
-            Ok((
-                vec![
-                    Panel {
-                        name: "inner_wing",
-                        signals: line(side.d, side.e),
-                        span: 0.0..hinge,
-                        axis: -offset,
-                        hinge: None,
-                    },
-                    Panel {
-                        name: "outer_wing",
-                        signals: line(side.e, side.h),
-                        span: hinge..hinge + outer,
-                        axis: hinge,
-                        hinge: Some(hinge_track),
-                    },
-                ],
-                true,
-                Some(hinge + outer),
-            ))
-        }
+            (0.0..end, -offset)
+        } else {
+            (start..start + length, start)
+        };
+        let hinge = match (panel.hinged, panel.flap, axis_point) {
+            (true, Flap::Line(line), Some(root)) => {
+                let (d, e) = (root.0, line.from.0);
+                let track = |of: &dyn Fn(&crate::linkage::Pose) -> Vec2| -> Vec<[f64; 2]> {
+                    poses.iter().map(of).map(|v| [v.x, v.y]).collect()
+                };
+                Some([
+                    track(&|p| p.position[e] - p.position[d]),
+                    track(&|p| p.velocity[e]),
+                    track(&|p| p.acceleration[e]),
+                ])
+            }
+            _ => None,
+        };
+        start = span.end;
+        result.push(PanelMotion {
+            name: panel.name.clone(),
+            signals,
+            span,
+            axis,
+            hinge,
+        });
     }
+    Ok((result, driven, linked.then_some(start)))
 }
 
-/// The chord along the span of the bat wing's membrane at mid-downstroke: stations from the
+/// The chord along the span of the model's membrane at mid-downstroke (its first membrane
+/// area, at the crank angle of figure `crank_angle_mid_downstroke`, else 0): stations from the
 /// body's side line x = 0 to the span, the chord at each the height of the outline there.
-fn membrane_planform(detail: &Detail) -> Result<(f64, Planform), String> {
-    let Detail::BatWing(e) = detail else {
-        return Err("a membrane planform needs a bat wing".into());
-    };
-    let m = &e.linkage.mechanism;
+fn membrane_planform(model: &Model, figures: &Figures) -> Result<(f64, Planform), LoadsError> {
+    let outline = model
+        .outputs
+        .areas
+        .iter()
+        .find(|a| a.membrane)
+        .ok_or(LoadsError::NoMembrane)?;
+    let m = &model.mechanism;
     let mut position = vec![Vec2::zeros(); m.point_count()];
-    let crank = e.analysis.mid_downstroke.crank_angle;
+    let crank = figures.si("crank_angle_mid_downstroke").unwrap_or(0.0);
     m.solve_positions(crank, &mut position)
-        .map_err(|err| m.describe(&err, crank))?;
-    let ring: Vec<Vec2> = e.linkage.outline.iter().map(|p| position[p.0]).collect();
+        .map_err(|_| LoadsError::NoMembrane)?;
+    let ring: Vec<Vec2> = outline.outline.iter().map(|p| position[p.0]).collect();
     let span = ring.iter().fold(0.0f64, |s, p| s.max(p.x));
     if span <= 0.0 {
-        return Err("the membrane does not reach outboard of the body".into());
+        return Err(LoadsError::NoMembrane);
     }
     let chord_at = |x: f64| {
         let mut ys: Vec<f64> = Vec::new();
@@ -284,26 +503,27 @@ fn fundamental_phase(samples: &[f64]) -> f64 {
     cosine.atan2(sine)
 }
 
-/// The loads of one evaluated design at the crank frequency `frequency_hz`, sampled at
-/// `steps` crank angles.
+/// The loads of one evaluated design over its sampled cycle (which must carry velocities);
+/// `figures` are its analysis's (the membrane planform is taken at mid-downstroke).
 pub fn loads(
-    detail: &Detail,
+    model: &Model,
+    motion: &Motion,
+    figures: &Figures,
     spec: &LoadSpec,
-    frequency_hz: f64,
-    steps: usize,
-) -> Result<Loads, String> {
+) -> Result<Loads, LoadsError> {
+    let frequency_hz = motion.frequency_hz();
     let mut wing = spec.wing.clone();
     if spec.membrane {
-        let (span, planform) = membrane_planform(detail)?;
+        let (span, planform) = membrane_planform(model, figures)?;
         wing.length = span;
         wing.planform = planform;
     }
-    let (panels, driven, span) = panels(detail, &wing, steps)?;
+    let (panels, driven, span) = panels(model, motion, &wing)?;
     if let Some(span) = span {
         wing.length = span;
     }
     let omega = TAU * frequency_hz;
-    let motion_of = |panel: &Panel| WingMotion {
+    let motion_of = |panel: &PanelMotion| WingMotion {
         frequency: frequency_hz,
         angle: panel.signals.iter().map(|s| s.value).collect(),
         rate: panel.signals.iter().map(|s| s.rate * omega).collect(),
@@ -331,18 +551,15 @@ pub fn loads(
         let length = panel.span.end - panel.span.start;
         // The strips are shared out along the span.
         let strips = ((spec.strips as f64 * length / wing.length).round() as usize).max(1);
-        let model = BladeElement::panel(
+        let blades = BladeElement::panel(
             &wing,
             panel.span.clone(),
             panel.axis,
             strips,
             spec.model,
             spec.aero_terms,
-        )
-        .map_err(|e| format!("wing: {e}"))?;
-        let aero = model
-            .loads(motion, &spec.flow)
-            .map_err(|e| format!("wing: {e}"))?;
+        )?;
+        let aero = blades.loads(motion, &spec.flow)?;
         let mass = wing.mass_properties(panel.span.clone(), panel.axis);
         let mut drive =
             WingDrive::from_signals(&panel.signals, omega, mass.inertia, mass.first_moment);
@@ -359,7 +576,7 @@ pub fn loads(
             });
         drives.push(drive);
         panel_loads.push(PanelLoads {
-            name: panel.name,
+            name: panel.name.clone(),
             length,
             aero,
         });
@@ -374,12 +591,9 @@ pub fn loads(
     );
     let (crank, spring) = if driven {
         let drives: Vec<WingDrive> = (0..spec.wings).flat_map(|_| drives.clone()).collect();
-        let crank = crank_torque(&drives, omega, spec.drive_terms).map_err(|e| e.to_string())?;
+        let crank = crank_torque(&drives, omega, spec.drive_terms)?;
         let spring = match &spec.spring {
-            Some((bounds, objective)) => Some(
-                size_spring(&drives, &crank, bounds, *objective)
-                    .map_err(|e| format!("spring: {e}"))?,
-            ),
+            Some((bounds, objective)) => Some(size_spring(&drives, &crank, bounds, *objective)?),
             None => None,
         };
         (Some(crank), spring)

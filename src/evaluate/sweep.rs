@@ -3,6 +3,7 @@
 //! one-at-a-time sweep of seed 000, section 5).
 
 use super::{evaluate_with_loads, EvaluationError};
+use crate::analysis::Shapes;
 use crate::problem::{MechanismSpec, Problem, SweepSpec};
 use serde::Serialize;
 
@@ -43,7 +44,7 @@ pub fn sweep(
                 "angle_of_attack_deg" => loads.flow.angle_of_attack = value.to_radians(),
                 _ => settings.frequency_hz = value,
             }
-            let e = evaluate_with_loads(spec, &[], &settings, Some(&loads))?;
+            let e = evaluate_with_loads(spec, &[], &settings, Some(&loads), Shapes::None)?;
             let l = e.loads.as_ref().expect("loads were asked for");
             points.push(SweepPoint {
                 parameter,

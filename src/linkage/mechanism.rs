@@ -53,9 +53,33 @@ pub struct Link {
 /// Crank angle, speed and acceleration (rad, rad/s, rad/s^2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CrankState {
+    /// rad.
     pub angle: f64,
+    /// rad/s.
     pub speed: f64,
+    /// rad/s².
     pub acceleration: f64,
+}
+
+impl CrankState {
+    /// At `angle`, turning at 1 rad/s: every velocity is then a derivative with respect to
+    /// crank angle (per radian), every acceleration a second derivative.
+    pub fn per_radian(angle: f64) -> Self {
+        CrankState {
+            angle,
+            speed: 1.0,
+            acceleration: 0.0,
+        }
+    }
+
+    /// At `angle`, turning steadily at `speed` rad/s.
+    pub fn steady(angle: f64, speed: f64) -> Self {
+        CrankState {
+            angle,
+            speed,
+            acceleration: 0.0,
+        }
+    }
 }
 
 /// Positions, velocities and accelerations of every point at one crank state.
@@ -129,36 +153,24 @@ impl Mechanism {
         &self.gears
     }
 
-    /// A one-line description of an assembly error, naming the point and the crank angle.
-    pub fn describe(&self, error: &AssemblyError, crank_angle: f64) -> String {
-        let at = format!("crank angle {:.2} deg", crank_angle.to_degrees());
-        let name = self.name(error.point);
-        match error.failure {
-            AssemblyFailure::Unreachable(DyadFailure::TooFar { distance, reach }) => format!(
-                "point {name} cannot be assembled at {at}: its links reach {:.3} mm but the joints are {:.3} mm apart",
-                reach * 1e3,
-                distance * 1e3
-            ),
-            AssemblyFailure::Unreachable(DyadFailure::TooClose { distance, minimum }) => format!(
-                "point {name} cannot be assembled at {at}: its joints are {:.3} mm apart, closer than the {:.3} mm its links allow",
-                distance * 1e3,
-                minimum * 1e3
-            ),
-            AssemblyFailure::Toggle => format!("point {name} is at a toggle position at {at}"),
+    /// An assembly error at `crank_angle` as an error naming the point.
+    pub fn unassembled(&self, error: &AssemblyError, crank_angle: f64) -> Unassembled {
+        Unassembled {
+            point: self.name(error.point).to_string(),
+            crank_angle,
+            failure: error.failure,
+            lock: None,
         }
     }
 
-    /// A one-line description of where a sweep stopped: the lock position and the link that
-    /// cannot reach past it when one was bracketed, else the failing sample.
-    pub fn describe_lock(&self, lock: &Lock) -> String {
-        match lock.onset {
-            Some((onset, error)) => format!(
-                "point {} locks at crank angle {:.4} deg and the crank cannot turn past it ({})",
-                self.name(error.point),
-                onset.to_degrees(),
-                self.describe(&lock.error, lock.sample_angle)
-            ),
-            None => self.describe(&lock.error, lock.sample_angle),
+    /// Where a sweep stopped, as an error: the failing sample, and the lock position with the
+    /// point that cannot reach past it when one was bracketed.
+    pub fn lock_error(&self, lock: &Lock) -> Unassembled {
+        Unassembled {
+            lock: lock
+                .onset
+                .map(|(onset, error)| (onset, self.name(error.point).to_string())),
+            ..self.unassembled(&lock.error, lock.sample_angle)
         }
     }
 
@@ -213,7 +225,42 @@ impl Mechanism {
         pose.position.resize(n, Vec2::zeros());
         pose.velocity.resize(n, Vec2::zeros());
         self.solve_positions(crank.angle, &mut pose.position)?;
-        let (x, v) = (&pose.position, &mut pose.velocity);
+        self.velocities(crank, &pose.position, &mut pose.velocity)
+    }
+
+    /// Positions, velocities and accelerations of every point at one crank state.
+    pub fn solve(&self, crank: CrankState, pose: &mut Pose) -> Result<(), AssemblyError> {
+        self.solve_velocities(crank, pose)?;
+        pose.acceleration.resize(self.point_count(), Vec2::zeros());
+        self.accelerations(
+            crank,
+            &pose.position,
+            &pose.velocity,
+            &mut pose.acceleration,
+        )
+    }
+
+    /// Velocities and accelerations of every point at one crank state, from positions already
+    /// solved there (`position`, as [`Mechanism::solve_positions`] or a sweep gives them).
+    pub fn solve_rates(
+        &self,
+        crank: CrankState,
+        position: &[Vec2],
+        velocity: &mut [Vec2],
+        acceleration: &mut [Vec2],
+    ) -> Result<(), AssemblyError> {
+        self.velocities(crank, position, velocity)?;
+        self.accelerations(crank, position, velocity, acceleration)
+    }
+
+    /// Velocities from positions, in solving order (each dyad's two differentiated length
+    /// equations share one 2 x 2 matrix).
+    fn velocities(
+        &self,
+        crank: CrankState,
+        x: &[Vec2],
+        v: &mut [Vec2],
+    ) -> Result<(), AssemblyError> {
         for (i, placement) in self.placements.iter().enumerate() {
             v[i] = match *placement {
                 Placement::Fixed(_) => Vec2::zeros(),
@@ -238,11 +285,14 @@ impl Mechanism {
         Ok(())
     }
 
-    /// Positions, velocities and accelerations of every point at one crank state.
-    pub fn solve(&self, crank: CrankState, pose: &mut Pose) -> Result<(), AssemblyError> {
-        self.solve_velocities(crank, pose)?;
-        pose.acceleration.resize(self.point_count(), Vec2::zeros());
-        let (x, v, a) = (&pose.position, &pose.velocity, &mut pose.acceleration);
+    /// Accelerations from positions and velocities, in solving order.
+    fn accelerations(
+        &self,
+        crank: CrankState,
+        x: &[Vec2],
+        v: &[Vec2],
+        a: &mut [Vec2],
+    ) -> Result<(), AssemblyError> {
         for (i, placement) in self.placements.iter().enumerate() {
             a[i] = match *placement {
                 Placement::Fixed(_) => Vec2::zeros(),
@@ -739,6 +789,61 @@ fn base_length(placements: &[Placement], origin: PointId, toward: PointId) -> Op
     }
     .filter(|l| *l > 0.0)
 }
+
+/// A mechanism that cannot be placed: which point, at which crank angle and why; with, when a
+/// sweep bracketed it, the lock position the crank cannot turn past and the point that locks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Unassembled {
+    /// The point that cannot be placed.
+    pub point: String,
+    /// The crank angle tried, radians.
+    pub crank_angle: f64,
+    /// Why.
+    pub failure: AssemblyFailure,
+    /// The last crank angle that assembles (radians) and the point that locks there.
+    pub lock: Option<(f64, String)>,
+}
+
+impl fmt::Display for Unassembled {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some((onset, point)) = &self.lock {
+            write!(
+                f,
+                "point {point} locks at crank angle {:.4} deg and the crank cannot turn past it (",
+                onset.to_degrees()
+            )?;
+        }
+        let (name, at) = (&self.point, self.crank_angle.to_degrees());
+        match self.failure {
+            AssemblyFailure::Unreachable(DyadFailure::TooFar { distance, reach }) => write!(
+                f,
+                "point {name} cannot be assembled at crank angle {at:.2} deg: its links reach \
+                 {:.3} mm but the joints are {:.3} mm apart",
+                reach * 1e3,
+                distance * 1e3
+            ),
+            AssemblyFailure::Unreachable(DyadFailure::TooClose { distance, minimum }) => write!(
+                f,
+                "point {name} cannot be assembled at crank angle {at:.2} deg: its joints are \
+                 {:.3} mm apart, closer than the {:.3} mm its links allow",
+                distance * 1e3,
+                minimum * 1e3
+            ),
+            AssemblyFailure::Toggle => {
+                write!(
+                    f,
+                    "point {name} is at a toggle position at crank angle {at:.2} deg"
+                )
+            }
+        }?;
+        if self.lock.is_some() {
+            f.write_str(")")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for Unassembled {}
 
 impl fmt::Display for AssemblyError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

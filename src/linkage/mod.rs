@@ -1,19 +1,22 @@
 //! Planar one-degree-of-freedom linkages: a crank at a ground pivot followed by RRR dyads and
-//! rigid points, solved in closed form, in order (one circle-circle intersection per dyad).
+//! rigid points, solved in closed form, in order (one circle-circle intersection per dyad),
+//! with velocities and accelerations, and the named signals read off a solved pose.
 //!
-//! [`Mechanism`] is the one solver; [`fourbar::FourBar`] is an instance of it. [`Cycle`]
-//! samples a mechanism over a full crank turn.
+//! [`Mechanism`] is the one solver; [`fourbar::FourBar`] builds an instance of it. This module
+//! imports nothing else of the crate.
 
-pub mod bat_wing;
-pub mod cycle;
 pub mod dyad;
-pub mod fold_wing;
 pub mod fourbar;
 pub mod mechanism;
+pub mod mobility;
+pub mod signals;
 
-pub use cycle::{CrankDrive, Cycle};
 pub use dyad::Branch;
-pub use mechanism::{AssemblyError, Lock, Mechanism, MechanismBuilder, Placement, PointId, Pose};
+pub use mechanism::{
+    AssemblyError, CrankState, DefinitionError, Link, Lock, Mechanism, MechanismBuilder, Placement,
+    PointId, Pose, Unassembled,
+};
+pub use signals::{LineAngle, RelativeAngle, Signal};
 
 /// Planar vector, metres (or metres per second, per second squared).
 pub type Vec2 = nalgebra::Vector2<f64>;

@@ -3,6 +3,7 @@
 //! also records every evaluation, so the best feasible design seen by any optimiser is kept.
 
 use super::space::SearchSpace;
+use crate::analysis::Shapes;
 use crate::evaluate::{assembly_slack_mm, evaluate_with_loads, Evaluation};
 use crate::problem::{Objective, Problem};
 use argmin::core::{CostFunction, Error};
@@ -45,6 +46,8 @@ pub struct Merit<'a> {
     /// Told of the search's progress every [`PROGRESS_EVERY`] evaluations and at each new
     /// best feasible design.
     pub progress: Option<&'a dyn Fn(&Progress)>,
+    /// The traced paths whose shapes the constraints read (none, or the first).
+    shapes: Shapes,
 }
 
 /// How far a search has come.
@@ -67,6 +70,11 @@ impl<'a> Merit<'a> {
             evaluations: Rc::new(Cell::new(0)),
             record: RefCell::new(Record::default()),
             progress: None,
+            shapes: if problem.constraints.iter().any(|c| c.reads_path_shape()) {
+                Shapes::First
+            } else {
+                Shapes::None
+            },
         }
     }
 
@@ -78,13 +86,23 @@ impl<'a> Merit<'a> {
 
     /// Evaluate the design at `unit` (clamped into the box) without recording it.
     pub fn design(&self, unit: &[f64]) -> Result<Evaluation, crate::evaluate::EvaluationError> {
-        let spec = self
-            .space
-            .spec(&self.problem.mechanism, &self.space.clamp(unit));
-        let settings = self
-            .space
-            .settings(&self.problem.analysis, &self.space.clamp(unit));
-        self.evaluate(&spec, &settings)
+        self.design_with(unit, self.shapes)
+    }
+
+    /// [`Merit::design`] with every traced path's shape: the design a report shows.
+    pub fn shown(&self, unit: &[f64]) -> Result<Evaluation, crate::evaluate::EvaluationError> {
+        self.design_with(unit, Shapes::All)
+    }
+
+    fn design_with(
+        &self,
+        unit: &[f64],
+        shapes: Shapes,
+    ) -> Result<Evaluation, crate::evaluate::EvaluationError> {
+        let inside = self.space.clamp(unit);
+        let spec = self.space.spec(&self.problem.mechanism, &inside);
+        let settings = self.space.settings(&self.problem.analysis, &inside);
+        self.evaluate(&spec, &settings, shapes)
     }
 
     /// One design at one sampling (frequency), under the problem's constraints and loads.
@@ -92,12 +110,14 @@ impl<'a> Merit<'a> {
         &self,
         spec: &crate::problem::MechanismSpec,
         settings: &crate::problem::AnalysisSettings,
+        shapes: Shapes,
     ) -> Result<Evaluation, crate::evaluate::EvaluationError> {
         evaluate_with_loads(
             spec,
             &self.problem.constraints,
             settings,
             self.problem.loads.as_ref(),
+            shapes,
         )
     }
 
@@ -114,30 +134,33 @@ impl<'a> Merit<'a> {
         let inside = self.space.clamp(unit);
         let outside: f64 = unit.iter().zip(&inside).map(|(u, c)| (u - c).abs()).sum();
         let spec = self.space.spec(&self.problem.mechanism, &inside);
-        let (trial, evaluation) =
-            match self.evaluate(&spec, &self.space.settings(&self.problem.analysis, &inside)) {
-                Ok(ev) => {
-                    let objective = ev.objective(self.objective);
-                    let violation: f64 = ev.margins.iter().map(|m| (-m.margin).max(0.0)).sum();
-                    let trial = Trial {
-                        unit: inside,
-                        merit: self.sense() * objective + PENALTY * (violation + outside),
-                        objective: Some(objective),
-                        feasible: ev.feasible(),
-                    };
-                    (trial, Some(ev))
-                }
-                Err(_) => {
-                    let slack = assembly_slack_mm(&spec, self.problem.analysis.steps);
-                    let trial = Trial {
-                        unit: inside,
-                        merit: UNASSEMBLED + PENALTY * ((-slack).max(0.0) + outside),
-                        objective: None,
-                        feasible: false,
-                    };
-                    (trial, None)
-                }
-            };
+        let (trial, evaluation) = match self.evaluate(
+            &spec,
+            &self.space.settings(&self.problem.analysis, &inside),
+            self.shapes,
+        ) {
+            Ok(ev) => {
+                let objective = ev.objective(self.objective);
+                let violation: f64 = ev.margins.iter().map(|m| (-m.margin).max(0.0)).sum();
+                let trial = Trial {
+                    unit: inside,
+                    merit: self.sense() * objective + PENALTY * (violation + outside),
+                    objective: Some(objective),
+                    feasible: ev.feasible(),
+                };
+                (trial, Some(ev))
+            }
+            Err(_) => {
+                let slack = assembly_slack_mm(&spec, self.problem.analysis.steps);
+                let trial = Trial {
+                    unit: inside,
+                    merit: UNASSEMBLED + PENALTY * ((-slack).max(0.0) + outside),
+                    objective: None,
+                    feasible: false,
+                };
+                (trial, None)
+            }
+        };
         self.remember(&trial, n);
         (trial, evaluation)
     }

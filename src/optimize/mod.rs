@@ -117,8 +117,7 @@ impl SynthesisOutcome {
 fn synthesised(
     problem: &Problem,
 ) -> Result<(Cow<'_, Problem>, Option<SynthesisOutcome>), StudyError> {
-    let (Some(spec), MechanismSpec::FourBar(four_bar)) = (&problem.synthesis, &problem.mechanism)
-    else {
+    let (Some(spec), Some(four_bar)) = (&problem.synthesis, problem.mechanism.four_bar()) else {
         return Ok((Cow::Borrowed(problem), None));
     };
     let outcome = SynthesisOutcome::of(spec).map_err(StudyError::Synthesis)?;
@@ -291,7 +290,7 @@ fn search(
     let best = landing::land(&search.merit);
     let merit = &search.merit;
     let record = merit.record.borrow();
-    let evaluation = merit.design(&best.unit).unwrap_or_else(|_| nominal.clone());
+    let evaluation = merit.shown(&best.unit).unwrap_or_else(|_| nominal.clone());
     let history = search.history.borrow().clone();
     let values = space.values(&best.unit);
     let variables = space

@@ -9,6 +9,7 @@ use crate::aero::{
 };
 use crate::dynamics::spring::{bounds_status, SpringBounds, SpringObjective};
 use crate::dynamics::Terms as DriveTerms;
+use crate::model::{Model, PanelLength};
 use clarabel::solver::SolverStatus;
 use serde::{Deserialize, Serialize};
 
@@ -229,30 +230,44 @@ fn finite(at: &str, value: f64) -> Result<f64, FieldError> {
     }
 }
 
-/// Validate the three sections together and convert them to SI. `kind` is the mechanism's.
+/// Validate the three sections together, against the `model` of the `kind` mechanism whose
+/// wing they describe, and convert them to SI.
 pub fn load_spec(
     wing: &WingSpec,
     flight: &FlightSpec,
     spring: Option<&SpringSpec>,
+    model: &Model,
     kind: &str,
 ) -> Result<LoadSpec, FieldError> {
     let (mm, deg) = (1e-3, f64::to_radians);
+    let panels = &model.outputs.panels;
+    if panels.is_empty() {
+        let hint = model
+            .outputs
+            .panels_hint
+            .unwrap_or("a wing the linkage flaps");
+        return Err(field("wing", format!("loads need {hint}")));
+    }
     let membrane = wing.planform == PlanformKind::Membrane;
-    if membrane && kind != "bat_wing" {
+    if membrane && !model.outputs.areas.iter().any(|a| a.membrane) {
         return Err(field(
             "wing.planform",
-            format!("a membrane planform needs a bat_wing mechanism, not {kind}"),
+            format!("a membrane planform needs a mechanism with a membrane outline (a bat_wing), not {kind}"),
         ));
     }
-    // A folding wing's span is its inner and outer wing's, set by the linkage.
-    let folds = kind == "fold_wing";
-    let length = match (wing.length_mm, membrane || folds) {
-        (Some(_), _) if folds => {
+    // A wing whose panels' lengths are their links' has its span set by the linkage.
+    let linked = panels.iter().any(|p| p.length == PanelLength::Line);
+    let length = match (wing.length_mm, membrane || linked) {
+        (Some(_), _) if linked => {
+            let names: Vec<&str> = panels.iter().map(|p| p.name.as_str()).collect();
             return Err(field(
                 "wing.length_mm",
-                "a folding wing's length is its inner and outer wing's (the linkage sets it): \
-                 leave it out",
-            ))
+                format!(
+                    "this {kind}'s wing length is its panels' ({}), set by the linkage: leave it \
+                     out",
+                    names.join(", ")
+                ),
+            ));
         }
         (Some(l), _) => check("wing.length_mm", l, true)? * mm,
         (None, true) => 0.0,

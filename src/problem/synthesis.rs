@@ -9,7 +9,8 @@
 //! lengths and the circuit of `[mechanism]` (which the four-bar schema still asks for); the
 //! ground angle, spar offset, wing length and attached points stay the mechanism's own.
 
-use super::{field, FieldError, FourBarSpec};
+use super::kinds::{FourBarSpec, MechanismSpec};
+use super::{field, FieldError};
 use crate::synthesis::freudenstein::{
     self, chebyshev_spacing, CoefficientBounds, Interval, PrecisionPoint, Synthesis, SynthesisError,
 };
@@ -239,11 +240,17 @@ fn length_range(name: &str, range: &LengthRange) -> Result<Interval, FieldError>
 
 /// Validate the section of a `kind` mechanism, convert it to SI, and check that it gives a
 /// four-bar.
-pub fn synthesis_spec(file: &SynthesisFile, kind: &str) -> Result<SynthesisSpec, FieldError> {
-    if kind != "four_bar" {
+pub fn synthesis_spec(
+    file: &SynthesisFile,
+    mechanism: &MechanismSpec,
+) -> Result<SynthesisSpec, FieldError> {
+    if mechanism.four_bar().is_none() {
         return Err(field(
             "synthesis",
-            format!("function generation synthesises a four_bar mechanism, not a {kind} one"),
+            format!(
+                "function generation synthesises a four_bar mechanism, not a {} one",
+                mechanism.kind()
+            ),
         ));
     }
     let SynthesisKind::FunctionGeneration = file.kind;

@@ -2,117 +2,60 @@
 //! browser without script (SMIL `<animate>` elements, repeated indefinitely).
 //!
 //! The writer knows nothing of a particular mechanism: it takes the mechanism (for its point
-//! names, placements and links), the positions of every point at frames equally spaced in
-//! time over the cycle, the links to draw, the points whose paths are drawn faintly, and the
-//! cycle's period. Each moving link is one `<polygon>` (three or more points) or
-//! `<polyline>` (two) whose `points` attribute is animated; each moving joint is a `<circle>`
-//! whose `cx` and `cy` are animated; links and joints fixed to the ground are drawn still.
-//! Coordinates inside the drawing group are millimetres, y up (the group's transform maps them
-//! to the page at equal scale), so the animated values read back as positions in mm. A frame
-//! that could not be assembled (`None`, or any coordinate not finite) is skipped: the values
-//! keep their times through `keyTimes`. A cycle shorter than [`MIN_PLAYED_PERIOD_S`] plays
-//! slowed down to that length, as the caption and `<title>` say.
+//! names, placements and links), the positions of every point at frames of the cycle with the
+//! fraction of the cycle at which each falls, the links to draw in their colours, the points
+//! whose paths are drawn faintly, and the cycle's period. Each moving link is one `<polygon>`
+//! (three or more points) or `<polyline>` (two) whose `points` attribute is animated; each
+//! moving joint is a `<circle>` whose `cx` and `cy` are animated; links and joints fixed to the
+//! ground are drawn still. Coordinates inside the drawing group are millimetres, y up (the
+//! group's transform maps them to the page at equal scale), so the animated values read back
+//! as positions in mm. A frame with a coordinate that is not finite is skipped: the values keep
+//! their times through `keyTimes`. A cycle shorter than [`MIN_PLAYED_PERIOD_S`] plays slowed
+//! down to that length, as the caption and `<title>` say.
 
 use super::plot::outline;
 use crate::linkage::{Mechanism, Placement, PointId, Vec2};
-use std::f64::consts::TAU;
 use std::fmt::Write;
 
-/// Frames per cycle.
+/// Frames per cycle, at most.
 pub const FRAMES: usize = 72;
 /// Shortest time one cycle takes on screen, s.
 pub const MIN_PLAYED_PERIOD_S: f64 = 2.0;
-/// Crank-angle samples per turn for the faint paths.
-pub const TRACE_STEPS: usize = 360;
 
 const WIDTH: f64 = 900.0;
 const HEADER: f64 = 62.0;
 const FOOTER: f64 = 34.0;
 const SIDE: f64 = 20.0;
 
-/// The faint path of one point over the cycle: runs of consecutive assembled samples (m).
+/// The faint path of one point over the cycle (m), closed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trace {
+    /// The point.
     pub point: PointId,
+    /// Its path.
     pub runs: Vec<Vec<Vec2>>,
     /// SVG colour of the path ("#8C32AA").
-    pub colour: &'static str,
+    pub colour: String,
 }
-
-/// The default colour of a path.
-pub const TRACE_COLOUR: &str = "#8C32AA";
 
 /// What to animate.
 #[derive(Debug, Clone, Copy)]
 pub struct Animation<'a> {
+    /// The title line.
     pub title: &'a str,
+    /// The mechanism.
     pub mechanism: &'a Mechanism,
-    /// Positions (m) of every point, at frames equally spaced in time over one cycle, the
-    /// first at time 0; `None` where the mechanism cannot be assembled.
+    /// Positions (m) of every point at each frame, the first at the start of the cycle;
+    /// `None` where the mechanism cannot be placed.
     pub frames: &'a [Option<Vec<Vec2>>],
-    /// Indices into [`Mechanism::links`] of the links to draw.
-    pub links: &'a [usize],
+    /// The fraction of the cycle (0 to 1) at which each frame falls, increasing.
+    pub times: &'a [f64],
+    /// The links to draw: (index into [`Mechanism::links`], SVG colour).
+    pub links: &'a [(usize, String)],
     /// Paths drawn faintly behind the mechanism, labelled with their point's name.
     pub traces: &'a [Trace],
     /// The cycle's real period, s.
     pub period_s: f64,
-}
-
-/// Positions of every point at `count` crank angles equally spaced over a turn from 0 (a
-/// steadily turning crank: equally spaced in time too); `None` where not assembled.
-pub fn frames(mechanism: &Mechanism, count: usize) -> Vec<Option<Vec<Vec2>>> {
-    (0..count)
-        .map(|k| solve(mechanism, TAU * k as f64 / count as f64))
-        .collect()
-}
-
-/// The crank angle (rad) of frame `k` of `count`.
-pub fn frame_angle(k: usize, count: usize) -> f64 {
-    TAU * k as f64 / count.max(1) as f64
-}
-
-/// The path of `point` over one crank turn at `steps` samples, in [`TRACE_COLOUR`]; a path
-/// assembled all the way round is closed (its first sample repeated at the end).
-pub fn trace(mechanism: &Mechanism, point: PointId, steps: usize) -> Trace {
-    let mut runs: Vec<Vec<Vec2>> = Vec::new();
-    let mut open = false;
-    let mut whole = true;
-    for k in 0..steps {
-        let at =
-            solve(mechanism, TAU * k as f64 / steps as f64).and_then(|p| p.get(point.0).copied());
-        match at {
-            Some(p) => {
-                if !open {
-                    runs.push(Vec::new());
-                    open = true;
-                }
-                if let Some(run) = runs.last_mut() {
-                    run.push(p);
-                }
-            }
-            None => {
-                open = false;
-                whole = false;
-            }
-        }
-    }
-    if whole {
-        if let Some(run) = runs.first_mut() {
-            if let Some(&first) = run.first() {
-                run.push(first);
-            }
-        }
-    }
-    Trace {
-        point,
-        runs,
-        colour: TRACE_COLOUR,
-    }
-}
-
-/// Every link of `mechanism`, by index.
-pub fn all_links(mechanism: &Mechanism) -> Vec<usize> {
-    (0..mechanism.links().len()).collect()
 }
 
 /// How long one cycle takes on screen, s: the real period, or [`MIN_PLAYED_PERIOD_S`] when
@@ -123,13 +66,6 @@ pub fn played_period(period_s: f64) -> f64 {
     } else {
         MIN_PLAYED_PERIOD_S
     }
-}
-
-/// Positions at one crank angle, `None` unless every point is placed at finite coordinates.
-fn solve(mechanism: &Mechanism, crank: f64) -> Option<Vec<Vec2>> {
-    let mut position = vec![Vec2::zeros(); mechanism.point_count()];
-    mechanism.solve_positions(crank, &mut position).ok()?;
-    finite(&position).then_some(position)
 }
 
 fn finite(points: &[Vec2]) -> bool {
@@ -167,19 +103,6 @@ fn escape(text: &str) -> String {
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
-}
-
-/// The colour of a link, by its name without a side suffix ("crank1" -> "crank").
-fn link_colour(name: &str, index: usize) -> &'static str {
-    const OTHERS: [&str; 4] = ["#E68C14", "#1496A0", "#A06428", "#8C32AA"];
-    match name.trim_end_matches(|c: char| c.is_ascii_digit()) {
-        "crank" => "#C82D2D",
-        "coupler" => "#1F64BE",
-        "rocker" | "inner_wing" => "#19873C",
-        "fold_link" => "#E68C14",
-        "outer_wing" => "#8C32AA",
-        _ => OTHERS[index % OTHERS.len()],
-    }
 }
 
 /// The caption: the cycle's real length and how it plays.
@@ -315,7 +238,10 @@ fn write_svg(out: &mut String, a: &Animation) -> std::fmt::Result {
 
     // Times of the values: each kept frame at its own time, the first held from 0, and the
     // cycle closed at 1 by the first frame again (or the last held, if frame 0 is missing).
-    let mut times: Vec<f64> = kept.iter().map(|&(k, _)| k as f64 / count as f64).collect();
+    let mut times: Vec<f64> = kept
+        .iter()
+        .map(|&(k, _)| a.times.get(k).copied().unwrap_or(k as f64 / count as f64))
+        .collect();
     times[0] = 0.0;
     let closing = if kept[0].0 == 0 {
         kept[0].1
@@ -367,7 +293,7 @@ fn write_svg(out: &mut String, a: &Animation) -> std::fmt::Result {
         if trace.point.0 >= n {
             continue;
         }
-        let colour = escape(trace.colour);
+        let colour = escape(&trace.colour);
         for run in trace
             .runs
             .iter()
@@ -389,7 +315,8 @@ fn write_svg(out: &mut String, a: &Animation) -> std::fmt::Result {
     // Links: those fixed to the ground still and dashed, the others animated.
     let first = frames[0];
     let mut moving_links = Vec::new();
-    for &index in a.links {
+    for (index, colour) in a.links {
+        let index = *index;
         let Some(link) = m.links().get(index) else {
             continue;
         };
@@ -438,7 +365,7 @@ fn write_svg(out: &mut String, a: &Animation) -> std::fmt::Result {
             )?;
             continue;
         }
-        moving_links.push((index, ordered));
+        moving_links.push((index, colour.clone(), ordered));
     }
     // Ground pivots under the fixed points.
     for i in (0..n).filter(|&i| fixed(i)) {
@@ -466,9 +393,8 @@ fn write_svg(out: &mut String, a: &Animation) -> std::fmt::Result {
             px(2.0)
         )?;
     }
-    for (index, ordered) in &moving_links {
+    for (index, colour, ordered) in &moving_links {
         let link = &m.links()[*index];
-        let colour = link_colour(&link.name, *index);
         let values = frames
             .iter()
             .map(|frame| points_of(frame, ordered))

@@ -6,8 +6,8 @@
 //! folder, renamed into place once complete.
 
 use super::curves::{bounds, padded, Run};
+use super::markdown::{cell, num, plain};
 use super::plot::{self, font, mesh, titled, Chart, LIGHT_GREY, LOOP_COLOURS};
-use super::review::{cell, num, plain};
 use super::{io, remove, swap_in, write_all, File, ReportError};
 use crate::optimize::compare::{Comparison, OptimizerRuns, RunRecord, REACHED, TIE};
 use crate::problem::{Objective, OptimizerSpec};

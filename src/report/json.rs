@@ -1,15 +1,16 @@
-//! `design.json`: the best design's figures ([`crate::evaluate::Figures`]) flattened at top
+//! `design.json`: the best design's figures ([`crate::evaluate::json`]) flattened at top
 //! level, with the design itself, the search's numbers and the nominal design's figures. The
 //! key names are a stable contract read by users' scripts; a non-finite number is written as
 //! `null`.
 
+use crate::evaluate::json::number;
 use crate::evaluate::Evaluation;
 use crate::optimize::{Study, ACTIVE_TOLERANCE};
 use serde_json::{json, Map, Value};
 
 /// The JSON object written to `design.json`.
 ///
-/// Keys: every field of [`crate::evaluate::Figures`] of the best design (the nominal one when
+/// Keys: every key of [`crate::evaluate::json::figures`] of the best design (the nominal one when
 /// there is no search), and `design` (variable name -> value in file units: the search's
 /// variables, or every mechanism key without a search), `objective` (number or null),
 /// `feasible`, `evaluations` (1 without a search), `seed`, `optimizer` and `wall_time_s`
@@ -100,9 +101,4 @@ fn figures(eval: &Evaluation) -> Map<String, Value> {
         Value::Object(map) => map,
         _ => Map::new(),
     }
-}
-
-/// A number, or null when it is not finite.
-fn number(value: f64) -> Value {
-    serde_json::Number::from_f64(value).map_or(Value::Null, Value::Number)
 }

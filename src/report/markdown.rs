@@ -1,122 +1,781 @@
-//! The four-bar's `report.md`: a study read as a design review. The problem, the design
-//! variables and where they sit in their bounds, the dimensions with the circuit, the flap
-//! and transmission figures and every constraint margin for the nominal design beside the
-//! optimum, the search's numbers, and the plots inline (the shared sections are in
-//! [`super::review`]).
+//! `report.md`: a study read as a design review, in one layout for every kind. The problem,
+//! the outcome of a search, the design variables and dimensions (with the model's facts), the
+//! points and links, the mobility count, every figure of the table for the nominal design
+//! beside the optimum, the traced paths' shapes, the loads, every constraint margin, the
+//! search's numbers and the plots; with the number and table-cell formatting they use.
 
-use super::review::{self, deg, num};
-use crate::evaluate::{Evaluation, FourBarEvaluation};
-use crate::linkage::fourbar::Circuit;
-use crate::optimize::Study;
+use super::Shown;
+use crate::analysis::figure_eight::{PathShape, Sense};
+use crate::analysis::figures::{Figure, Group, Origin, Value};
+use crate::constraints::Margin;
+use crate::evaluate::Evaluation;
+use crate::linkage::{Mechanism, Placement};
+use crate::model::Unit;
+use crate::optimize::{Study, ACTIVE_TOLERANCE};
 use std::fmt::Write;
 
-/// Plots of the report, in order: (file, caption). `nominal_mechanism` and `convergence` only
-/// with a search.
-pub fn plots(has_search: bool) -> Vec<(&'static str, &'static str)> {
-    review::plot_list(has_search, ("flap_angle.svg", "Flap angle"))
-}
-
-fn circuit(c: Circuit) -> &'static str {
-    match c {
-        Circuit::Open => "open",
-        Circuit::Crossed => "crossed",
+/// A number to `decimals` places; never "NaN" or "-0.000".
+pub fn num(value: f64, decimals: usize) -> String {
+    if !value.is_finite() {
+        return "n/a".into();
     }
-}
-
-/// The whole report of a four-bar study: `nominal` is the four-bar part of the nominal
-/// design, `best` that of the optimum (with a search).
-pub fn render(
-    study: &Study,
-    nominal: &FourBarEvaluation,
-    best: Option<&FourBarEvaluation>,
-) -> String {
-    review::written(|out| write_report(out, study, nominal, best))
-}
-
-fn write_report(
-    out: &mut String,
-    study: &Study,
-    nominal: &FourBarEvaluation,
-    best: Option<&FourBarEvaluation>,
-) -> std::fmt::Result {
-    let problem = &study.problem;
-    let search = study.search.as_ref();
-    let mechanism = format!(
-        "a four-bar flapping linkage (`{}`, {} circuit)",
-        problem.mechanism.kind(),
-        circuit(nominal.bar.circuit),
-    );
-    review::problem(out, study, &mechanism)?;
-    review::outcome(out, study)?;
-    let circuits = std::iter::once(nominal)
-        .chain(best)
-        .map(|e| circuit(e.bar.circuit).to_string())
-        .collect();
-    review::design(out, study, &[("circuit", circuits)])?;
-    super::synthesis::section(out, study)?;
-
-    // ---- Figures
-    writeln!(out, "## Analysis figures\n")?;
-    let designs = review::designs(study, nominal, best);
-    if designs.len() > 1 {
-        writeln!(out, "| figure | nominal | optimum |")?;
-        writeln!(out, "| --- | ---: | ---: |")?;
+    let s = format!("{value:.decimals$}");
+    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+        s[1..].to_string()
     } else {
-        writeln!(out, "| figure | value |")?;
-        writeln!(out, "| --- | ---: |")?;
+        s
     }
-    type Row = (&'static str, fn(&Evaluation, &FourBarEvaluation) -> String);
-    let rows: [Row; 10] = [
-        ("flap up (deg above horizontal)", |_, e| {
-            format!(
-                "{} at crank {}",
-                deg(e.analysis.flap_up.value),
-                deg(e.analysis.flap_up.angle)
-            )
-        }),
-        ("flap down (deg below horizontal)", |_, e| {
-            format!(
-                "{} at crank {}",
-                deg(e.analysis.flap_down.value),
-                deg(e.analysis.flap_down.angle)
-            )
-        }),
-        ("flap range (deg)", |_, e| deg(e.analysis.flap_range)),
-        ("transmission angle min (deg)", |_, e| {
-            let t = &e.analysis.transmission.min;
-            format!("{} at crank {}", deg(t.value), deg(t.angle))
-        }),
-        ("transmission angle max (deg)", |_, e| {
-            let t = &e.analysis.transmission.max;
-            format!("{} at crank {}", deg(t.value), deg(t.angle))
-        }),
-        ("time ratio (slower / faster stroke)", |_, e| {
-            num(e.analysis.time_ratio, 4)
-        }),
-        ("downstroke fraction (of a turn)", |_, e| {
-            num(e.analysis.downstroke_fraction, 4)
-        }),
-        ("Grashof class", |_, e| {
-            e.analysis.grashof.name().to_string()
-        }),
-        ("mobility (degrees of freedom)", |eval, _| {
-            eval.figures().mobility().to_string()
-        }),
-        ("wing-spar length O4-T (mm)", |_, e| {
-            num(e.bar.wing_length * 1e3, 3)
-        }),
-    ];
-    for (name, value) in rows {
-        let cells: Vec<String> = designs.iter().map(|(eval, e)| value(eval, e)).collect();
-        writeln!(out, "| {name} | {} |", cells.join(" | "))?;
+}
+
+/// A number as short as it prints exactly ("4", "2.5").
+pub fn plain(value: f64) -> String {
+    if value.is_finite() {
+        format!("{value}")
+    } else {
+        "n/a".into()
+    }
+}
+
+/// An angle given in radians, in degrees to three places.
+pub fn deg(radians: f64) -> String {
+    num(radians.to_degrees(), 3)
+}
+
+/// A margin in its unit's precision.
+fn margin(value: f64, unit: &str) -> String {
+    num(value, if unit == "ratio" { 4 } else { 3 })
+}
+
+/// Text safe inside a table cell.
+pub fn cell(text: &str) -> String {
+    text.replace('|', "\\|").replace(['\n', '\r'], " ")
+}
+
+/// The unit of a mechanism key, from its suffix.
+pub fn unit_of(key: &str) -> &'static str {
+    if key.ends_with("_mm") {
+        "mm"
+    } else if key.ends_with("_deg") {
+        "deg"
+    } else {
+        ""
+    }
+}
+
+/// The label of the constraint each margin of `eval` comes from, by margin name.
+fn margin_labels(study: &Study, eval: &Evaluation) -> Vec<(String, String)> {
+    study
+        .problem
+        .constraints
+        .iter()
+        .flat_map(|c| {
+            c.margins(eval.figures(), &eval.analysis.traces)
+                .into_iter()
+                .map(move |m| (m.name, c.label()))
+        })
+        .collect()
+}
+
+fn status(m: Option<&Margin>) -> &'static str {
+    match m {
+        None => "",
+        Some(m) if !m.satisfied => "**VIOLATED**",
+        Some(m) if m.is_active(ACTIVE_TOLERANCE) => "**active**",
+        Some(_) => "satisfied",
+    }
+}
+
+/// The title and the problem paragraph: the description, "The mechanism is {mechanism},
+/// sampled ...", the objective and the file.
+pub fn problem(out: &mut String, study: &Study, mechanism: &str) -> std::fmt::Result {
+    let problem = &study.problem;
+    writeln!(out, "# Design review: {}\n", problem.name)?;
+    writeln!(out, "## Problem\n")?;
+    let mut paragraph = String::new();
+    let description = problem
+        .description
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    if !description.is_empty() {
+        paragraph.push_str(&description);
+        if !description.ends_with('.') {
+            paragraph.push('.');
+        }
+        paragraph.push(' ');
+    }
+    write!(
+        paragraph,
+        "The mechanism is {mechanism}, sampled at {} crank angles per turn at {} Hz, under {} \
+         constraint{}.",
+        problem.analysis.steps,
+        plain(problem.analysis.frequency_hz),
+        problem.constraints.len(),
+        if problem.constraints.len() == 1 {
+            ""
+        } else {
+            "s"
+        },
+    )?;
+    match &problem.optimize {
+        Some(spec) => write!(
+            paragraph,
+            " The search's objective is to {}, over {} design variable{}.",
+            spec.objective.describe(),
+            spec.variables.len(),
+            if spec.variables.len() == 1 { "" } else { "s" },
+        )?,
+        None => {
+            paragraph.push_str(" Only the nominal design is analysed; there is no design search.")
+        }
+    }
+    if let Some(path) = &problem.path {
+        write!(paragraph, " Problem file: `{}`.", path.display())?;
+    }
+    writeln!(out, "{paragraph}\n")
+}
+
+/// The outcome of a search (nothing without one).
+pub fn outcome(out: &mut String, study: &Study) -> std::fmt::Result {
+    let (Some(s), Some(spec)) = (&study.search, &study.problem.optimize) else {
+        return Ok(());
+    };
+    writeln!(out, "## Outcome\n")?;
+    if !s.feasible {
+        writeln!(
+            out,
+            "> **No feasible design was found.** The design reported below violates at \
+             least one constraint (marked VIOLATED).\n"
+        )?;
+    }
+    let unit = spec.objective.unit();
+    let active: Vec<String> = s
+        .active_constraints()
+        .iter()
+        .map(|m| format!("`{}`", m.name))
+        .collect();
+    writeln!(
+        out,
+        "Objective, to {}: {} {unit} at the nominal design, {} {unit} at the {} optimum. \
+         Active constraints: {}.\n",
+        spec.objective.describe(),
+        num(study.nominal.objective(spec.objective), 3),
+        num(s.objective, 3),
+        if s.feasible { "feasible" } else { "infeasible" },
+        if active.is_empty() {
+            "none".to_string()
+        } else {
+            active.join(", ")
+        },
+    )
+}
+
+/// The design variables (with a search) and the dimensions table: every mechanism key, then
+/// the model's facts (the circuit, the branches).
+fn design(out: &mut String, study: &Study) -> std::fmt::Result {
+    let nominal = &study.nominal;
+    let best = study.search.as_ref().map(|s| &s.best);
+    let extra: Vec<(&str, Vec<String>)> = nominal
+        .model
+        .facts
+        .iter()
+        .map(|(name, _)| {
+            let cells = std::iter::once(nominal)
+                .chain(best)
+                .map(|e| {
+                    e.model
+                        .facts
+                        .iter()
+                        .find(|(n, _)| n == name)
+                        .map_or("n/a".to_string(), |(_, v)| cell(v))
+                })
+                .collect();
+            (name.as_str(), cells)
+        })
+        .collect();
+    let cells = |cells: &[String]| cells.join(" | ");
+    match &study.search {
+        Some(s) => {
+            writeln!(out, "## Design variables\n")?;
+            writeln!(
+                out,
+                "| variable | unit | nominal | optimum | min | max | on a bound |"
+            )?;
+            writeln!(out, "| --- | --- | ---: | ---: | ---: | ---: | --- |")?;
+            for v in &s.variables {
+                let at_nominal = nominal
+                    .spec
+                    .parameter(&v.name)
+                    .map_or("n/a".into(), |x| num(x, 3));
+                writeln!(
+                    out,
+                    "| `{}` | {} | {} | {} | {} | {} | {} |",
+                    cell(&v.name),
+                    unit_of(&v.name),
+                    at_nominal,
+                    num(v.value, 3),
+                    num(v.min, 3),
+                    num(v.max, 3),
+                    match v.at_bound {
+                        Some(bound) => format!("**{bound}**"),
+                        None => "no".into(),
+                    },
+                )?;
+            }
+            writeln!(out)?;
+            writeln!(out, "## Dimensions\n")?;
+            writeln!(out, "| key | unit | nominal | optimum |")?;
+            writeln!(out, "| --- | --- | ---: | ---: |")?;
+            for key in nominal.spec.parameter_keys() {
+                let key = key.as_str();
+                let value =
+                    |e: &Evaluation| e.spec.parameter(key).map_or("n/a".into(), |x| num(x, 3));
+                writeln!(
+                    out,
+                    "| `{key}` | {} | {} | {} |",
+                    unit_of(key),
+                    value(nominal),
+                    value(&s.best)
+                )?;
+            }
+        }
+        None => {
+            writeln!(out, "## Dimensions\n")?;
+            writeln!(out, "| key | unit | value |")?;
+            writeln!(out, "| --- | --- | ---: |")?;
+            for key in nominal.spec.parameter_keys() {
+                let key = key.as_str();
+                let value = nominal
+                    .spec
+                    .parameter(key)
+                    .map_or("n/a".into(), |x| num(x, 3));
+                writeln!(out, "| `{key}` | {} | {value} |", unit_of(key))?;
+            }
+        }
+    }
+    for (name, values) in &extra {
+        writeln!(out, "| {name} | | {} |", cells(values))?;
+    }
+    writeln!(out)
+}
+
+/// Every constraint margin of the nominal design and of the optimum, with the constraints
+/// the reported design leaves unsatisfied.
+pub fn constraints(out: &mut String, study: &Study) -> std::fmt::Result {
+    let nominal = &study.nominal;
+    let best = study.search.as_ref().map(|s| &s.best);
+    writeln!(out, "## Constraints\n")?;
+    if nominal.margins.is_empty() {
+        return writeln!(out, "The problem has no constraints.\n");
     }
     writeln!(
         out,
-        "\nCrank angles are in degrees, counter-clockwise from the ground line O2 -> O4.\n"
+        "Margins are signed: zero or more means satisfied; within {ACTIVE_TOLERANCE:e} of \
+         zero the constraint is active.\n"
     )?;
+    let labels = margin_labels(study, nominal);
+    let label = |name: &str| {
+        labels
+            .iter()
+            .find(|(n, _)| n == name)
+            .map_or(String::new(), |(_, l)| cell(l))
+    };
+    match best {
+        Some(b) => {
+            writeln!(
+                out,
+                "| constraint | name | unit | nominal | status | optimum | status |"
+            )?;
+            writeln!(out, "| --- | --- | --- | ---: | --- | ---: | --- |")?;
+            for m in &nominal.margins {
+                let at_best = b.margins.iter().find(|x| x.name == m.name);
+                writeln!(
+                    out,
+                    "| {} | `{}` | {} | {} | {} | {} | {} |",
+                    label(&m.name),
+                    cell(&m.name),
+                    m.unit,
+                    margin(m.margin, m.unit),
+                    status(Some(m)),
+                    at_best.map_or("n/a".into(), |x| margin(x.margin, x.unit)),
+                    status(at_best),
+                )?;
+            }
+        }
+        None => {
+            writeln!(out, "| constraint | name | unit | margin | status |")?;
+            writeln!(out, "| --- | --- | --- | ---: | --- |")?;
+            for m in &nominal.margins {
+                writeln!(
+                    out,
+                    "| {} | `{}` | {} | {} | {} |",
+                    label(&m.name),
+                    cell(&m.name),
+                    m.unit,
+                    margin(m.margin, m.unit),
+                    status(Some(m)),
+                )?;
+            }
+        }
+    }
+    writeln!(out)?;
+    let reported = best.unwrap_or(nominal);
+    let violated: Vec<String> = reported
+        .margins
+        .iter()
+        .filter(|m| !m.satisfied)
+        .map(|m| format!("`{}`", m.name))
+        .collect();
+    if !violated.is_empty() {
+        writeln!(
+            out,
+            "**Unsatisfied constraints of the {} design: {}.**\n",
+            if best.is_some() {
+                "reported"
+            } else {
+                "nominal"
+            },
+            violated.join(", ")
+        )?;
+    }
+    Ok(())
+}
 
-    review::loads(out, study)?;
-    review::constraints(out, study)?;
-    review::search(out, study)?;
-    review::plots(out, &plots(search.is_some()))
+/// The search's settings and numbers (nothing without a search).
+pub fn search(out: &mut String, study: &Study) -> std::fmt::Result {
+    let (Some(s), Some(spec)) = (&study.search, &study.problem.optimize) else {
+        return Ok(());
+    };
+    writeln!(out, "## Search\n")?;
+    writeln!(out, "| | |")?;
+    writeln!(out, "| --- | --- |")?;
+    writeln!(out, "| optimiser | `{}` |", cell(&s.optimizer))?;
+    let settings = match serde_json::to_value(&spec.optimizer) {
+        Ok(serde_json::Value::Object(map)) => map
+            .iter()
+            .filter(|(k, _)| k.as_str() != "kind")
+            .map(|(k, v)| format!("{k} = {v}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        _ => String::new(),
+    };
+    if !settings.is_empty() {
+        writeln!(out, "| settings | {} |", cell(&settings))?;
+    }
+    writeln!(out, "| seed | {} |", s.seed)?;
+    writeln!(out, "| runs | {} |", s.runs)?;
+    writeln!(out, "| evaluations | {} |", s.evaluations)?;
+    writeln!(
+        out,
+        "| wall time | {} s |",
+        num(s.wall_time.as_secs_f64(), 3)
+    )?;
+    writeln!(
+        out,
+        "| feasible | {} |",
+        if s.feasible { "yes" } else { "**no**" }
+    )?;
+    let unit = study
+        .problem
+        .optimize
+        .as_ref()
+        .map_or("", |o| o.objective.unit());
+    writeln!(out, "| objective | {} {unit} |", num(s.objective, 3))?;
+    writeln!(out)
+}
+
+/// The plots inline: (file, caption) each.
+pub fn plots(out: &mut String, plots: &[(&str, &str)]) -> std::fmt::Result {
+    writeln!(out, "## Plots\n")?;
+    for (file, caption) in plots {
+        writeln!(out, "![{caption}]({file})\n")?;
+    }
+    Ok(())
+}
+
+/// The text `write` writes (writing to a String cannot fail).
+pub fn written(write: impl FnOnce(&mut String) -> std::fmt::Result) -> String {
+    let mut out = String::new();
+    let _ = write(&mut out);
+    out
+}
+
+/// A closed path's shape: whether it is a figure-eight, its extent, crossings and lobes.
+pub fn path_shape(out: &mut String, shape: &PathShape) -> std::fmt::Result {
+    writeln!(
+        out,
+        "- figure-eight: **{}**",
+        if shape.is_figure_eight { "yes" } else { "no" }
+    )?;
+    writeln!(
+        out,
+        "- width × height: {} mm × {} mm",
+        num(shape.width * 1e3, 2),
+        num(shape.height * 1e3, 2)
+    )?;
+    if shape.crossings.is_empty() {
+        writeln!(out, "- crossings: none")?;
+    } else {
+        writeln!(out, "- crossings: {}", shape.crossings.len())?;
+    }
+    writeln!(out, "- lobes: {}\n", shape.lobes.len())?;
+    if !shape.crossings.is_empty() {
+        writeln!(out, "| crossing | x (mm) | y (mm) |")?;
+        writeln!(out, "| ---: | ---: | ---: |")?;
+        for (k, c) in shape.crossings.iter().enumerate() {
+            writeln!(
+                out,
+                "| {} | {} | {} |",
+                k + 1,
+                num(c.point.x * 1e3, 3),
+                num(c.point.y * 1e3, 3)
+            )?;
+        }
+        writeln!(out)?;
+    }
+    if !shape.lobes.is_empty() {
+        writeln!(
+            out,
+            "| lobe | area (mm²) | sense | centroid x (mm) | centroid y (mm) |"
+        )?;
+        writeln!(out, "| ---: | ---: | --- | ---: | ---: |")?;
+        for (k, l) in shape.lobes.iter().enumerate() {
+            writeln!(
+                out,
+                "| {} | {} | {} | {} | {} |",
+                k + 1,
+                num(l.area * 1e6, 2),
+                match l.sense {
+                    Sense::CounterClockwise => "counter-clockwise",
+                    Sense::Clockwise => "clockwise",
+                },
+                num(l.centroid.x * 1e3, 3),
+                num(l.centroid.y * 1e3, 3)
+            )?;
+        }
+        writeln!(out)?;
+    }
+    Ok(())
+}
+
+/// The whole report of a study.
+pub fn render(study: &Study, plots: &[(&str, &str)]) -> String {
+    written(|out| write_report(out, study, plots))
+}
+
+fn write_report(out: &mut String, study: &Study, plots_shown: &[(&str, &str)]) -> std::fmt::Result {
+    let nominal = &study.nominal;
+    let mechanism = format!(
+        "{} (`{}`)",
+        nominal.model.description,
+        study.problem.mechanism.kind()
+    );
+    problem(out, study, &mechanism)?;
+    outcome(out, study)?;
+    design(out, study)?;
+    super::synthesis::section(out, study)?;
+    points_and_links(out, &nominal.model.mechanism)?;
+    figures(out, study)?;
+    paths(out, study)?;
+    loads(out, study)?;
+    constraints(out, study)?;
+    search(out, study)?;
+    plots(out, plots_shown)
+}
+
+/// The designs a report shows: the nominal design, then the optimum with a search.
+fn designs(study: &Study) -> Vec<&Evaluation> {
+    std::iter::once(&study.nominal)
+        .chain(study.search.as_ref().map(|s| &s.best))
+        .collect()
+}
+
+/// The header of a table with one column per design.
+fn table_header(out: &mut String, study: &Study, first: &str) -> std::fmt::Result {
+    if study.search.is_some() {
+        writeln!(out, "| {first} | nominal | optimum |")?;
+        writeln!(out, "| --- | ---: | ---: |")
+    } else {
+        writeln!(out, "| {first} | value |")?;
+        writeln!(out, "| --- | ---: |")
+    }
+}
+
+/// How a point is placed, in words, mm and deg.
+fn placement(m: &Mechanism, i: usize) -> String {
+    let name = |p: crate::linkage::PointId| m.name(p).to_string();
+    match *m.placement(crate::linkage::PointId(i)) {
+        Placement::Fixed(at) => format!(
+            "ground point at ({}, {}) mm",
+            num(at.x * 1e3, 3),
+            num(at.y * 1e3, 3)
+        ),
+        Placement::Crank {
+            pivot,
+            radius,
+            ratio,
+            phase,
+        } => format!(
+            "crank pin {} mm from {}, at {} × crank angle + {}°",
+            num(radius * 1e3, 3),
+            name(pivot),
+            num(ratio, 3),
+            num(phase.to_degrees(), 3)
+        ),
+        Placement::Dyad {
+            first,
+            first_length,
+            second,
+            second_length,
+            branch,
+        } => format!(
+            "dyad: {} mm from {} and {} mm from {}, {} of {} -> {}",
+            num(first_length * 1e3, 3),
+            name(first),
+            num(second_length * 1e3, 3),
+            name(second),
+            match branch {
+                crate::linkage::Branch::Left => "left",
+                crate::linkage::Branch::Right => "right",
+            },
+            name(first),
+            name(second)
+        ),
+        Placement::Rigid {
+            origin,
+            toward,
+            along,
+            across,
+        } => format!(
+            "on the link of {} and {}: {} mm along {} -> {}, {} mm to its left",
+            name(origin),
+            name(toward),
+            num(along * 1e3, 3),
+            name(origin),
+            name(toward),
+            num(across * 1e3, 3)
+        ),
+    }
+}
+
+/// The nominal design's points in solving order, each with its placement, and its links and
+/// gear meshes.
+fn points_and_links(out: &mut String, m: &Mechanism) -> std::fmt::Result {
+    writeln!(out, "## Points and links\n")?;
+    writeln!(out, "Of the nominal design, in solving order.\n")?;
+    writeln!(out, "| point | placed as |")?;
+    writeln!(out, "| --- | --- |")?;
+    for i in 0..m.point_count() {
+        writeln!(
+            out,
+            "| {} | {} |",
+            cell(&m.names()[i]),
+            cell(&placement(m, i))
+        )?;
+    }
+    writeln!(out, "\n| link | carries |")?;
+    writeln!(out, "| --- | --- |")?;
+    for l in m.links() {
+        let points: Vec<&str> = l.points.iter().map(|&p| m.name(p)).collect();
+        writeln!(out, "| {} | {} |", cell(&l.name), cell(&points.join(", ")))?;
+    }
+    for &(a, b) in m.gears() {
+        writeln!(
+            out,
+            "| {} and {} | gear mesh |",
+            cell(&m.links()[a].name),
+            cell(&m.links()[b].name)
+        )?;
+    }
+    writeln!(out)
+}
+
+/// A figure's value as a table cell: the number in its unit's precision with the crank angle
+/// where it occurs, a name, or "n/a".
+pub fn figure_cell(f: &Figure) -> String {
+    let text = match (&f.value, f.unit) {
+        (Value::Text(t), _) => cell(t),
+        (Value::Missing, _) => return "n/a".into(),
+        (Value::Number(_), Unit::Length) if f.key.as_ref() == "mirror_error" => {
+            format!("{:.3e}", f.shown().unwrap_or(f64::NAN))
+        }
+        (Value::Number(_), unit) => num(f.shown().unwrap_or(f64::NAN), unit.decimals()),
+    };
+    match f.at.filter(|a| a.is_finite()) {
+        Some(at) => format!("{text} at crank {}", deg(at)),
+        None => text,
+    }
+}
+
+/// A figure's label with its unit.
+fn figure_label(f: &Figure) -> String {
+    let unit = f.unit.symbol();
+    let of = match &f.group {
+        Some(Group::Breakdown(_)) => "&nbsp;&nbsp;",
+        _ => "",
+    };
+    if unit.is_empty() {
+        format!("{of}{}", cell(&f.label))
+    } else {
+        format!("{of}{} ({unit})", cell(&f.label))
+    }
+}
+
+/// Rows of figures of the given origins, one cell per design, in the nominal design's order.
+fn figure_rows(out: &mut String, designs: &[&Evaluation], origins: &[Origin]) -> std::fmt::Result {
+    let Some(first) = designs.first() else {
+        return Ok(());
+    };
+    for f in first
+        .figures()
+        .iter()
+        .filter(|f| origins.contains(&f.origin))
+    {
+        let cells: Vec<String> = designs
+            .iter()
+            .map(|e| {
+                e.figures()
+                    .iter()
+                    .find(|g| g.key == f.key && g.group == f.group)
+                    .map_or("n/a".into(), figure_cell)
+            })
+            .collect();
+        writeln!(out, "| {} | {} |", figure_label(f), cells.join(" | "))?;
+    }
+    Ok(())
+}
+
+/// The mobility count and every figure of the analysis.
+fn figures(out: &mut String, study: &Study) -> std::fmt::Result {
+    let nominal = &study.nominal;
+    writeln!(out, "## Analysis figures\n")?;
+    let counts = nominal.analysis.mobility;
+    writeln!(
+        out,
+        "Mobility (Gruebler-Kutzbach): {} links, {} revolute joints and {} gear meshes give F = \
+         3 ({} - 1) - 2 × {} - {} = **{}**.\n",
+        counts.links,
+        counts.full_joints,
+        counts.half_joints,
+        counts.links,
+        counts.full_joints,
+        counts.half_joints,
+        counts.degrees_of_freedom()
+    )?;
+    for note in &nominal.model.notes {
+        writeln!(out, "{note}\n")?;
+    }
+    table_header(out, study, "figure")?;
+    figure_rows(out, &designs(study), &[Origin::Motion, Origin::Design])?;
+    writeln!(out)
+}
+
+/// Each traced path's shape, of the design shown.
+fn paths(out: &mut String, study: &Study) -> std::fmt::Result {
+    let shown = study.search.as_ref().map_or(&study.nominal, |s| &s.best);
+    let traced: Vec<_> = shown
+        .analysis
+        .traces
+        .iter()
+        .filter_map(|t| Some((t, t.shape.as_ref()?)))
+        .collect();
+    if traced.is_empty() {
+        return Ok(());
+    }
+    writeln!(out, "## Traced paths\n")?;
+    writeln!(
+        out,
+        "The path of each traced point over one cycle ({} samples) of the {} design, cut into \
+         lobes at its self-crossings; a figure-eight has exactly one crossing and two lobes of \
+         opposite senses.\n",
+        shown.motion.steps(),
+        if study.search.is_some() {
+            "optimum"
+        } else {
+            "nominal"
+        }
+    )?;
+    for (t, shape) in traced {
+        writeln!(out, "### Path of {}\n", cell(&t.name))?;
+        path_shape(out, shape)?;
+    }
+    writeln!(out, "![Traced paths](tip_path.svg)\n")
+}
+
+/// The loads section: where lift, thrust and aerodynamic power come from (by term, and by
+/// panel), the crank torque and power with and without the spring, the motor; the nominal
+/// design beside the optimum; the operating points. Nothing without loads.
+fn loads(out: &mut String, study: &Study) -> std::fmt::Result {
+    if study.nominal.loads.is_none() {
+        return Ok(());
+    }
+    writeln!(out, "## Loads and power\n")?;
+    writeln!(
+        out,
+        "Quasi-steady blade-element loads of every wing over one cycle, driven by the design's \
+         own flap motion; each term of the model separately (cycle means), then the crank \
+         torque by virtual work (aerodynamic moment, wing inertia and gravity) and its power. \
+         Positive power: the crank drives the wings; the mean of P counts perfect elastic \
+         storage, the mean of max(P, 0) none.\n"
+    )?;
+    table_header(out, study, "figure")?;
+    figure_rows(out, &designs(study), &[Origin::Loads])?;
+    writeln!(out)?;
+    let shown = study.search.as_ref().map_or(&study.nominal, |s| &s.best);
+    writeln!(out, "![Lift and thrust](lift_thrust.svg)\n")?;
+    if shown.loads.as_ref().is_some_and(|l| l.crank.is_some()) {
+        writeln!(out, "![Crank torque](crank_torque.svg)\n")?;
+    }
+    if !study.sweep.is_empty() {
+        writeln!(
+            out,
+            "### Operating points\n\nThe {} design's loads with one operating parameter \
+             changed at a time, the others as in `[flight]` and `[analysis]`:\n",
+            if study.search.is_some() {
+                "optimum"
+            } else {
+                "nominal"
+            }
+        )?;
+        writeln!(
+            out,
+            "| parameter | value | mean lift (N) | peak lift (N) | mean thrust (N) |"
+        )?;
+        writeln!(out, "| --- | ---: | ---: | ---: | ---: |")?;
+        for p in &study.sweep {
+            writeln!(
+                out,
+                "| `{}` | {} | {} | {} | {} |",
+                p.parameter,
+                num(p.value, 2),
+                num(p.mean_lift_N, 3),
+                num(p.peak_lift_N, 3),
+                num(p.mean_thrust_N, 3)
+            )?;
+        }
+        writeln!(out)?;
+    }
+    Ok(())
+}
+
+/// The plots a report shows, in order: (file, caption).
+pub fn plot_list(study: &Study, shown: &Shown) -> Vec<(&'static str, &'static str)> {
+    let mut v = vec![("mechanism.svg", "Mechanism")];
+    if study.search.is_some() {
+        v.push(("mechanism_nominal.svg", "Nominal mechanism"));
+    }
+    if !shown.curves.angles.is_empty() {
+        v.push(("flap_angle.svg", "Flap and joint angles"));
+    }
+    if !shown.curves.sizes.is_empty() {
+        v.push(("shape.svg", "Span, areas and coordinates"));
+    }
+    if !shown.curves.loops.is_empty() {
+        v.push(("transmission_angle.svg", "Transmission angle"));
+    }
+    v.push(("animation.svg", "Animation of one cycle"));
+    if study.search.is_some() {
+        v.push(("convergence.svg", "Convergence"));
+    }
+    v
 }

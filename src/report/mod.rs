@@ -1,58 +1,59 @@
 //! Reports of a study: `report.md`, `design.json` and SVG plots, written to a temporary
 //! folder and renamed into place.
 //!
-//! Everything is rendered in memory first, in the layout of the study's mechanism ([`render`]
-//! dispatches on the nominal design's [`Detail`]): for a four-bar, [`curves`] samples the
-//! designs, [`svg`] draws and [`markdown`] writes the review; for a folding wing,
-//! [`fold_curves`], [`fold_svg`] and [`fold_markdown`]; for a bat wing, [`bat_curves`],
-//! [`bat_svg`] and [`bat_markdown`]. Every layout shares [`plot`]'s
-//! drawing primitives, [`review`]'s sections, the animated cycle of [`animation`], the
-//! convergence plot and [`json`]'s `design.json`. The files then go into a hidden sibling
-//! folder `out_root/.<name>.partial-<pid>-<n>` that is renamed to `out_root/<name>` only once
+//! One layout for every kind: everything is read off the designs' figure tables, outputs and
+//! sampled cycles and rendered in memory first: the pose drawing ([`drawing`]), the angle,
+//! size and transmission plots over the cycle ([`cycle_plots`]), the traced paths
+//! ([`paths`]), the loads plots and the convergence ([`plot`]), the animation
+//! ([`animation`]), the design review ([`markdown`]) and `design.json` ([`json`]); the
+//! command line's summary is [`summary`]. The files then go into a hidden sibling folder
+//! `out_root/.<name>.partial-<pid>-<n>` that is renamed to `out_root/<name>` only once
 //! complete. An earlier report there is moved aside first and deleted after, so a reader sees
 //! either the old report whole or the new one whole, and a failed run leaves no partial folder.
 
 pub mod animation;
-pub mod bat_curves;
-pub mod bat_markdown;
-pub mod bat_svg;
 pub mod comparison;
 pub mod curves;
-pub mod fold_curves;
-pub mod fold_markdown;
-pub mod fold_svg;
+pub mod cycle_plots;
+pub mod drawing;
 pub mod json;
-pub mod linkage_curves;
-pub mod linkage_markdown;
-pub mod linkage_svg;
 pub mod markdown;
+pub mod paths;
 pub mod plot;
-pub mod review;
-pub mod svg;
+pub mod summary;
 pub mod synthesis;
 
+pub use cycle_plots::Shown;
 pub use json::design_json;
 
 use crate::constraints::Constraint;
-use crate::evaluate::{
-    BatWingEvaluation, Detail, Evaluation, FoldWingEvaluation, FourBarEvaluation, LinkageEvaluation,
-};
-use crate::linkage::{Mechanism, PointId};
+use crate::evaluate::Evaluation;
 use crate::optimize::Study;
+use curves::Curves;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Why a report could not be written.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ReportError {
+    /// A file or folder could not be written.
     #[error("cannot write {path}: {source}")]
     Io {
+        /// Where.
         path: PathBuf,
+        /// Why.
         source: std::io::Error,
     },
+    /// A plot could not be drawn.
     #[error("cannot draw {name}: {message}")]
-    Plot { name: String, message: String },
+    Plot {
+        /// The file.
+        name: String,
+        /// What the plotting library said.
+        message: String,
+    },
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> ReportError + '_ {
@@ -79,147 +80,7 @@ pub fn transmission_window(study: &Study) -> (f64, f64) {
 /// A rendered file: (file name, contents).
 pub type File = (&'static str, String);
 
-/// Every file of the report, rendered: (file name, contents).
-pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
-    let mut files = match &study.nominal.detail {
-        Detail::FourBar(nominal) => {
-            four_bar_files(study, nominal, best_part(study, Evaluation::four_bar)?)?
-        }
-        Detail::FoldWing(nominal) => {
-            fold_wing_files(study, nominal, best_part(study, Evaluation::fold_wing)?)?
-        }
-        Detail::BatWing(nominal) => {
-            bat_wing_files(study, nominal, best_part(study, Evaluation::bat_wing)?)?
-        }
-        Detail::Linkage(nominal) => {
-            linkage_files(study, nominal, best_part(study, Evaluation::linkage)?)?
-        }
-    };
-    if let Some(file) = convergence(study)? {
-        files.push(file);
-    }
-    let shown = study.search.as_ref().map_or(&study.nominal, |s| &s.best);
-    if let Some(loads) = shown.loads.as_ref() {
-        files.push((
-            "lift_thrust.svg",
-            plot::lift_thrust(
-                "lift_thrust.svg",
-                &format!(
-                    "{}: lift and thrust over one cycle ({})",
-                    study.problem.name,
-                    design_name(study)
-                ),
-                loads,
-            )?,
-        ));
-    }
-    if let Some(loads) = shown.loads.as_ref().filter(|l| l.crank.is_some()) {
-        let nominal = study.search.as_ref().and(study.nominal.loads.as_ref());
-        files.push((
-            "crank_torque.svg",
-            plot::crank_torque(
-                "crank_torque.svg",
-                &format!(
-                    "{}: crank torque over one turn ({})",
-                    study.problem.name,
-                    design_name(study)
-                ),
-                loads,
-                nominal,
-            )?,
-        ));
-    }
-    let json =
-        serde_json::to_string_pretty(&design_json(study)).map_err(|e| ReportError::Plot {
-            name: "design.json".into(),
-            message: e.to_string(),
-        })?;
-    files.push(("design.json", json + "\n"));
-    let report = match &study.nominal.detail {
-        Detail::FourBar(nominal) => {
-            markdown::render(study, nominal, best_part(study, Evaluation::four_bar)?)
-        }
-        Detail::FoldWing(nominal) => {
-            fold_markdown::render(study, nominal, best_part(study, Evaluation::fold_wing)?)
-        }
-        Detail::BatWing(nominal) => {
-            bat_markdown::render(study, nominal, best_part(study, Evaluation::bat_wing)?)
-        }
-        Detail::Linkage(nominal) => {
-            linkage_markdown::render(study, nominal, best_part(study, Evaluation::linkage)?)
-        }
-    };
-    files.push(("report.md", report));
-    Ok(files)
-}
-
-/// The mechanism-specific part of the search's optimum (`None` without a search); an error
-/// if the optimum is not the same kind of mechanism as the nominal design.
-fn best_part<'a, T>(
-    study: &'a Study,
-    part: fn(&'a Evaluation) -> Option<&'a T>,
-) -> Result<Option<&'a T>, ReportError> {
-    match &study.search {
-        None => Ok(None),
-        Some(s) => part(&s.best).map(Some).ok_or_else(|| ReportError::Plot {
-            name: "report".into(),
-            message: format!(
-                "the optimum is a {} design, the nominal a {} one",
-                s.best.spec.kind(),
-                study.nominal.spec.kind()
-            ),
-        }),
-    }
-}
-
-/// `animation.svg` of `mechanism` over one cycle at the shown design's frequency, the paths
-/// of `traced` drawn faintly in their colours.
-fn animation_file(
-    study: &Study,
-    mechanism: &Mechanism,
-    traced: &[(PointId, &'static str)],
-    design: &str,
-) -> File {
-    let frames = animation::frames(mechanism, animation::FRAMES);
-    let traces: Vec<animation::Trace> = traced
-        .iter()
-        .map(|&(p, colour)| animation::Trace {
-            colour,
-            ..animation::trace(mechanism, p, animation::TRACE_STEPS)
-        })
-        .collect();
-    let title = format!("{}: {design}, one cycle", study.problem.name);
-    let links = animation::all_links(mechanism);
-    let svg = animation::svg(&animation::Animation {
-        title: &title,
-        mechanism,
-        frames: &frames,
-        links: &links,
-        traces: &traces,
-        period_s: fold_curves::period(shown_frequency(study)),
-    });
-    ("animation.svg", svg)
-}
-
-/// The crank frequency of the design a report shows: the optimum's when the search varies the
-/// frequency, the problem's otherwise, Hz.
-fn shown_frequency(study: &Study) -> f64 {
-    study
-        .search
-        .as_ref()
-        .and_then(|s| {
-            s.variables
-                .iter()
-                .find(|v| v.name == crate::problem::FREQUENCY_VARIABLE)
-        })
-        .map_or(study.problem.analysis.frequency_hz, |v| v.value)
-}
-
-/// Colours of the wing-tip paths in the animations, as in the mechanism drawings.
-const TIP_COLOUR: &str = "#8C32AA";
-const INNER_TIP_COLOUR: &str = "#1496A0";
-
-/// Which design the animation shows.
+/// Which design the report shows in front.
 fn design_name(study: &Study) -> &'static str {
     if study.search.is_some() {
         "optimum"
@@ -228,290 +89,180 @@ fn design_name(study: &Study) -> &'static str {
     }
 }
 
-/// `mechanism.svg` of the design shown (the optimum with a search, else the nominal design)
-/// and, with a search, `mechanism_nominal.svg`; `draw` renders one (file, design, curves,
-/// title, monochrome).
-fn mechanism_files<E, C>(
-    name: &str,
-    nominal: (&E, &C),
-    best: Option<(&E, &C)>,
-    draw: impl Fn(&'static str, &E, &C, &str, bool) -> Result<String, ReportError>,
-) -> Result<Vec<File>, ReportError> {
+/// Every file of the report, rendered: (file name, contents).
+pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
+    let name = &study.problem.name;
+    let nominal = &study.nominal;
+    let best = study.search.as_ref().map(|s| &s.best);
+    let nominal_curves = Curves::of(nominal);
+    let best_curves = best.map(Curves::of);
+    let mut shown = vec![Shown {
+        label: "nominal",
+        eval: nominal,
+        curves: &nominal_curves,
+        highlight: best.is_none(),
+    }];
+    if let (Some(b), Some(c)) = (best, &best_curves) {
+        shown.push(Shown {
+            label: "optimum",
+            eval: b,
+            curves: c,
+            highlight: true,
+        });
+    }
+    let front = shown.last().expect("the nominal design is shown");
+    let design = design_name(study);
     let mut files = Vec::new();
-    let mut push = |file: &'static str, (e, c): (&E, &C), title: String, mono: bool| {
-        draw(file, e, c, &title, mono).map(|svg| files.push((file, svg)))
-    };
-    match best {
-        Some(b) => {
-            push("mechanism.svg", b, format!("{name}: optimum"), false)?;
-            push(
-                "mechanism_nominal.svg",
-                nominal,
-                format!("{name}: nominal design"),
-                true,
-            )?;
-        }
-        None => push(
+    files.push((
+        "mechanism.svg",
+        drawing::mechanism(
             "mechanism.svg",
-            nominal,
-            format!("{name}: nominal design"),
+            front.eval,
+            front.curves,
+            &format!("{name}: {design}"),
             false,
         )?,
-    }
-    Ok(files)
-}
-
-/// The four-bar's drawings: mechanism, flap angle, transmission angle, animation.
-fn four_bar_files(
-    study: &Study,
-    nominal: &FourBarEvaluation,
-    best: Option<&FourBarEvaluation>,
-) -> Result<Vec<File>, ReportError> {
-    let name = &study.problem.name;
-    let nominal_curves = curves::sample(nominal);
-    let best_curves = best.map(|b| (b, curves::sample(b)));
-    let mut files = mechanism_files(
-        name,
-        (nominal, &nominal_curves),
-        best_curves.as_ref().map(|(b, c)| (*b, c)),
-        svg::mechanism,
-    )?;
-
-    // Angles over the cycle: the nominal in grey behind the optimum.
-    let mut shown = vec![svg::Shown {
-        label: "nominal",
-        eval: nominal,
-        curves: &nominal_curves,
-        highlight: best.is_none(),
-    }];
-    if let Some((b, c)) = &best_curves {
-        shown.push(svg::Shown {
-            label: "optimum",
-            eval: b,
-            curves: c,
-            highlight: true,
-        });
-    }
-    files.push((
-        "flap_angle.svg",
-        svg::flap_angle(
-            "flap_angle.svg",
-            &format!("{name}: flap angle over one crank turn"),
-            &shown,
-        )?,
     ));
-    files.push((
-        "transmission_angle.svg",
-        svg::transmission_angle(
-            "transmission_angle.svg",
-            &format!("{name}: transmission angle over one crank turn"),
-            &shown,
-            transmission_window(study),
-        )?,
-    ));
-    let shown_design = best.unwrap_or(nominal);
-    files.push(animation_file(
-        study,
-        &shown_design.linkage.mechanism,
-        &[(shown_design.linkage.tip, TIP_COLOUR)],
-        design_name(study),
-    ));
-    files.extend(synthesis::files(study)?);
-    Ok(files)
-}
-
-/// The folding wing's drawings: both wings, flap and fold against time, transmission
-/// angles, the wing-tip path with its figure-eight analysis, animation.
-fn fold_wing_files(
-    study: &Study,
-    nominal: &FoldWingEvaluation,
-    best: Option<&FoldWingEvaluation>,
-) -> Result<Vec<File>, ReportError> {
-    let name = &study.problem.name;
-    let frequency = study.problem.analysis.frequency_hz;
-    let nominal_curves = fold_curves::sample(nominal, frequency);
-    let best_curves = best.map(|b| (b, fold_curves::sample(b, frequency)));
-    let mut files = mechanism_files(
-        name,
-        (nominal, &nominal_curves),
-        best_curves.as_ref().map(|(b, c)| (*b, c)),
-        fold_svg::mechanism,
-    )?;
-    let mut shown = vec![fold_svg::FoldShown {
-        label: "nominal",
-        eval: nominal,
-        curves: &nominal_curves,
-        highlight: best.is_none(),
-    }];
-    if let Some((b, c)) = &best_curves {
-        shown.push(fold_svg::FoldShown {
-            label: "optimum",
-            eval: b,
-            curves: c,
-            highlight: true,
-        });
-    }
-    files.push((
-        "flap_fold.svg",
-        fold_svg::flap_fold(
-            "flap_fold.svg",
-            &format!("{name}: inner-wing flap and outer-wing fold over one cycle"),
-            &shown,
-            frequency,
-        )?,
-    ));
-    files.push((
-        "transmission_angle.svg",
-        fold_svg::transmission_angle(
-            "transmission_angle.svg",
-            &format!("{name}: transmission angle of every loop over one crank turn"),
-            &shown,
-            transmission_window(study),
-        )?,
-    ));
-    let (shown_design, shown_curves) = match &best_curves {
-        Some((b, c)) => (*b, c),
-        None => (nominal, &nominal_curves),
-    };
-    files.push((
-        "tip_path.svg",
-        fold_svg::tip_path(
-            "tip_path.svg",
-            &format!("{name}: wing-tip path ({})", design_name(study)),
-            shown_design,
-            shown_curves,
-            study.problem.analysis.steps,
-        )?,
-    ));
-    let [right, left] = shown_design.linkage.sides;
-    files.push(animation_file(
-        study,
-        &shown_design.linkage.mechanism,
-        &[
-            (right.e, INNER_TIP_COLOUR),
-            (right.h, TIP_COLOUR),
-            (left.e, INNER_TIP_COLOUR),
-            (left.h, TIP_COLOUR),
-        ],
-        design_name(study),
-    ));
-    Ok(files)
-}
-
-/// The bat wing's drawings: skeleton with the membrane, span and area, transmission
-/// angles, animation.
-fn bat_wing_files(
-    study: &Study,
-    nominal: &BatWingEvaluation,
-    best: Option<&BatWingEvaluation>,
-) -> Result<Vec<File>, ReportError> {
-    let name = &study.problem.name;
-    let nominal_curves = bat_curves::sample(nominal);
-    let best_curves = best.map(|b| (b, bat_curves::sample(b)));
-    let mut files = mechanism_files(
-        name,
-        (nominal, &nominal_curves),
-        best_curves.as_ref().map(|(b, c)| (*b, c)),
-        |file, e, c, title, _| bat_svg::mechanism(file, e, c, title),
-    )?;
-    let (shown, curves) = match &best_curves {
-        Some((b, c)) => (*b, c),
-        None => (nominal, &nominal_curves),
-    };
-    let design = design_name(study);
-    files.push((
-        "span_area.svg",
-        bat_svg::span_area(
-            "span_area.svg",
-            &format!("{name}: span and membrane area over one crank turn ({design})"),
-            shown,
-            curves,
-        )?,
-    ));
-    files.push((
-        "transmission_angle.svg",
-        bat_svg::transmission_angle(
-            "transmission_angle.svg",
-            &format!("{name}: transmission angle of both loops over one crank turn ({design})"),
-            shown,
-            curves,
-            transmission_window(study),
-        )?,
-    ));
-    let l = &shown.linkage;
-    files.push(animation_file(
-        study,
-        &l.mechanism,
-        &[
-            (l.p2, INNER_TIP_COLOUR),
-            (l.tips[0], TIP_COLOUR),
-            (l.tips[1], TIP_COLOUR),
-            (l.tips[2], TIP_COLOUR),
-        ],
-        design,
-    ));
-    Ok(files)
-}
-
-/// A linkage's drawings: the mechanism with its traced paths, the flap angle (with a wing
-/// line), every loop's transmission angle, animation.
-fn linkage_files(
-    study: &Study,
-    nominal: &LinkageEvaluation,
-    best: Option<&LinkageEvaluation>,
-) -> Result<Vec<File>, ReportError> {
-    let name = &study.problem.name;
-    let nominal_curves = linkage_curves::sample(nominal);
-    let best_curves = best.map(|b| (b, linkage_curves::sample(b)));
-    let mut files = mechanism_files(
-        name,
-        (nominal, &nominal_curves),
-        best_curves.as_ref().map(|(b, c)| (*b, c)),
-        linkage_svg::mechanism,
-    )?;
-    let (shown, curves) = match &best_curves {
-        Some((b, c)) => (*b, c),
-        None => (nominal, &nominal_curves),
-    };
-    let design = design_name(study);
-    if shown.analysis.wing.is_some() {
-        let mut designs = vec![("nominal", nominal, &nominal_curves, best.is_none())];
-        if let Some((b, c)) = &best_curves {
-            designs.push(("optimum", *b, c, true));
-        }
+    if best.is_some() {
         files.push((
-            "flap_angle.svg",
-            linkage_svg::flap_angle(
-                "flap_angle.svg",
-                &format!("{name}: flap angle over one crank turn"),
-                &designs,
+            "mechanism_nominal.svg",
+            drawing::mechanism(
+                "mechanism_nominal.svg",
+                nominal,
+                &nominal_curves,
+                &format!("{name}: nominal design"),
+                true,
             )?,
         ));
     }
-    let subtitle = format!(
-        "angle at each dyad joint between its two links; shaded: allowed {:.1}° to {:.1}°",
-        transmission_window(study).0,
-        transmission_window(study).1
-    );
-    files.push((
-        "transmission_angle.svg",
-        plot::loop_transmission(
+    if !front.curves.angles.is_empty() {
+        let what = if front.eval.model.outputs.joint_angles.is_empty() {
+            "flap angle"
+        } else {
+            "flap and joint angles"
+        };
+        files.push((
+            "flap_angle.svg",
+            cycle_plots::angles(
+                "flap_angle.svg",
+                &format!("{name}: {what} over one cycle"),
+                &shown,
+            )?,
+        ));
+    }
+    if !front.curves.sizes.is_empty() {
+        files.push((
+            "shape.svg",
+            cycle_plots::sizes(
+                "shape.svg",
+                &format!("{name}: span, areas and coordinates over one cycle ({design})"),
+                front.eval,
+                front.curves,
+            )?,
+        ));
+    }
+    if !front.curves.loops.is_empty() {
+        files.push((
             "transmission_angle.svg",
-            &format!("{name}: transmission angle of every loop over one crank turn ({design})"),
-            &subtitle,
-            &shown.analysis.transmission,
-            &curves.transmission,
-            transmission_window(study),
-        )?,
-    ));
-    let traced: Vec<(PointId, &'static str)> = shown
-        .signals
-        .trace
-        .iter()
-        .map(|&p| (p, TIP_COLOUR))
-        .collect();
-    files.push(animation_file(study, &shown.mechanism, &traced, design));
+            cycle_plots::transmission(
+                "transmission_angle.svg",
+                &format!("{name}: transmission angle of every loop over one cycle"),
+                &shown,
+                transmission_window(study),
+            )?,
+        ));
+    }
+    if let Some(svg) = paths::tip_path(
+        "tip_path.svg",
+        &format!("{name}: traced paths ({design})"),
+        front.eval,
+    )? {
+        files.push(("tip_path.svg", svg));
+    }
+    files.push(animation_file(study, front.eval));
+    if let Some(file) = convergence(study)? {
+        files.push(file);
+    }
+    if let Some(loads) = front.eval.loads.as_ref() {
+        files.push((
+            "lift_thrust.svg",
+            plot::lift_thrust(
+                "lift_thrust.svg",
+                &format!("{name}: lift and thrust over one cycle ({design})"),
+                loads,
+            )?,
+        ));
+        if loads.crank.is_some() {
+            files.push((
+                "crank_torque.svg",
+                plot::crank_torque(
+                    "crank_torque.svg",
+                    &format!("{name}: crank torque over one turn ({design})"),
+                    loads,
+                    best.and(nominal.loads.as_ref()),
+                )?,
+            ));
+        }
+    }
+    files.extend(synthesis::files(study)?);
+    let json =
+        serde_json::to_string_pretty(&design_json(study)).map_err(|e| ReportError::Plot {
+            name: "design.json".into(),
+            message: e.to_string(),
+        })?;
+    files.push(("design.json", json + "\n"));
+    let plots = markdown::plot_list(study, front);
+    files.push(("report.md", markdown::render(study, &plots)));
     Ok(files)
+}
+
+/// `animation.svg` of the design in front over its cycle, at its own frequency: at most
+/// [`animation::FRAMES`] of its samples, the traced points' paths faint in their colours.
+fn animation_file(study: &Study, e: &Evaluation) -> File {
+    let motion = &e.motion;
+    let stride = motion.steps().div_ceil(animation::FRAMES).max(1);
+    let picked: Vec<usize> = (0..motion.steps()).step_by(stride).collect();
+    let frames: Vec<Option<Vec<crate::linkage::Vec2>>> = picked
+        .iter()
+        .map(|&k| Some(motion.positions(k).to_vec()))
+        .collect();
+    let times: Vec<f64> = picked
+        .iter()
+        .map(|&k| motion.angle(k) / std::f64::consts::TAU)
+        .collect();
+    let hex = |c: plotters::style::RGBColor| format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2);
+    let roles = plot::Roles::of(&e.model, false);
+    let links: Vec<(usize, String)> = roles
+        .colours
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| (i, hex(c)))
+        .collect();
+    let traces: Vec<animation::Trace> = drawing::path_colours(e)
+        .into_iter()
+        .map(|(point, colour)| {
+            let mut run = motion.path(point);
+            if let Some(&first) = run.first() {
+                run.push(first);
+            }
+            animation::Trace {
+                point,
+                runs: vec![run],
+                colour: hex(colour),
+            }
+        })
+        .collect();
+    let title = format!("{}: {}, one cycle", study.problem.name, design_name(study));
+    let svg = animation::svg(&animation::Animation {
+        title: &title,
+        mechanism: &e.model.mechanism,
+        frames: &frames,
+        times: &times,
+        links: &links,
+        traces: &traces,
+        period_s: motion.period(),
+    });
+    ("animation.svg", svg)
 }
 
 /// The convergence plot of a search (`None` without one).
@@ -634,9 +385,3 @@ fn remove(path: &Path) -> std::io::Result<()> {
 
 #[cfg(test)]
 mod tests;
-
-#[cfg(test)]
-mod fold_tests;
-
-#[cfg(test)]
-mod bat_tests;

@@ -1,7 +1,8 @@
-//! Drawing primitives every report layout shares, on plotters' SVG backend: rendering into a
-//! string, titles, colours and fonts, clipping, rigid-link outlines, ground pivots, joint
-//! labels, the crank-angle axis, chart grids, legends and notes beside marked points, and the
-//! convergence plot of a search (the same for every mechanism).
+//! Drawing primitives every plot shares, on plotters' SVG backend: rendering into a string,
+//! titles, colours (one per link role, one per traced path) and fonts, keys below a plot,
+//! clipping, rigid-link outlines, ground pivots, joint labels, the crank-angle axis, chart
+//! grids, legends and notes beside marked points; and the plots that draw only these: the
+//! convergence of a search, the crank torque and the lift and thrust over a cycle.
 
 use super::curves::{bounds, padded, Run};
 use super::ReportError;
@@ -31,15 +32,137 @@ pub(super) const LIGHT_GREY: RGBColor = RGBColor(200, 200, 200);
 pub(super) const BEST: RGBColor = RGBColor(31, 100, 190);
 pub(super) const NOMINAL: RGBColor = RGBColor(120, 120, 120);
 pub(super) const CRANK: RGBColor = RGBColor(200, 45, 45);
-pub(super) const COUPLER: RGBColor = RGBColor(31, 100, 190);
-pub(super) const ROCKER: RGBColor = RGBColor(25, 135, 60);
-pub(super) const TIP_PATH: RGBColor = RGBColor(140, 50, 170);
 pub(super) const BAND: RGBColor = RGBColor(60, 170, 90);
-pub(super) const OTHER_LINKS: [RGBColor; 3] = [
+
+/// Link colours, one per role in order of appearance (the ground is grey).
+pub(super) const ROLE_COLOURS: [RGBColor; 6] = [
+    RGBColor(200, 45, 45),
+    RGBColor(31, 100, 190),
+    RGBColor(25, 135, 60),
     RGBColor(230, 140, 20),
-    RGBColor(20, 150, 160),
     RGBColor(160, 100, 40),
+    RGBColor(90, 90, 160),
 ];
+
+/// Path colours, one per traced point (its mirror twin shares it), apart from the links'.
+pub(super) const PATH_COLOURS: [RGBColor; 5] = [
+    RGBColor(140, 50, 170),
+    RGBColor(20, 150, 160),
+    RGBColor(210, 60, 150),
+    RGBColor(180, 140, 0),
+    RGBColor(0, 110, 110),
+];
+
+/// The colour of each link of a model and the key of its roles: the ground's links grey,
+/// every other role its own colour, the same on both sides of a mirrored mechanism.
+pub(super) struct Roles {
+    /// By link index.
+    pub colours: Vec<RGBColor>,
+    /// (role, colour), in order of appearance, the ground first.
+    pub key: Vec<(String, RGBColor)>,
+}
+
+impl Roles {
+    pub(super) fn of(model: &crate::model::Model, monochrome: bool) -> Roles {
+        let m = &model.mechanism;
+        let mut key: Vec<(String, RGBColor)> = Vec::new();
+        let colours = model
+            .link_roles()
+            .into_iter()
+            .zip(m.links())
+            .map(|(role, link)| {
+                let ground = link.points.iter().all(|p| is_fixed(m, p.0));
+                if let Some((_, c)) = key.iter().find(|(r, _)| r == role) {
+                    return *c;
+                }
+                let colour = if ground {
+                    GREY
+                } else if monochrome {
+                    RGBColor(90, 90, 90)
+                } else {
+                    let used = key.iter().filter(|(_, c)| *c != GREY).count();
+                    ROLE_COLOURS[used % ROLE_COLOURS.len()]
+                };
+                key.push((role.to_string(), colour));
+                colour
+            })
+            .collect();
+        Roles { colours, key }
+    }
+
+    /// Whether link `index` is drawn as the ground (dashed, grey).
+    pub(super) fn is_ground(&self, index: usize) -> bool {
+        self.colours.get(index) == Some(&GREY)
+    }
+}
+
+/// How an entry of a key is drawn.
+#[derive(Clone, Copy)]
+pub(super) enum Swatch {
+    /// A line of this colour and width.
+    Line(RGBColor, u32),
+    /// A dashed line.
+    Dashed(RGBColor),
+    /// A filled patch.
+    Fill(RGBColor),
+    /// A small square mark.
+    Mark(RGBColor),
+}
+
+/// Rows of a key laid out across `width` pixels (entries flow left to right).
+pub(super) fn key_rows(entries: &[(String, Swatch)], width: u32) -> usize {
+    key_layout(entries, width).last().map_or(0, |e| e.1 + 1)
+}
+
+/// (column x, row) of each entry.
+fn key_layout(entries: &[(String, Swatch)], width: u32) -> Vec<(i32, usize)> {
+    let mut out = Vec::with_capacity(entries.len());
+    let (mut x, mut row) = (0i32, 0usize);
+    for (text, _) in entries {
+        let w = 34 + (7.2 * text.chars().count() as f64) as i32 + 18;
+        if x > 0 && x + w > width as i32 {
+            x = 0;
+            row += 1;
+        }
+        out.push((x, row));
+        x += w;
+    }
+    out
+}
+
+/// Height of one row of a key, px.
+pub(super) const KEY_ROW: u32 = 20;
+
+/// A key in `area` (a band below a plot): each entry its swatch and text.
+pub(super) fn draw_key(area: &Area, entries: &[(String, Swatch)]) -> DrawResult {
+    let (w, _) = area.dim_in_pixel();
+    for ((text, swatch), (x, row)) in entries.iter().zip(key_layout(entries, w)) {
+        let y = 6 + (row as u32 * KEY_ROW) as i32;
+        let at = (x + 4, y + 7);
+        match *swatch {
+            Swatch::Line(c, width) => area.draw(&PathElement::new(
+                vec![at, (at.0 + 24, at.1)],
+                c.stroke_width(width),
+            ))?,
+            Swatch::Dashed(c) => area.draw(&DashedPathElement::new(
+                vec![at, (at.0 + 24, at.1)],
+                5,
+                3,
+                c.stroke_width(2),
+            ))?,
+            Swatch::Fill(c) => area.draw(&Rectangle::new(
+                [(at.0, at.1 - 5), (at.0 + 24, at.1 + 5)],
+                c.mix(0.35).filled(),
+            ))?,
+            Swatch::Mark(c) => area.draw(&Rectangle::new(
+                [(at.0 + 8, at.1 - 4), (at.0 + 16, at.1 + 4)],
+                c.filled(),
+            ))?,
+        }
+        area.draw(&Text::new(text.clone(), (x + 34, y), font(13.0)))?;
+    }
+    Ok(())
+}
 
 /// Render into an SVG string; plot errors name the file.
 pub(super) fn render(
@@ -309,15 +432,15 @@ pub(super) fn draw_faint_poses(
     m: &Mechanism,
     faint: &[Vec<(f64, f64)>],
     window: Window,
-    color: impl Fn(&str, usize) -> RGBColor,
+    roles: &Roles,
 ) -> DrawResult {
     for pose in faint {
         for (index, link) in m.links().iter().enumerate() {
-            if link.name == "ground" {
+            if roles.is_ground(index) {
                 continue;
             }
             let pts = link_points(link, pose);
-            let color = color(&link.name, index);
+            let color = roles.colours[index];
             draw_clipped(plot, &outline(&pts), window, color.mix(0.3).stroke_width(1))?;
         }
     }
@@ -332,13 +455,13 @@ pub(super) fn draw_bold_pose(
     pose: &[(f64, f64)],
     window: Window,
     fill: f64,
-    color: impl Fn(&str, usize) -> RGBColor,
+    roles: &Roles,
 ) -> DrawResult {
     let (x, y) = window;
     for (index, link) in m.links().iter().enumerate() {
         let pts = link_points(link, pose);
-        let color = color(&link.name, index);
-        if link.name == "ground" {
+        let color = roles.colours[index];
+        if roles.is_ground(index) {
             for piece in clip(&outline(&pts), x, y) {
                 plot.draw(&DashedPathElement::new(piece, 6, 4, GREY.stroke_width(1)))?;
             }
@@ -522,17 +645,6 @@ pub(super) fn crank_label(x: &f64) -> String {
     format!("{x:.0}")
 }
 
-/// Where to anchor a note beside a point at crank angle `x` (deg): away from the plot edges.
-pub(super) fn note_hpos(x: f64) -> (HPos, i32) {
-    if x < 50.0 {
-        (HPos::Left, 6)
-    } else if x > 310.0 {
-        (HPos::Right, -6)
-    } else {
-        (HPos::Center, 0)
-    }
-}
-
 /// Grid, tick labels (x as whole numbers) and axis titles.
 pub(super) fn mesh<X>(chart: &mut Chart<X>, x: &str, y: &str) -> DrawResult
 where
@@ -638,27 +750,6 @@ pub(super) fn transmission_chart<'a, 'b>(
         }
     }
     Ok(chart)
-}
-
-pub(super) fn draw_runs<X>(
-    chart: &mut Chart<X>,
-    runs: &[Run],
-    color: RGBColor,
-    label: &str,
-) -> DrawResult
-where
-    X: Ranged<ValueType = f64>,
-{
-    for (k, run) in runs.iter().enumerate() {
-        let series =
-            chart.draw_series(LineSeries::new(run.iter().copied(), color.stroke_width(2)))?;
-        if k == 0 {
-            series.label(label).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(2))
-            });
-        }
-    }
-    Ok(())
 }
 
 /// A marked point in `color`, with `note` beside it (above or below, anchored at `hpos`
@@ -827,61 +918,6 @@ pub(super) const LOOP_COLOURS: [RGBColor; 6] = [
     RGBColor(140, 50, 170),
     RGBColor(20, 150, 160),
 ];
-
-/// Every loop's transmission angle against crank angle (`curves`, deg), with the allowed
-/// `window` shaded and each loop's refined extremes (`loops`) marked, notes of neighbouring
-/// loops on opposite sides.
-pub(super) fn loop_transmission(
-    file: &str,
-    title: &str,
-    subtitle: &str,
-    loops: &[crate::analysis::signals::LoopTransmission],
-    curves: &[super::curves::LoopCurve],
-    window: (f64, f64),
-) -> Result<String, ReportError> {
-    let deg = f64::to_degrees;
-    let values = curves
-        .iter()
-        .flat_map(|l| l.runs.iter().flatten().map(|p| p.1))
-        .chain(
-            loops
-                .iter()
-                .flat_map(|t| [deg(t.range.min.value), deg(t.range.max.value)]),
-        );
-    let (lo, hi) = padded(bounds(values.chain([window.0, window.1])), 0.0);
-    let span = hi - lo;
-    let y = (lo - 0.18 * span, hi + 0.4 * span);
-    render(file, (WIDTH, 540), |root| {
-        let area = titled(root, title, subtitle)?;
-        let mut chart = transmission_chart(&area, y, window)?;
-        for (k, l) in curves.iter().enumerate() {
-            let color = LOOP_COLOURS[k % LOOP_COLOURS.len()];
-            draw_line(
-                &mut chart,
-                &l.runs,
-                color.stroke_width(2),
-                Some(l.point.clone()),
-            )?;
-        }
-        for (k, t) in loops.iter().enumerate() {
-            let color = LOOP_COLOURS[k % LOOP_COLOURS.len()];
-            for (e, name, above) in [(&t.range.max, "max", true), (&t.range.min, "min", false)] {
-                let x = e.angle.rem_euclid(std::f64::consts::TAU).to_degrees();
-                let v = deg(e.value);
-                let note = format!("{} {name} {v:.2}° at {x:.1}°", t.point);
-                // Notes of neighbouring loops on opposite sides of their points, so that
-                // extremes at nearby crank angles do not overlap.
-                let side = match (k % 2, hpos_in(x, 360.0)) {
-                    (_, edge @ (HPos::Left | HPos::Right, _)) => edge,
-                    (0, _) => (HPos::Right, -8),
-                    _ => (HPos::Left, 8),
-                };
-                annotate(&mut chart, (x, v), color, Some(note), above, side)?;
-            }
-        }
-        legend(&mut chart)
-    })
-}
 
 /// The crank torque over one crank turn: with the spring (when there is one), without it, and
 /// the aerodynamic, inertial and gravity parts of the torque without it.

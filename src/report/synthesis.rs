@@ -4,11 +4,11 @@
 //! structural error), `structural_error.svg`, and the `synthesis` object of `design.json`.
 
 use super::curves::{bounds, padded, Run};
+use super::markdown::num;
 use super::plot::{
     annotate, draw_line, hpos_in, legend, mesh_with, render, titled, BEST, CRANK, GREY, WIDTH,
     X_LABEL_AREA, Y_LABEL_AREA,
 };
-use super::review::num;
 use super::{File, ReportError};
 use crate::linkage::fourbar::Circuit;
 use crate::optimize::{Study, SynthesisOutcome};

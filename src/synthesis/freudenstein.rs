@@ -22,7 +22,7 @@
 //! actual rocker angle, from the project's solver on the circuit that matches the first pair,
 //! minus the desired function.
 
-use crate::linkage::fourbar::{Circuit, FourBar, FourBarLinkage};
+use crate::linkage::fourbar::{Circuit, FourBar, FourBarMechanism};
 use crate::linkage::{angle_of, Vec2};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -118,7 +118,7 @@ pub enum SynthesisError {
     #[error("the coefficients give a coupler length squared of {0} m^2: no such four-bar")]
     ImaginaryCoupler(f64),
     #[error("the synthesised four-bar is not a valid linkage: {0}")]
-    Linkage(String),
+    Linkage(#[from] crate::linkage::DefinitionError),
     #[error("the synthesised four-bar cannot be assembled at the first precision point (crank angle {0} rad)")]
     NotAssembled(f64),
     #[error("structural error needs a finite input range and at least two samples")]
@@ -420,14 +420,12 @@ impl Synthesis {
         FourBar::new(l.crank, l.coupler, l.rocker, l.ground, 0.0, self.circuit)
     }
 
-    fn linkage(&self) -> Result<FourBarLinkage, SynthesisError> {
-        self.four_bar()
-            .linkage()
-            .map_err(|e| SynthesisError::Linkage(e.to_string()))
+    fn linkage(&self) -> Result<FourBarMechanism, SynthesisError> {
+        Ok(self.four_bar().mechanism()?)
     }
 
     /// Rocker angle O4 -> B at crank angle `input`, radians in (-pi, pi].
-    fn output_angle(&self, linkage: &FourBarLinkage, input: f64) -> Option<f64> {
+    fn output_angle(&self, linkage: &FourBarMechanism, input: f64) -> Option<f64> {
         let mut position = vec![Vec2::zeros(); linkage.mechanism.point_count()];
         linkage
             .mechanism

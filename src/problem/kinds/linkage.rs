@@ -1,14 +1,15 @@
-//! The general linkage section (`kind = "linkage"`): a mechanism written point by point, as
-//! flapsynth solves every mechanism: ground points, crank pins, RRR dyads and points fixed to a
-//! link, in solving order, plus the rigid links that carry them and any gear meshes between
-//! links. Validation builds the mechanism, so a reference to an unknown point, a duplicate
-//! name, a link missing where a placement assumes one, or a mobility other than 1 is refused
-//! here, naming the point, link or count.
+//! Any linkage written point by point (`kind = "linkage"`), as flapsynth solves every
+//! mechanism: ground points, crank pins, RRR dyads and points fixed to a link, in solving
+//! order, plus the rigid links that carry them and any gear meshes between links; an optional
+//! wing line and traced points. Validation builds the mechanism, so a reference to an unknown
+//! point, a duplicate name, a link missing where a placement assumes one, or a mobility other
+//! than 1 is refused here, naming the point, link or count.
 
-use super::{field, FieldError};
-use crate::analysis::mobility::mobility;
+use super::{field, FieldError, Kind};
 use crate::linkage::mechanism::DefinitionError;
-use crate::linkage::{Branch, Mechanism, MechanismBuilder, Vec2};
+use crate::linkage::mobility::mobility;
+use crate::linkage::{Branch, LineAngle, Mechanism, MechanismBuilder, Vec2};
+use crate::model::{Flap, Model, Outputs, Panel, PanelLength, Wing};
 use serde::{Deserialize, Serialize};
 
 /// A linkage written point by point, file units.
@@ -35,6 +36,7 @@ pub struct LinkageSpec {
 /// How one point is placed (`place = "..."`), lengths in mm and angles in degrees.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "place", rename_all = "snake_case", deny_unknown_fields)]
+#[allow(missing_docs)]
 pub enum PointDefinition {
     /// A ground point.
     Fixed { name: String, x_mm: f64, y_mm: f64 },
@@ -78,7 +80,9 @@ fn unit_ratio() -> f64 {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LinkDefinition {
+    /// The link's name.
     pub name: String,
+    /// The points it carries.
     pub points: Vec<String>,
 }
 
@@ -86,7 +90,9 @@ pub struct LinkDefinition {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GearDefinition {
+    /// One link.
     pub first: String,
+    /// The other.
     pub second: String,
 }
 
@@ -94,11 +100,14 @@ pub struct GearDefinition {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WingLine {
+    /// Its first point.
     pub from: String,
+    /// Its second point.
     pub to: String,
 }
 
 impl PointDefinition {
+    /// The point's name.
     pub fn name(&self) -> &str {
         match self {
             PointDefinition::Fixed { name, .. }
@@ -139,10 +148,13 @@ impl PointDefinition {
 /// Keys that must be positive lengths; every other number need only be finite.
 const LENGTH_KEYS: [&str; 3] = ["radius_mm", "first_mm", "second_mm"];
 
-impl LinkageSpec {
-    /// Keys a design variable may set: `<point>.<key>` for every number of every point, e.g.
-    /// `B.first_mm` or `A.phase_deg`.
-    pub fn parameter_names(&self) -> Vec<String> {
+impl Kind for LinkageSpec {
+    fn name(&self) -> &'static str {
+        "linkage"
+    }
+
+    /// `<point>.<key>` for every number of every point, e.g. `B.first_mm` or `A.phase_deg`.
+    fn parameter_keys(&self) -> Vec<String> {
         let mut copy = self.clone();
         copy.points
             .iter_mut()
@@ -156,12 +168,12 @@ impl LinkageSpec {
             .collect()
     }
 
-    pub fn parameter(&self, name: &str) -> Option<f64> {
+    fn parameter(&self, name: &str) -> Option<f64> {
         let mut copy = self.clone();
         copy.parameter_mut(name).map(|v| *v)
     }
 
-    pub(super) fn parameter_mut(&mut self, name: &str) -> Option<&mut f64> {
+    fn parameter_mut(&mut self, name: &str) -> Option<&mut f64> {
         let (point, key) = name.rsplit_once('.')?;
         let definition = self.points.iter_mut().find(|p| p.name() == point)?;
         definition
@@ -171,7 +183,7 @@ impl LinkageSpec {
             .map(|(_, v)| v)
     }
 
-    pub(super) fn validate(&self) -> Result<(), FieldError> {
+    fn validate(&self) -> Result<(), FieldError> {
         let mut copy = self.clone();
         for (i, point) in copy.points.iter_mut().enumerate() {
             for (key, value) in point.numbers_mut() {
@@ -242,6 +254,65 @@ impl LinkageSpec {
         Ok(())
     }
 
+    fn build(&self) -> Result<Model, FieldError> {
+        let mechanism = self.mechanism()?;
+        let id = |name: &str| mechanism.id(name);
+        let line = self
+            .wing
+            .as_ref()
+            .and_then(|w| Some((id(&w.from)?, id(&w.to)?, w)));
+        let wing_hint = "a wing line (mechanism.wing = { from = ..., to = ... })";
+        let (wing, panels) = match line {
+            Some((from, to, w)) => {
+                let flap = Flap::Line(LineAngle::new(from, to, 0.0));
+                (
+                    Wing {
+                        prefix: String::new(),
+                        label: format!("the wing line {} -> {}", w.from, w.to),
+                        flap,
+                        mirror_hint: None,
+                    },
+                    vec![Panel {
+                        name: "wing".into(),
+                        flap,
+                        length: PanelLength::Wing,
+                        hinged: false,
+                    }],
+                )
+            }
+            None => (
+                Wing {
+                    prefix: String::new(),
+                    label: "the wing line".into(),
+                    flap: Flap::Undeclared(wing_hint),
+                    mirror_hint: None,
+                },
+                Vec::new(),
+            ),
+        };
+        let links: Vec<&str> = self.links.iter().map(|l| l.name.as_str()).collect();
+        let description = format!(
+            "a linkage written point by point ({} points; links {})",
+            self.points.len(),
+            links.join(", ")
+        );
+        let outputs = Outputs {
+            wings: vec![wing],
+            traces: self.trace.iter().filter_map(|n| id(n)).collect(),
+            traces_hint: Some("a traced point (mechanism.trace = [\"...\"])"),
+            panels,
+            panels_hint: Some("the linkage's wing line (mechanism.wing = { from, to })"),
+            ..Outputs::default()
+        };
+        Ok(Model::new(mechanism, outputs, description).with_note(
+            "Crank angles are in degrees, counter-clockwise. A toggle is a dyad whose two links \
+             fall in line (transmission angle 0° or 180°); the clearance is how far the loop's \
+             transmission angle stays from one.",
+        ))
+    }
+}
+
+impl LinkageSpec {
     /// The mechanism in SI units; a definition error names the field it comes from.
     pub fn mechanism(&self) -> Result<Mechanism, FieldError> {
         let (mm, deg) = (1e-3, f64::to_radians);

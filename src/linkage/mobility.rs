@@ -1,7 +1,7 @@
 //! Mobility by the Gruebler-Kutzbach count F = 3 (n - 1) - 2 j1 - j2 (seed 001, section 2.2),
 //! from the links a mechanism declares: a point shared by k links is k - 1 revolute joints.
 
-use crate::linkage::Mechanism;
+use super::Mechanism;
 use std::collections::BTreeMap;
 
 /// The counts behind a mobility figure.

@@ -1,0 +1,149 @@
+//! The stable JSON of one design, read off its figure table: each figure of the design as a
+//! whole under its key and unit (`flap_up_deg`), with `<key>_crank_angle_deg` where it occurs
+//! at a crank angle; each breakdown as an object (`mean_lift_by_term_N`); every loop in
+//! `transmission_by_loop`; the traced paths' shapes (`traces`, and the first as
+//! `figure_eight`); the point names (`points`) and each area's outline; the constraint
+//! margins; with loads, every sample of the cycle (`cycle`). Keys are added, never renamed or
+//! removed; a number that is not finite (or a figure that is missing) is written as null.
+
+use super::Evaluation;
+use crate::analysis::figure_eight::{PathShape, Sense};
+use crate::analysis::figures::{Figure, Group, Value as FigureValue};
+use crate::analysis::TOGGLE_TOLERANCE;
+use crate::model::Unit;
+use serde_json::{json, Map, Value};
+
+/// A number, or null when it is not finite.
+pub fn number(value: f64) -> Value {
+    serde_json::Number::from_f64(value).map_or(Value::Null, Value::Number)
+}
+
+/// A figure's value as JSON, in the unit it is shown in.
+fn value(figure: &Figure) -> Value {
+    match &figure.value {
+        FigureValue::Number(v) if figure.unit == Unit::Count && v.is_finite() => {
+            json!(*v as i64)
+        }
+        FigureValue::Number(v) => number(figure.unit.shown(*v)),
+        FigureValue::Text(t) => Value::from(t.clone()),
+        FigureValue::Missing => Value::Null,
+    }
+}
+
+/// The JSON object of one design.
+pub fn figures(e: &Evaluation) -> Value {
+    let mut object = Map::new();
+    let figures = &e.analysis.figures;
+    object.insert("mechanism".into(), Value::from(e.spec.kind()));
+    for f in figures.iter().filter(|f| f.group.is_none()) {
+        object.insert(format!("{}{}", f.key, f.unit.suffix()), value(f));
+        if let Some(at) = f.at {
+            object.insert(
+                format!("{}_crank_angle_deg", f.key),
+                number(at.to_degrees()),
+            );
+        }
+    }
+    for f in figures.iter() {
+        if let Some(Group::Breakdown(name)) = &f.group {
+            let entry = object
+                .entry(format!("{name}{}", f.unit.suffix()))
+                .or_insert_with(|| Value::Object(Map::new()));
+            if let Value::Object(map) = entry {
+                map.insert(f.key.to_string(), value(f));
+            }
+        }
+    }
+    let loops: Vec<Value> = figures
+        .loops()
+        .into_iter()
+        .map(|name| {
+            let deg = |q: &str| {
+                figures
+                    .of_loop(name, q)
+                    .and_then(Figure::si)
+                    .map_or(Value::Null, |v| number(v.to_degrees()))
+            };
+            let toggle = figures.of_loop(name, "toggle_clearance");
+            let mut entry = json!({
+                "point": name,
+                "min_deg": deg("transmission_angle_min"),
+                "max_deg": deg("transmission_angle_max"),
+                "toggle_clearance_deg": deg("toggle_clearance"),
+                "toggle_crank_angle_deg": toggle
+                    .and_then(|t| t.at)
+                    .map_or(Value::Null, |a| number(a.to_degrees())),
+                "toggle": toggle
+                    .and_then(Figure::si)
+                    .is_some_and(|c| c <= TOGGLE_TOLERANCE),
+            });
+            if let (Some(grashof), Value::Object(map)) =
+                (figures.of_loop(name, "grashof"), &mut entry)
+            {
+                map.insert("grashof".into(), value(grashof));
+            }
+            entry
+        })
+        .collect();
+    object.insert("transmission_by_loop".into(), Value::Array(loops));
+    let shapes: Vec<Value> = e
+        .analysis
+        .traces
+        .iter()
+        .filter_map(|t| {
+            let shape = t.shape.as_ref()?;
+            Some(json!({ "point": t.name, "figure_eight": shape_json(shape) }))
+        })
+        .collect();
+    if let Some(first) = e.analysis.traces.first().and_then(|t| t.shape.as_ref()) {
+        object.insert("figure_eight".into(), shape_json(first));
+    }
+    object.insert("traces".into(), Value::Array(shapes));
+    let m = &e.model.mechanism;
+    object.insert("points".into(), json!(m.names()));
+    for area in &e.model.outputs.areas {
+        let names: Vec<&str> = area.outline.iter().map(|&p| m.name(p)).collect();
+        object.insert(area.outline_key.clone(), json!(names));
+    }
+    let margins: Vec<Value> = e
+        .margins
+        .iter()
+        .map(|m| {
+            json!({
+                "name": m.name,
+                "margin": number(m.margin),
+                "unit": m.unit,
+                "satisfied": m.satisfied,
+            })
+        })
+        .collect();
+    object.insert("constraints".into(), Value::Array(margins));
+    if let Some(loads) = &e.loads {
+        object.insert("cycle".into(), loads.cycle_json());
+    }
+    Value::Object(object)
+}
+
+/// A closed path's shape: whether it is a figure-eight, its crossings (mm), each lobe's area
+/// (mm²) and sense, its extent (mm).
+pub fn shape_json(p: &PathShape) -> Value {
+    json!({
+        "is_figure_eight": p.is_figure_eight,
+        "crossings": p
+            .crossings
+            .iter()
+            .map(|c| json!([number(c.point.x * 1e3), number(c.point.y * 1e3)]))
+            .collect::<Vec<_>>(),
+        "lobe_areas_mm2": p.lobes.iter().map(|l| number(l.area * 1e6)).collect::<Vec<_>>(),
+        "lobe_senses": p
+            .lobes
+            .iter()
+            .map(|l| match l.sense {
+                Sense::CounterClockwise => "counter_clockwise",
+                Sense::Clockwise => "clockwise",
+            })
+            .collect::<Vec<_>>(),
+        "width_mm": number(p.width * 1e3),
+        "height_mm": number(p.height * 1e3),
+    })
+}

@@ -1,0 +1,167 @@
+//! One sampled cycle of a model: every point's position at each sample and, when asked for,
+//! its velocity and acceleration per radian of crank angle, with the crank angle and time of
+//! each sample. The analysis, the loads, the report's curves and the animation all read this
+//! one cycle; only the refinement of an extreme between two samples solves the linkage again.
+
+use crate::linkage::mechanism::CrankState;
+use crate::linkage::{Pose, Unassembled, Vec2};
+use crate::model::{Drive, Model};
+use std::f64::consts::TAU;
+
+/// The sampled cycle.
+#[derive(Debug, Clone)]
+pub struct Motion {
+    angles: Vec<f64>,
+    frequency_hz: f64,
+    points: usize,
+    position: Vec<Vec2>,
+    /// Velocity and acceleration per radian of crank angle, when sampled.
+    rates: Option<(Vec<Vec2>, Vec<Vec2>)>,
+}
+
+impl Motion {
+    /// Sample `model` over one cycle at `steps` samples, driven at `frequency_hz`; with
+    /// `rates`, every point's velocity and acceleration too. Fails at the first sample where
+    /// the mechanism cannot be placed (naming the lock position when it brackets one) or, for
+    /// rates, sits at a toggle.
+    pub fn sample(
+        model: &Model,
+        steps: usize,
+        frequency_hz: f64,
+        rates: bool,
+    ) -> Result<Motion, Unassembled> {
+        match model.drive {
+            Drive::SteadyCrank => Self::steady_crank(model, steps, frequency_hz, rates),
+        }
+    }
+
+    /// A crank turning steadily: `steps` equally spaced crank angles from 0. Positions alone
+    /// are swept by a fixed rotation of the crank directions ([`Mechanism::sweep_positions`],
+    /// the fast path a search takes); with rates every sample is solved in full at its exact
+    /// crank angle.
+    ///
+    /// [`Mechanism::sweep_positions`]: crate::linkage::Mechanism::sweep_positions
+    fn steady_crank(
+        model: &Model,
+        steps: usize,
+        frequency_hz: f64,
+        rates: bool,
+    ) -> Result<Motion, Unassembled> {
+        let mechanism = &model.mechanism;
+        let points = mechanism.point_count();
+        let mut angles = Vec::with_capacity(steps);
+        let mut position = Vec::with_capacity(steps * points);
+        if !rates {
+            mechanism
+                .sweep_positions(steps, |_, angle, x| {
+                    angles.push(angle);
+                    position.extend_from_slice(x);
+                })
+                .map_err(|lock| mechanism.lock_error(&lock))?;
+            return Ok(Motion {
+                angles,
+                frequency_hz,
+                points,
+                position,
+                rates: None,
+            });
+        }
+        let mut velocity = Vec::with_capacity(steps * points);
+        let mut acceleration = Vec::with_capacity(steps * points);
+        let mut pose = Pose::default();
+        for k in 0..steps {
+            let angle = TAU * k as f64 / steps as f64;
+            let crank = CrankState::per_radian(angle);
+            if let Err(e) = mechanism.solve(crank, &mut pose) {
+                // Name the lock position as a sweep would, when the failure is a reach.
+                return Err(match mechanism.sweep_positions(steps, |_, _, _| {}) {
+                    Err(lock) => mechanism.lock_error(&lock),
+                    Ok(()) => mechanism.unassembled(&e, angle),
+                });
+            }
+            angles.push(angle);
+            position.extend_from_slice(&pose.position);
+            velocity.extend_from_slice(&pose.velocity);
+            acceleration.extend_from_slice(&pose.acceleration);
+        }
+        Ok(Motion {
+            angles,
+            frequency_hz,
+            points,
+            position,
+            rates: Some((velocity, acceleration)),
+        })
+    }
+
+    /// Samples in the cycle.
+    pub fn steps(&self) -> usize {
+        self.angles.len()
+    }
+
+    /// Crank angle of every sample, radians.
+    pub fn angles(&self) -> &[f64] {
+        &self.angles
+    }
+
+    /// Crank angle of sample `k`, radians.
+    pub fn angle(&self, k: usize) -> f64 {
+        self.angles[k]
+    }
+
+    /// Cycles per second.
+    pub fn frequency_hz(&self) -> f64 {
+        self.frequency_hz
+    }
+
+    /// The crank's speed, rad/s.
+    pub fn crank_speed(&self) -> f64 {
+        TAU * self.frequency_hz
+    }
+
+    /// One cycle, s.
+    pub fn period(&self) -> f64 {
+        1.0 / self.frequency_hz
+    }
+
+    /// Time of sample `k` from the start of the cycle, s.
+    pub fn time(&self, k: usize) -> f64 {
+        self.angles[k] / self.crank_speed()
+    }
+
+    /// The position of every point at sample `k`, m.
+    pub fn positions(&self, k: usize) -> &[Vec2] {
+        &self.position[k * self.points..(k + 1) * self.points]
+    }
+
+    /// The positions of every point at each sample, in order.
+    pub fn samples(&self) -> std::slice::ChunksExact<'_, Vec2> {
+        self.position.chunks_exact(self.points.max(1))
+    }
+
+    /// The path of one point over the cycle, m.
+    pub fn path(&self, point: crate::linkage::PointId) -> Vec<Vec2> {
+        self.samples().map(|x| x[point.0]).collect()
+    }
+
+    /// Whether velocities and accelerations were sampled.
+    pub fn has_rates(&self) -> bool {
+        self.rates.is_some()
+    }
+
+    /// The pose at sample `k`, rates per radian of crank angle (`None` without rates).
+    pub fn pose(&self, k: usize) -> Option<Pose> {
+        let (velocity, acceleration) = self.rates.as_ref()?;
+        let range = k * self.points..(k + 1) * self.points;
+        Some(Pose {
+            position: self.position[range.clone()].to_vec(),
+            velocity: velocity[range.clone()].to_vec(),
+            acceleration: acceleration[range].to_vec(),
+        })
+    }
+
+    /// The sample whose crank angle is nearest `angle` (radians, any turn).
+    pub fn nearest(&self, angle: f64) -> usize {
+        let n = self.steps();
+        ((angle.rem_euclid(TAU) / TAU * n as f64).round() as usize) % n.max(1)
+    }
+}

@@ -1,0 +1,329 @@
+//! The `[optimize]` section: the objective, the design variables with their bounds, and the
+//! optimiser with its settings.
+
+use super::kinds::MechanismSpec;
+use super::{field, FieldError};
+use crate::model::{Model, Provision};
+use serde::{Deserialize, Serialize};
+
+/// The design search.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OptimizeSpec {
+    pub objective: Objective,
+    pub variables: Vec<Variable>,
+    pub optimizer: OptimizerSpec,
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// What the search maximises or minimises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Objective {
+    /// Flap range, deg (maximised).
+    MaximizeFlapRange,
+    /// Largest departure of the transmission angle from 90 deg over the cycle (minimised).
+    MinimizeTransmissionDeviation,
+    /// Cycle-mean positive crank power, W (minimised; needs `[wing]` and `[flight]`).
+    MinimizeMeanPositivePower,
+    /// Peak crank torque, N m (minimised; needs `[wing]` and `[flight]`).
+    MinimizePeakTorque,
+    /// Cycle-mean lift of every wing, N (maximised; needs `[wing]` and `[flight]`).
+    MaximizeMeanLift,
+}
+
+impl Objective {
+    pub fn maximizes(self) -> bool {
+        matches!(
+            self,
+            Objective::MaximizeFlapRange | Objective::MaximizeMeanLift
+        )
+    }
+
+    /// Whether the objective reads the loads (and so needs `[wing]` and `[flight]`).
+    pub fn needs_loads(self) -> bool {
+        matches!(
+            self,
+            Objective::MinimizeMeanPositivePower
+                | Objective::MinimizePeakTorque
+                | Objective::MaximizeMeanLift
+        )
+    }
+
+    /// The figure the objective reads (`None`: the transmission angles of every loop).
+    pub fn quantity(self) -> Option<&'static str> {
+        match self {
+            Objective::MaximizeFlapRange => Some("flap_range"),
+            Objective::MinimizeTransmissionDeviation => None,
+            Objective::MinimizeMeanPositivePower => Some("mean_positive_crank_power"),
+            Objective::MinimizePeakTorque => Some("peak_crank_torque"),
+            Objective::MaximizeMeanLift => Some("mean_lift"),
+        }
+    }
+
+    /// Whether the objective reads the crank's figures (and so needs a linkage that drives
+    /// the wing).
+    pub fn needs_crank(self) -> bool {
+        matches!(
+            self,
+            Objective::MinimizeMeanPositivePower | Objective::MinimizePeakTorque
+        )
+    }
+
+    /// The objective's unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Objective::MaximizeFlapRange | Objective::MinimizeTransmissionDeviation => "deg",
+            Objective::MinimizeMeanPositivePower => "W",
+            Objective::MinimizePeakTorque => "N m",
+            Objective::MaximizeMeanLift => "N",
+        }
+    }
+
+    pub fn describe(self) -> &'static str {
+        match self {
+            Objective::MaximizeFlapRange => "maximise the flap range (deg)",
+            Objective::MinimizeTransmissionDeviation => {
+                "minimise the largest departure of the transmission angle from 90 deg (deg)"
+            }
+            Objective::MinimizeMeanPositivePower => {
+                "minimise the cycle-mean positive crank power (W)"
+            }
+            Objective::MinimizePeakTorque => "minimise the peak crank torque (N m)",
+            Objective::MaximizeMeanLift => "maximise the cycle-mean lift (N)",
+        }
+    }
+}
+
+/// The design variable that sets the crank (flapping) frequency, `analysis.frequency_hz`,
+/// rather than a mechanism key.
+pub const FREQUENCY_VARIABLE: &str = "frequency_hz";
+
+/// A design variable: a mechanism key (`coupler_mm`, `ground_angle_deg`, ...) with bounds in
+/// that key's unit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Variable {
+    pub name: String,
+    pub min: f64,
+    pub max: f64,
+}
+
+/// The optimiser and its settings (`kind = "..."`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum OptimizerSpec {
+    /// Every point of an equally spaced grid (the seed's own method), best one polished by
+    /// Nelder-Mead when `polish`.
+    Grid {
+        #[serde(default = "default_grid_points")]
+        points_per_variable: usize,
+        #[serde(default = "default_true")]
+        polish: bool,
+    },
+    /// Nelder-Mead from `starts` seeded random points.
+    NelderMead {
+        #[serde(default = "default_starts")]
+        starts: usize,
+        #[serde(default = "default_nm_iterations")]
+        max_iterations: u64,
+    },
+    /// Particle swarm, best particle polished by Nelder-Mead when `polish`.
+    ParticleSwarm {
+        #[serde(default = "default_particles")]
+        particles: usize,
+        #[serde(default = "default_pso_iterations")]
+        iterations: u64,
+        #[serde(default = "default_one")]
+        starts: usize,
+        #[serde(default = "default_true")]
+        polish: bool,
+    },
+    /// The hybrid genetic-algorithm / particle swarm (GPSO, adaptive inertia and mutation),
+    /// best particle polished by Nelder-Mead when `polish`.
+    Gpso {
+        #[serde(default = "default_particles")]
+        particles: usize,
+        #[serde(default = "default_pso_iterations")]
+        iterations: u64,
+        #[serde(default = "default_one")]
+        starts: usize,
+        #[serde(default = "default_true")]
+        polish: bool,
+    },
+}
+
+fn default_grid_points() -> usize {
+    21
+}
+fn default_true() -> bool {
+    true
+}
+fn default_starts() -> usize {
+    12
+}
+fn default_one() -> usize {
+    1
+}
+fn default_nm_iterations() -> u64 {
+    300
+}
+fn default_particles() -> usize {
+    40
+}
+fn default_pso_iterations() -> u64 {
+    150
+}
+
+impl OptimizerSpec {
+    pub fn name(&self) -> &'static str {
+        match self {
+            OptimizerSpec::Grid { .. } => "grid",
+            OptimizerSpec::NelderMead { .. } => "nelder_mead",
+            OptimizerSpec::ParticleSwarm { .. } => "particle_swarm",
+            OptimizerSpec::Gpso { .. } => "gpso",
+        }
+    }
+}
+
+impl OptimizeSpec {
+    pub(super) fn validate(
+        &self,
+        mechanism: &MechanismSpec,
+        model: &Model,
+    ) -> Result<(), FieldError> {
+        let kind = mechanism.kind();
+        let prescribed = model
+            .outputs
+            .crank_drives_wing()
+            .err()
+            .map_or(String::new(), |hint| format!(" ({hint})"));
+        let refused = |why: String| Err(field("optimize.objective", why));
+        if let Some(quantity) = self
+            .objective
+            .quantity()
+            .filter(|_| !self.objective.needs_loads())
+        {
+            match model.provides(quantity) {
+                Provision::Yes => {}
+                Provision::Missing(hint) => {
+                    return refused(format!("'{}' needs {hint}", self.objective.describe()))
+                }
+                Provision::No => {
+                    return refused(format!("does not apply to a {kind} mechanism{prescribed}"))
+                }
+            }
+        }
+        if self.objective.needs_crank() && !prescribed.is_empty() {
+            return refused(format!("does not apply to a {kind} mechanism{prescribed}"));
+        }
+        if self.variables.is_empty() {
+            return Err(field(
+                "optimize.variables",
+                "name at least one design variable",
+            ));
+        }
+        for (i, v) in self.variables.iter().enumerate() {
+            let at = |k: &str| format!("optimize.variables[{i}].{k}");
+            if v.name == FREQUENCY_VARIABLE {
+                if !(v.min.is_finite() && v.min > 0.0) {
+                    return Err(field(
+                        at("min"),
+                        format!("a flapping frequency must be positive, got {}", v.min),
+                    ));
+                }
+            } else if mechanism.parameter(&v.name).is_none() {
+                return Err(field(
+                    at("name"),
+                    format!(
+                        "unknown design variable '{}' (one of: {}, {FREQUENCY_VARIABLE})",
+                        v.name,
+                        mechanism.parameter_keys().join(", ")
+                    ),
+                ));
+            }
+            if self.variables[..i].iter().any(|w| w.name == v.name) {
+                return Err(field(at("name"), format!("'{}' is listed twice", v.name)));
+            }
+            if !v.min.is_finite() {
+                return Err(field(at("min"), format!("must be finite, got {}", v.min)));
+            }
+            if !v.max.is_finite() {
+                return Err(field(at("max"), format!("must be finite, got {}", v.max)));
+            }
+            if v.min > v.max {
+                return Err(field(
+                    at("min"),
+                    format!("lower bound {} is above upper bound {}", v.min, v.max),
+                ));
+            }
+            // Each bound must itself be a valid value of the key (a length bound positive, ...).
+            for (bound, value) in [("min", v.min), ("max", v.max)] {
+                if let Some(spec) = mechanism.with_parameter(&v.name, value) {
+                    spec.validate().map_err(|e| {
+                        field(
+                            at(bound),
+                            format!("{} at this bound: {}", v.name, e.message),
+                        )
+                    })?;
+                }
+            }
+        }
+        let bad = |k: &str, m: String| Err(field(format!("optimize.optimizer.{k}"), m));
+        match self.optimizer {
+            OptimizerSpec::Grid {
+                points_per_variable,
+                ..
+            } => {
+                let total = (points_per_variable as f64).powi(self.variables.len() as i32);
+                if points_per_variable < 2 {
+                    return bad(
+                        "points_per_variable",
+                        format!("must be at least 2, got {points_per_variable}"),
+                    );
+                }
+                if total > 5e7 {
+                    return bad(
+                        "points_per_variable",
+                        format!("{total:.0} grid points is more than 50 million"),
+                    );
+                }
+            }
+            OptimizerSpec::NelderMead {
+                starts,
+                max_iterations,
+            } => {
+                if starts == 0 {
+                    return bad("starts", "must be at least 1".into());
+                }
+                if max_iterations == 0 {
+                    return bad("max_iterations", "must be at least 1".into());
+                }
+            }
+            OptimizerSpec::ParticleSwarm {
+                particles,
+                iterations,
+                starts,
+                ..
+            }
+            | OptimizerSpec::Gpso {
+                particles,
+                iterations,
+                starts,
+                ..
+            } => {
+                if particles < 2 {
+                    return bad("particles", format!("must be at least 2, got {particles}"));
+                }
+                if iterations == 0 {
+                    return bad("iterations", "must be at least 1".into());
+                }
+                if starts == 0 {
+                    return bad("starts", "must be at least 1".into());
+                }
+            }
+        }
+        Ok(())
+    }
+}
