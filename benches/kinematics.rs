@@ -1,7 +1,8 @@
 //! Benchmarks of the seed-003 single-crank four-bar (13 / 64 / 31 / 58 mm, base vertical,
 //! crossed circuit): one 360-step crank cycle of positions and transmission angle (the inner
-//! loop of every evaluation), the same with velocities and accelerations, one evaluation of
-//! the seed problem (analysis with refined extremes, and constraint margins), and the
+//! loop of every evaluation), the same with velocities and accelerations, the stages of one
+//! evaluation on their own (building the model, sampling the cycle, the analysis), one whole
+//! evaluation of the seed problem (with refined extremes and constraint margins), and the
 //! problem's whole optimisation study.
 //!
 //! Also the two-sided folding wing of seed 001 (`problems/seed001_fold_wing.toml`): one
@@ -13,10 +14,14 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
 use flapsynth::evaluate::evaluate;
-use flapsynth::linkage::fourbar::{Circuit, FourBar, FourBarLinkage};
-use flapsynth::linkage::{CrankDrive, Pose};
+use flapsynth::linkage::fourbar::{Circuit, FourBar, FourBarMechanism};
+use flapsynth::linkage::mechanism::CrankState;
+use flapsynth::linkage::signals::dyad_transmission;
+use flapsynth::linkage::{Mechanism, Pose};
+use flapsynth::motion::Motion;
 use flapsynth::optimize::Study;
-use flapsynth::problem::Problem;
+use flapsynth::problem::{MechanismSpec, Problem};
+use flapsynth::{analyze, Kind, Shapes};
 use std::f64::consts::TAU;
 use std::hint::black_box;
 use std::path::Path;
@@ -26,7 +31,7 @@ const STEPS: usize = 360;
 const MM: f64 = 1e-3;
 
 /// The seed single-crank design, as in `problems/seed003_single_crank.toml`.
-fn seed_linkage() -> FourBarLinkage {
+fn seed_linkage() -> FourBarMechanism {
     let mut bar = FourBar::new(
         13.0 * MM,
         64.0 * MM,
@@ -36,7 +41,7 @@ fn seed_linkage() -> FourBarLinkage {
         Circuit::Crossed,
     );
     bar.wing_length = 120.0 * MM;
-    bar.linkage().expect("the seed design is well defined")
+    bar.mechanism().expect("the seed design is well defined")
 }
 
 fn seed_problem() -> Problem {
@@ -59,35 +64,34 @@ fn cycle(c: &mut Criterion) {
             mechanism
                 .sweep_positions(STEPS, |_, _, position| {
                     black_box(position);
-                    black_box(linkage.transmission_angle(position));
+                    black_box(dyad_transmission(mechanism, linkage.b, position));
                 })
                 .expect("the seed design turns fully")
         })
     });
 
     // At the problem's 4 Hz crank.
-    let drive = CrankDrive::steady(4.0);
+    let speed = TAU * 4.0;
     let mut pose = Pose::default();
     group.bench_function("four_bar_cycle_360_full_kinematics", |b| {
         b.iter(|| {
             for k in 0..STEPS {
                 let angle = TAU * k as f64 / STEPS as f64;
                 mechanism
-                    .solve(drive.at(angle), &mut pose)
+                    .solve(CrankState::steady(angle, speed), &mut pose)
                     .expect("the seed design turns fully");
                 black_box(&pose);
-                black_box(linkage.transmission_angle(&pose.position));
+                black_box(dyad_transmission(mechanism, linkage.b, &pose.position));
             }
         })
     });
-    let fold = fold_wing_linkage();
-    let drive = CrankDrive::steady(5.0);
+    let fold = fold_wing_mechanism();
+    let speed = TAU * 5.0;
     group.bench_function("fold_wing_cycle_360_positions_velocities", |b| {
         b.iter(|| {
             for k in 0..STEPS {
                 let angle = TAU * k as f64 / STEPS as f64;
-                fold.mechanism
-                    .solve_velocities(drive.at(angle), &mut pose)
+                fold.solve_velocities(CrankState::steady(angle, speed), &mut pose)
                     .expect("the seed fold wing turns fully");
                 black_box(&pose);
             }
@@ -96,16 +100,33 @@ fn cycle(c: &mut Criterion) {
     group.finish();
 }
 
-/// The folding wing of `problems/seed001_fold_wing.toml`.
-fn fold_wing_linkage() -> flapsynth::linkage::fold_wing::FoldWingLinkage {
+/// The folding wing's mechanism, of `problems/seed001_fold_wing.toml`.
+fn fold_wing_mechanism() -> Mechanism {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed001_fold_wing.toml");
     let problem = Problem::load(&path).unwrap_or_else(|e| panic!("{e}"));
     match &problem.mechanism {
-        flapsynth::problem::MechanismSpec::FoldWing(spec) => {
-            spec.to_fold_wing().linkage().expect("well defined")
-        }
+        MechanismSpec::FoldWing(spec) => spec.build().expect("well defined").mechanism,
         _ => panic!("seed001_fold_wing.toml holds a fold wing"),
     }
+}
+
+/// The stages of one evaluation of the seed single crank, each on its own: the model built
+/// from the file's section, one sampled cycle, and the analysis of that cycle.
+fn stages(c: &mut Criterion) {
+    let problem = seed_problem();
+    let mut group = c.benchmark_group("stages");
+    group.bench_function("build_model_four_bar", |b| {
+        b.iter(|| black_box(problem.mechanism.build().expect("well defined")))
+    });
+    let model = problem.mechanism.build().expect("well defined");
+    group.bench_function("sample_motion_four_bar_360", |b| {
+        b.iter(|| black_box(Motion::sample(&model, STEPS, 4.0, false).expect("it turns")))
+    });
+    let motion = Motion::sample(&model, STEPS, 4.0, false).expect("it turns");
+    group.bench_function("analyze_four_bar_360", |b| {
+        b.iter(|| black_box(analyze(&model, &motion, Shapes::None).expect("it analyses")))
+    });
+    group.finish();
 }
 
 fn evaluation(c: &mut Criterion) {
@@ -153,5 +174,5 @@ fn fold_study(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, cycle, evaluation, study, fold_study);
+criterion_group!(benches, cycle, stages, evaluation, study, fold_study);
 criterion_main!(benches);

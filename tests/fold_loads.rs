@@ -8,7 +8,7 @@ mod common;
 use common::{committed, edited};
 use flapsynth::dynamics::STANDARD_GRAVITY;
 use flapsynth::evaluate::evaluate_in;
-use flapsynth::linkage::{CrankDrive, Pose, Vec2};
+use flapsynth::linkage::{CrankState, PointId, Pose, Vec2};
 use flapsynth::problem::Problem;
 use std::f64::consts::TAU;
 
@@ -47,21 +47,29 @@ fn inertia_and_gravity_torque_is_the_rate_of_the_wings_energy() {
     let p = problem(&[]).unwrap();
     let e = evaluate_in(&p.mechanism, &p).unwrap();
     let crank = e.loads.as_ref().unwrap().crank.clone().unwrap();
-    let fold = e.fold_wing().unwrap();
-    let mechanism = &fold.linkage.mechanism;
+    let mechanism = &e.model.mechanism;
+    let id = |name: &str| {
+        mechanism
+            .id(name)
+            .unwrap_or_else(|| panic!("no point {name}"))
+    };
+    // The inner wing D-E and the outer wing E-H of each side, right (1) and left (2).
+    let sides: Vec<[PointId; 3]> = ["1", "2"]
+        .iter()
+        .map(|s| ["D", "E", "H"].map(|p| id(&format!("{p}{s}"))))
+        .collect();
     let omega = crank.crank_speed;
     let mass = 0.008; // mass_g = 8, uniform along the 195 + 80 mm span
     let energy = |angle: f64| {
         let mut pose = Pose::default();
         mechanism
-            .solve(CrankDrive::PER_RADIAN.at(angle), &mut pose)
+            .solve(CrankState::per_radian(angle), &mut pose)
             .unwrap();
         let mut total = 0.0;
-        for side in &fold.linkage.sides {
-            let links = [(side.d, side.e), (side.e, side.h)];
-            let length = |(a, b): (flapsynth::linkage::PointId, flapsynth::linkage::PointId)| {
-                (pose.position[b.0] - pose.position[a.0]).norm()
-            };
+        for &[d, e, h] in &sides {
+            let links = [(d, e), (e, h)];
+            let length =
+                |(a, b): (PointId, PointId)| (pose.position[b.0] - pose.position[a.0]).norm();
             let span: f64 = links.iter().map(|&l| length(l)).sum();
             for (a, b) in links {
                 let n = 2000;

@@ -1,26 +1,105 @@
 //! The folding wing (seed 001): mobility, mirror symmetry of the two sides, loop closure,
 //! velocities and accelerations against finite differences, why the fold link must not be
-//! anchored to the ground for a figure-eight, and the figure-eight synthesis with the two
-//! wings kept apart across the centreline, checked at 20000 crank steps.
+//! anchored to the ground for a figure-eight, the gap the two wings keep across the centreline
+//! against dense scans (a crossing design and a ground anchor among them), and the
+//! figure-eight synthesis with the two wings kept apart across the centreline, checked at
+//! 20000 crank steps.
 
 mod common;
 
 use common::{committed, edited, line_containing, refused};
-use flapsynth::analysis::figure_eight::analyze_path;
-use flapsynth::analysis::fold::analyze_fold_wing;
+use flapsynth::analysis::figure_eight::{analyze_path, PathShape};
 use flapsynth::analysis::mobility::mobility;
+use flapsynth::analysis::{analyze_cycle, Analysis, Figures, Value};
 use flapsynth::constraints::Constraint;
 use flapsynth::evaluate::evaluate;
-use flapsynth::linkage::fold_wing::{FoldAnchor, FoldWing, FoldWingLinkage};
 use flapsynth::linkage::mechanism::CrankState;
-use flapsynth::linkage::{Branch, Pose, Vec2};
+use flapsynth::linkage::{Branch, Mechanism, PointId, Pose, Vec2};
 use flapsynth::optimize::Study;
+use flapsynth::problem::kinds::{FoldAnchor, FoldWing};
 use flapsynth::problem::{AnalysisSettings, Problem};
 use proptest::prelude::*;
 use std::f64::consts::TAU;
 use std::path::Path;
 
 const MM: f64 = 1e-3;
+
+/// The point named `name`.
+fn point(m: &Mechanism, name: &str) -> PointId {
+    m.id(name).unwrap_or_else(|| panic!("no point {name}"))
+}
+
+/// The joints of one side (suffix "1": right, "2": left), in the order O, A, C, D, E, B, F, H.
+fn side(m: &Mechanism, suffix: &str) -> Side {
+    let p = |j: &str| point(m, &format!("{j}{suffix}"));
+    Side {
+        o: p("O"),
+        a: p("A"),
+        c: p("C"),
+        d: p("D"),
+        e: p("E"),
+        b: p("B"),
+        f: p("F"),
+        h: p("H"),
+    }
+}
+
+/// One side's joints: crank pivot O, crank pin A, coupler-lever joint C, inner-wing pivot D,
+/// elbow E, fold-link anchor B, fold-link end F, wing tip H.
+#[derive(Debug, Clone, Copy)]
+struct Side {
+    o: PointId,
+    a: PointId,
+    c: PointId,
+    d: PointId,
+    e: PointId,
+    b: PointId,
+    f: PointId,
+    h: PointId,
+}
+
+impl Side {
+    fn joints(&self) -> [PointId; 8] {
+        [
+            self.o, self.a, self.c, self.d, self.e, self.b, self.f, self.h,
+        ]
+    }
+}
+
+/// Both sides: right (driven), then left.
+fn sides(m: &Mechanism) -> [Side; 2] {
+    [side(m, "1"), side(m, "2")]
+}
+
+/// The analysis of `wing` at `steps` crank steps.
+fn analysis(wing: &FoldWing, steps: usize) -> Analysis {
+    analyze_cycle(&wing.model().unwrap(), steps).unwrap().1
+}
+
+/// The SI number of the first figure of `quantity`.
+fn si(f: &Figures, quantity: &str) -> f64 {
+    f.si(quantity)
+        .unwrap_or_else(|| panic!("no figure {quantity}"))
+}
+
+/// The name a text figure gives.
+fn text_of<'a>(f: &'a Figures, quantity: &str) -> &'a str {
+    match &f.get(quantity).map(|f| &f.value) {
+        Some(Value::Text(t)) => t,
+        other => panic!("{quantity}: {other:?}"),
+    }
+}
+
+/// The shape of the path traced by the point named `name`.
+fn traced<'a>(a: &'a Analysis, name: &str) -> &'a PathShape {
+    a.traces
+        .iter()
+        .find(|t| t.name == name)
+        .unwrap_or_else(|| panic!("{name} is not traced"))
+        .shape
+        .as_ref()
+        .unwrap_or_else(|| panic!("{name}'s path has no shape"))
+}
 
 fn wing() -> FoldWing {
     FoldWing {
@@ -47,9 +126,9 @@ fn wing() -> FoldWing {
 }
 
 /// Every pair of points a rigid link or a dyad keeps at a fixed distance, with that distance.
-fn fixed_distances(w: &FoldWing, l: &FoldWingLinkage) -> Vec<(usize, usize, f64)> {
+fn fixed_distances(w: &FoldWing, m: &Mechanism) -> Vec<(usize, usize, f64)> {
     let mut v = Vec::new();
-    for s in l.sides {
+    for s in sides(m) {
         v.push((s.o.0, s.a.0, w.crank));
         v.push((s.a.0, s.c.0, w.coupler));
         v.push((s.d.0, s.c.0, w.lever));
@@ -63,8 +142,8 @@ fn fixed_distances(w: &FoldWing, l: &FoldWingLinkage) -> Vec<(usize, usize, f64)
 
 #[test]
 fn the_two_sided_mechanism_has_one_degree_of_freedom() {
-    let l = wing().linkage().unwrap();
-    let m = mobility(&l.mechanism);
+    let model = wing().model().unwrap();
+    let m = mobility(&model.mechanism);
     // 11 links (ground + 5 per side), 14 revolute joints, 1 gear mesh: 3 * 10 - 2 * 14 - 1.
     assert_eq!((m.links, m.full_joints, m.half_joints), (11, 14, 1));
     assert_eq!(m.degrees_of_freedom(), 1);
@@ -72,9 +151,10 @@ fn the_two_sided_mechanism_has_one_degree_of_freedom() {
 
 #[test]
 fn the_wings_mirror_each_other_at_every_crank_angle() {
-    let l = wing().linkage().unwrap();
-    let mut x = vec![Vec2::zeros(); l.mechanism.point_count()];
-    let [r, left] = l.sides;
+    let model = wing().model().unwrap();
+    let m = &model.mechanism;
+    let mut x = vec![Vec2::zeros(); m.point_count()];
+    let [r, left] = sides(m);
     let pairs = [
         (r.a, left.a),
         (r.c, left.c),
@@ -84,9 +164,7 @@ fn the_wings_mirror_each_other_at_every_crank_angle() {
         (r.b, left.b),
     ];
     for k in 0..720 {
-        l.mechanism
-            .solve_positions(TAU * k as f64 / 720.0, &mut x)
-            .unwrap();
+        m.solve_positions(TAU * k as f64 / 720.0, &mut x).unwrap();
         for (p, q) in pairs {
             let mirror = Vec2::new(-x[p.0].x, x[p.0].y);
             assert!(
@@ -97,7 +175,7 @@ fn the_wings_mirror_each_other_at_every_crank_angle() {
             );
         }
     }
-    assert!(analyze_fold_wing(&l, 360).unwrap().mirror_error < 1e-12);
+    assert!(si(&analysis(&wing(), 360).figures, "mirror_error") < 1e-12);
 }
 
 #[test]
@@ -110,14 +188,14 @@ fn a_ground_anchored_fold_link_cannot_trace_a_figure_eight() {
         angle: 200f64.to_radians(),
     };
     w.fold_link = 195.0 * MM;
-    let l = w.linkage().unwrap();
-    let mut x = vec![Vec2::zeros(); l.mechanism.point_count()];
+    let model = w.model().unwrap();
+    let m = &model.mechanism;
+    let h1 = point(m, "H1");
+    let mut x = vec![Vec2::zeros(); m.point_count()];
     let mut path = Vec::new();
     for k in 0..720 {
-        l.mechanism
-            .solve_positions(TAU * k as f64 / 720.0, &mut x)
-            .unwrap();
-        path.push(x[l.sides[0].h.0]);
+        m.solve_positions(TAU * k as f64 / 720.0, &mut x).unwrap();
+        path.push(x[h1.0]);
     }
     let shape = analyze_path(&path);
     let size = shape.width.max(shape.height);
@@ -131,8 +209,8 @@ fn a_ground_anchored_fold_link_cannot_trace_a_figure_eight() {
     );
     assert!(!shape.is_figure_eight);
     // Anchored on the coupler (the nominal design), the same wing's tip traces a figure-eight.
-    let nominal = analyze_fold_wing(&wing().linkage().unwrap(), 360).unwrap();
-    assert!(nominal.tip_path.is_figure_eight);
+    let nominal = analysis(&wing(), 360);
+    assert!(traced(&nominal, "H1").is_figure_eight);
 }
 
 proptest! {
@@ -155,8 +233,9 @@ proptest! {
         w.lever = lever * MM;
         w.fold_anchor = FoldAnchor::Coupler { along: along * MM, across: 0.0 };
         w.outer_link = outer_link * MM;
-        let l = w.linkage().unwrap();
-        let m = &l.mechanism;
+        let model = w.model().unwrap();
+        let m = &model.mechanism;
+        let distances = fixed_distances(&w, m);
         let mut x = vec![Vec2::zeros(); m.point_count()];
         let mut all_close = true;
         for k in 0..360 {
@@ -164,7 +243,7 @@ proptest! {
                 all_close = false;
                 break;
             }
-            for (p, q, len) in fixed_distances(&w, &l) {
+            for &(p, q, len) in &distances {
                 let d = (x[p] - x[q]).norm();
                 prop_assert!((d - len).abs() <= 1e-9 * len, "|{p}{q}| = {d}, want {len}");
             }
@@ -187,8 +266,8 @@ proptest! {
         for i in 0..m.point_count() {
             let v = (pp[i] - pm[i]) / (2.0 * h1);
             let a = (pp2[i] - 2.0 * p0[i] + pm2[i]) / (h2 * h2);
-            prop_assert!((pose.velocity[i] - v).norm() < 1e-7, "velocity of {}", m.name(flapsynth::linkage::PointId(i)));
-            prop_assert!((pose.acceleration[i] - a).norm() < 1e-5, "acceleration of {}", m.name(flapsynth::linkage::PointId(i)));
+            prop_assert!((pose.velocity[i] - v).norm() < 1e-7, "velocity of {}", m.name(PointId(i)));
+            prop_assert!((pose.acceleration[i] - a).norm() < 1e-5, "acceleration of {}", m.name(PointId(i)));
         }
     }
 }
@@ -268,7 +347,7 @@ fn the_figure_eight_synthesis_is_feasible_and_holds_at_20000_steps() {
     println!(
         "objective {:.6} deg, active {names:?}, gap {:.6} mm",
         search.objective,
-        search.best.fold_wing().unwrap().analysis.side_gap.gap * 1e3
+        si(search.best.figures(), "side_gap_min") * 1e3
     );
     let dense = AnalysisSettings {
         steps: 20_000,
@@ -290,17 +369,16 @@ fn the_figure_eight_synthesis_is_feasible_and_holds_at_20000_steps() {
             assert!(fine.margin >= 0.0, "{} {}", fine.name, fine.margin);
         }
     }
-    assert!(fine.fold_wing().unwrap().analysis.tip_path.is_figure_eight);
-    let linkage = &search.best.fold_wing().unwrap().linkage;
-    let s = linkage.sides[0];
-    let mut x = vec![Vec2::zeros(); linkage.mechanism.point_count()];
+    assert!(traced(&fine.analysis, "H1").is_figure_eight);
+    let mechanism = &search.best.model.mechanism;
+    let s = side(mechanism, "1");
+    let mut x = vec![Vec2::zeros(); mechanism.point_count()];
     let mut nearest = f64::INFINITY;
     for k in 0..20_000 {
-        linkage
-            .mechanism
+        mechanism
             .solve_positions(TAU * k as f64 / 20_000.0, &mut x)
             .unwrap();
-        for p in [s.o, s.a, s.c, s.d, s.e, s.b, s.f, s.h] {
+        for p in s.joints() {
             nearest = nearest.min(x[p.0].x);
         }
     }
@@ -359,9 +437,187 @@ max = 15
     assert!(search.feasible);
     let crank = search.variables[0].value;
     assert!((crank - 13.0).abs() < 1e-9, "crank {crank} mm");
-    let e = search.best.fold_wing().unwrap();
-    assert_eq!(e.analysis.side_gap.point, e.linkage.sides[0].a);
+    let e = &search.best;
+    let a1 = side(&e.model.mechanism, "1").a;
+    assert_eq!(
+        text_of(e.figures(), "side_gap_point"),
+        e.model.mechanism.name(a1)
+    );
     let margin = search.best.margins[0].margin;
     assert_eq!(search.best.margins[0].name, "side_clearance");
     assert!((0.0..1e-9).contains(&margin), "margin {margin} mm");
+}
+
+/// The folding wing of `problems/seed001_fold_wing.toml`, as the side-gap tests take it.
+fn seed_wing() -> FoldWing {
+    wing()
+}
+
+/// A figure-eight design whose fold anchor B1 lies 19.3 mm across the coupler toward the
+/// body: it swings past the centreline, so the two wings cross.
+fn crossing_wing() -> FoldWing {
+    FoldWing {
+        crank: 9.852 * MM,
+        coupler: 43.266 * MM,
+        lever: 28.805 * MM,
+        ground: 51.035 * MM,
+        ground_angle: 69.609f64.to_radians(),
+        fold_anchor: FoldAnchor::Coupler {
+            along: 75.829 * MM,
+            across: 19.301 * MM,
+        },
+        fold_link: 243.226 * MM,
+        outer_link: 34.750 * MM,
+        outer_angle: 103.451f64.to_radians(),
+        ..seed_wing()
+    }
+}
+
+/// The right wing's smallest x over `steps` equally spaced crank angles, by positions
+/// alone: every right-side joint's sampled minimum, polished by golden-section search
+/// between its neighbouring samples. (smallest x, joint, crank angle).
+fn dense_nearest(m: &Mechanism, steps: usize) -> (f64, PointId, f64) {
+    let points = side(m, "1").joints();
+    let mut x = vec![Vec2::zeros(); m.point_count()];
+    let mut at = |angle: f64, p: PointId| {
+        m.solve_positions(angle, &mut x).unwrap();
+        x[p.0].x
+    };
+    let h = TAU / steps as f64;
+    let mut best = (f64::INFINITY, points[0], 0.0);
+    for p in points {
+        let (k, _) =
+            (0..steps)
+                .map(|k| (k, at(h * k as f64, p)))
+                .fold(
+                    (0, f64::INFINITY),
+                    |b, (k, v)| if v < b.1 { (k, v) } else { b },
+                );
+        let (mut lo, mut hi) = (h * k as f64 - h, h * k as f64 + h);
+        let r = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..200 {
+            let (u, v) = (hi - r * (hi - lo), lo + r * (hi - lo));
+            if at(u, p) < at(v, p) {
+                hi = v;
+            } else {
+                lo = u;
+            }
+        }
+        let angle = 0.5 * (lo + hi);
+        let value = at(angle, p).min(at(h * k as f64, p));
+        if value < best.0 {
+            best = (value, p, angle.rem_euclid(TAU));
+        }
+    }
+    best
+}
+
+/// The refined gap is twice the dense scan's smallest x (20000 samples, polished) within
+/// 1e-9 mm, at the same joint and crank angle, where that joint's v_x vanishes; the
+/// constraint's margin is that gap less the minimum asked. The 360 samples alone would be
+/// off by more than the tolerance, so the refinement is what meets it.
+#[test]
+fn side_gap_matches_a_dense_scan() {
+    for (wing, expect_crossing) in [(seed_wing(), false), (crossing_wing(), true)] {
+        let model = wing.model().unwrap();
+        let m = &model.mechanism;
+        let (_, a) = analyze_cycle(&model, 360).unwrap();
+        let (x, point, angle) = dense_nearest(m, 20_000);
+        let f = &a.figures;
+        let gap = si(f, "side_gap_min");
+        let gap_point = m.id(text_of(f, "side_gap_point")).unwrap();
+        let gap_angle = si(f, "side_gap_crank");
+        assert_eq!(gap < 0.0, expect_crossing, "gap {gap}");
+        assert!(
+            (gap - 2.0 * x).abs() * 1e3 < 1e-9,
+            "gap {} mm, dense {} mm",
+            gap * 1e3,
+            2e3 * x
+        );
+        assert_eq!(m.name(gap_point), m.name(point));
+        // The angle of a minimum is determined to about sqrt(eps) by values alone.
+        assert!((gap_angle - angle).abs() < 1e-6, "{gap_angle} vs {angle}");
+        let mut pose = Pose::default();
+        m.solve(CrankState::per_radian(gap_angle), &mut pose)
+            .unwrap();
+        assert!(pose.velocity[gap_point.0].x.abs() < 1e-12);
+        assert!(((2.0 * pose.position[gap_point.0].x) - gap).abs() < 1e-15);
+        let coarse = (0..360)
+            .map(|k| {
+                m.solve(CrankState::per_radian(TAU * k as f64 / 360.0), &mut pose)
+                    .unwrap();
+                pose.position[gap_point.0].x
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!((2.0 * coarse - gap) * 1e3 > 1e-9, "{}", 2.0 * coarse - gap);
+        let margin = Constraint::SideClearance { min_gap_mm: 4.0 }.margins(f, &a.traces);
+        assert_eq!(margin.len(), 1);
+        assert_eq!(margin[0].name, "side_clearance");
+        assert!((margin[0].margin - (2e3 * x - 4.0)).abs() < 1e-9);
+        assert_eq!(margin[0].satisfied, 2e3 * x >= 4.0);
+    }
+}
+
+/// Over a spread of designs, whichever joint comes nearest (the crank pin A1, the lever
+/// joint C1 or the coupler anchor B1 among these), the refined gap is the dense scan's
+/// within 1e-9 mm.
+#[test]
+fn side_gap_matches_dense_scans_across_designs() {
+    let mut checked = 0;
+    for ground_angle in [55.0f64, 70.0, 85.0] {
+        for across in [-6.0, 0.0, 6.0] {
+            for crank in [6.0, 8.0, 11.0] {
+                let wing = FoldWing {
+                    crank: crank * MM,
+                    ground_angle: ground_angle.to_radians(),
+                    fold_anchor: FoldAnchor::Coupler {
+                        along: 55.0 * MM,
+                        across: across * MM,
+                    },
+                    ..seed_wing()
+                };
+                let model = wing.model().unwrap();
+                let Ok((_, a)) = analyze_cycle(&model, 360) else {
+                    continue;
+                };
+                let gap = si(&a.figures, "side_gap_min");
+                let (x, _, _) = dense_nearest(&model.mechanism, 20_000);
+                assert!(
+                    (gap - 2.0 * x).abs() * 1e3 < 1e-9,
+                    "{ground_angle} deg, across {across} mm, crank {crank} mm: {} vs {}",
+                    gap,
+                    2.0 * x
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 12, "only {checked} designs assemble");
+}
+
+/// With the fold link anchored to the ground 20 mm inboard of the inner-wing pivot D1, that
+/// anchor B1 is the right-side joint nearest the centreline: the gap is
+/// 2 (15 + 45 cos 80 deg - 20) mm, at crank angle 0, with no refinement.
+#[test]
+fn a_ground_pivot_can_set_the_side_gap() {
+    let wing = FoldWing {
+        fold_anchor: FoldAnchor::Ground {
+            distance: 20.0 * MM,
+            angle: std::f64::consts::PI,
+        },
+        ..seed_wing()
+    };
+    let model = wing.model().unwrap();
+    let m = &model.mechanism;
+    let (_, a) = analyze_cycle(&model, 360).unwrap();
+    let f = &a.figures;
+    let expected = 2.0 * (15.0 + 45.0 * 80f64.to_radians().cos() - 20.0) * MM;
+    let gap = si(f, "side_gap_min");
+    assert!((gap - expected).abs() < 1e-15, "{gap}");
+    let b1 = side(m, "1").b;
+    assert_eq!(text_of(f, "side_gap_point"), m.name(b1));
+    assert_eq!(si(f, "side_gap_crank"), 0.0);
+    let (x, point, _) = dense_nearest(m, 20_000);
+    assert_eq!(point, b1);
+    assert!((2.0 * x - expected).abs() < 1e-15);
 }

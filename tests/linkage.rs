@@ -2,10 +2,11 @@
 //! against the seed's published four-bar figures, lock positions against the closed-form crank
 //! angle where the coupler and rocker become collinear, toggles of a change-point linkage.
 
-use flapsynth::analysis::linkage::{analyze_linkage, LinkageSignals};
-use flapsynth::analysis::signals::{dyads, TOGGLE_TOLERANCE};
+use flapsynth::analysis::{analyze_cycle, AnalysisError, TOGGLE_TOLERANCE};
+use flapsynth::linkage::signals::dyads;
 use flapsynth::linkage::{Branch, Mechanism, MechanismBuilder, Vec2};
-use flapsynth::problem::{MechanismSpec, Problem};
+use flapsynth::model::{Flap, Model, Outputs};
+use flapsynth::problem::{Kind, MechanismSpec, Problem};
 
 /// A four-bar crank O2-A, coupler A-B, rocker O4-B, ground O2-O4 along +x (metres).
 fn four_bar(crank: f64, coupler: f64, rocker: f64, ground: f64, branch: Branch) -> Mechanism {
@@ -19,6 +20,11 @@ fn four_bar(crank: f64, coupler: f64, rocker: f64, ground: f64, branch: Branch) 
         .link("coupler", &["A", "B"])
         .link("rocker", &["O4", "B"]);
     b.build().unwrap()
+}
+
+/// `mechanism` with nothing to read off it but its loops.
+fn bare(mechanism: Mechanism) -> Model {
+    Model::new(mechanism, Outputs::default(), "a linkage")
 }
 
 /// A crank of 40 with coupler and rocker of 20 over a ground of 50 cannot turn: it locks where
@@ -40,7 +46,7 @@ fn lock_position_is_the_closed_form_crank_angle() {
     );
     assert_eq!(mechanism.name(error.point), "B");
     assert!((lock.sample_angle.to_degrees() - 52.0).abs() < 1e-9);
-    let message = mechanism.describe_lock(&lock);
+    let message = mechanism.lock_error(&lock).to_string();
     assert!(
         message.starts_with("point B locks at crank angle 51.3178 deg"),
         "{message}"
@@ -53,10 +59,14 @@ fn lock_position_is_the_closed_form_crank_angle() {
 /// clearance from the toggle of 180 deg less its closed-form transmission angle there.
 #[test]
 fn toggle_of_a_change_point_linkage_is_found_at_its_crank_angle() {
-    let signals = LinkageSignals::default();
     let (a, d) = (0.010, 0.040);
     let toggled = four_bar(a, 0.030, 0.020, d, Branch::Left);
-    let message = analyze_linkage(&toggled, &signals, 360).expect_err("a toggle");
+    let error = analyze_cycle(&bare(toggled), 360).expect_err("a toggle");
+    assert!(
+        matches!(&error, AnalysisError::ChangePoint { pin, dyad, .. } if pin == "A" && dyad == "B"),
+        "{error:?}"
+    );
+    let message = error.to_string();
     assert!(
         message.starts_with("the crank A passes a toggle at crank angle 180.00 deg"),
         "{message}"
@@ -71,7 +81,9 @@ fn toggle_of_a_change_point_linkage_is_found_at_its_crank_angle() {
         .link("crank", &["O2", "A"])
         .link("coupler", &["A", "B"])
         .link("rocker", &["O4", "B"]);
-    let message = analyze_linkage(&b.build().unwrap(), &signals, 360).expect_err("a toggle");
+    let message = analyze_cycle(&bare(b.build().unwrap()), 360)
+        .expect_err("a toggle")
+        .to_string();
     assert!(
         message.contains("toggle at crank angle 0.00 deg"),
         "{message}"
@@ -79,14 +91,16 @@ fn toggle_of_a_change_point_linkage_is_found_at_its_crank_angle() {
 
     let (b, c) = (0.031, 0.020);
     let clear = four_bar(a, b, c, d, Branch::Left);
-    let analysis = analyze_linkage(&clear, &signals, 360).unwrap();
-    let loop_b = &analysis.transmission[0];
-    assert_eq!(loop_b.toggle(), None);
+    let (_, analysis) = analyze_cycle(&bare(clear.clone()), 360).unwrap();
+    assert_eq!(analysis.figures.loops(), ["B"]);
+    let toggle = analysis.figures.of_loop("B", "toggle_clearance").unwrap();
+    // No toggle: the loop stays clear of one by more than the tolerance.
+    let (clearance, at) = (toggle.si().unwrap(), toggle.at.unwrap());
+    assert!(clearance > TOGGLE_TOLERANCE);
     // At crank angle 180 deg, |A - O4| = d + a: the angle at B opposite that side (156.7 deg;
     // the other extreme, 68.2 deg at crank angle 0, is farther from a toggle).
     let side = d + a;
     let mu = ((b * b + c * c - side * side) / (2.0 * b * c)).acos();
-    let (clearance, at) = loop_b.toggle_clearance();
     assert!(
         (clearance - (std::f64::consts::PI - mu)).abs() < 1e-12,
         "clearance {clearance} vs {mu}"
@@ -107,15 +121,17 @@ fn four_bar_written_point_by_point_gives_the_seed_figures() {
     let MechanismSpec::Linkage(spec) = &problem.mechanism else {
         panic!("a linkage section")
     };
-    let mechanism = spec.mechanism().unwrap();
-    let id = |n: &str| mechanism.id(n).unwrap();
-    let signals = LinkageSignals {
-        trace: vec![id("T")],
-        wing: Some((id("O4"), id("T"))),
+    // The file's wing line O4 -> T and traced point T.
+    let model = spec.build().unwrap();
+    let id = |n: &str| model.mechanism.id(n).unwrap();
+    let Flap::Line(line) = model.outputs.wings[0].flap else {
+        panic!("a wing line")
     };
-    let analysis = analyze_linkage(&mechanism, &signals, 360).unwrap();
-    let wing = analysis.wing.unwrap();
-    let (up, down) = (wing.up.value.to_degrees(), wing.down.value.to_degrees());
+    assert_eq!((line.from, line.to), (id("O4"), id("T")));
+    assert_eq!(model.outputs.traces, [id("T")]);
+    let (_, analysis) = analyze_cycle(&model, 360).unwrap();
+    let figure = |q: &str| analysis.figures.si(q).unwrap().to_degrees();
+    let (up, down) = (figure("flap_up"), figure("flap_down"));
     assert!((up - 26.49).abs() < 0.01, "up {up}");
     assert!((down - 28.65).abs() < 0.01, "down {down}");
     assert!((up + down - 55.14).abs() < 0.01);
@@ -135,5 +151,5 @@ fn four_bar_written_point_by_point_gives_the_seed_figures() {
     );
     assert!((down + extended.min(folded)).abs() < 1e-9, "{down}");
     assert_eq!(analysis.mobility.degrees_of_freedom(), 1);
-    assert_eq!(analysis.traces[0].point, "T");
+    assert_eq!(analysis.traces[0].name, "T");
 }

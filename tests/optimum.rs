@@ -228,7 +228,8 @@ fn check_against_exhaustive(file: &str, table: Table, seed_range: f64) {
         (closed - found).abs() < 1e-9,
         "closed form {closed} vs solver {found}"
     );
-    assert!((study.nominal.figures().four_bar().unwrap().flap_range_deg - seed_range).abs() < 0.01);
+    let nominal_range = study.nominal.figures().shown("flap_range").unwrap();
+    assert!((nominal_range - seed_range).abs() < 0.01, "{nominal_range}");
     assert!(found > seed_range);
 }
 
@@ -246,16 +247,12 @@ fn dual_crank_optimum_matches_exhaustive_search() {
 fn active_constraints_hold_exactly() {
     let problem = Problem::load(Path::new("problems/seed003_single_crank.toml")).unwrap();
     let search = Study::run(&problem).unwrap().search.unwrap();
-    let all = search.best.figures();
-    let figures = all.four_bar().unwrap();
+    let figures = search.best.figures();
     // The minimum transmission angle presses on its 40 deg bound: 40.000 to 1e-6 deg, never
     // below it.
-    assert!(figures.transmission_angle_min_deg >= 40.0);
-    assert!(
-        figures.transmission_angle_min_deg - 40.0 < 1e-6,
-        "{}",
-        figures.transmission_angle_min_deg
-    );
+    let mu_min = figures.shown("transmission_angle_min").unwrap();
+    assert!(mu_min >= 40.0);
+    assert!(mu_min - 40.0 < 1e-6, "{mu_min}");
     let active: Vec<&str> = search
         .active_constraints()
         .iter()

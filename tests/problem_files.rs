@@ -1,9 +1,12 @@
 //! The committed problem files, read as a user would: through the binary's `analyze --json`
-//! for the seed's published figures (seed 003, sections 3.3 and 3.5), and through a search for
-//! the flap-range synthesis targets.
+//! for the seed's published figures (seed 003, sections 3.3 and 3.5), through a search for
+//! the flap-range synthesis targets, and each committed report against the one its problem
+//! gives today: a report that no longer matches the code is stale, and fails.
 
 use flapsynth::optimize::Study;
 use flapsynth::problem::Problem;
+use flapsynth::report::design_json;
+use serde_json::Value;
 use std::path::Path;
 use std::process::Command;
 
@@ -144,24 +147,124 @@ fn target_flap_search_meets_its_targets() {
     let problem = Problem::load(Path::new("problems/target_flap.toml")).unwrap();
     let search = Study::run(&problem).unwrap().search.unwrap();
     assert!(search.feasible);
-    let figures = search.best.figures();
-    let f = figures.four_bar().unwrap();
+    let f = search.best.figures_json();
+    let deg = |key: &str| f[key].as_f64().unwrap();
     assert!(
-        (f.flap_up_deg - 40.0).abs() <= 0.1,
+        (deg("flap_up_deg") - 40.0).abs() <= 0.1,
         "flap up {}",
-        f.flap_up_deg
+        deg("flap_up_deg")
     );
     assert!(
-        (f.flap_down_deg - 20.0).abs() <= 0.1,
+        (deg("flap_down_deg") - 20.0).abs() <= 0.1,
         "flap down {}",
-        f.flap_down_deg
+        deg("flap_down_deg")
     );
-    assert!(f.transmission_angle_min_deg >= 40.0 && f.transmission_angle_max_deg <= 140.0);
-    assert_eq!(f.grashof, "crank-rocker");
+    assert!(
+        deg("transmission_angle_min_deg") >= 40.0 && deg("transmission_angle_max_deg") <= 140.0
+    );
+    assert_eq!(f["grashof"], "crank-rocker");
     // The minimax optimum balances the two departures from 90 deg.
     let (low, high) = (
-        90.0 - f.transmission_angle_min_deg,
-        f.transmission_angle_max_deg - 90.0,
+        90.0 - deg("transmission_angle_min_deg"),
+        deg("transmission_angle_max_deg") - 90.0,
     );
     assert!((low - high).abs() < 1e-6, "departures {low} and {high}");
+}
+
+/// Where `fresh` differs from `committed`: a key one has and the other lacks, a different
+/// string, flag or list length, or a number more than 1e-9 apart relative to the larger (or
+/// 1e-12 apart, for round-off zeros). The search's wall time is skipped.
+fn differences(committed: &Value, fresh: &Value, path: &str, out: &mut Vec<String>) {
+    match (committed, fresh) {
+        (Value::Object(a), Value::Object(b)) => {
+            for key in a.keys().chain(b.keys().filter(|k| !a.contains_key(*k))) {
+                if key == "wall_time_s" {
+                    continue;
+                }
+                match (a.get(key), b.get(key)) {
+                    (Some(x), Some(y)) => differences(x, y, &format!("{path}.{key}"), out),
+                    (Some(_), None) => out.push(format!("{path}.{key}: no longer written")),
+                    (None, _) => out.push(format!("{path}.{key}: new, not committed")),
+                }
+            }
+        }
+        (Value::Array(a), Value::Array(b)) if a.len() == b.len() => {
+            for (k, (x, y)) in a.iter().zip(b).enumerate() {
+                differences(x, y, &format!("{path}[{k}]"), out);
+            }
+        }
+        (Value::Number(a), Value::Number(b)) => {
+            let (x, y) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+            let d = (x - y).abs();
+            if d > 1e-9 * x.abs().max(y.abs()) && d > 1e-12 {
+                out.push(format!("{path}: committed {x}, now {y}"));
+            }
+        }
+        (a, b) if a != b => out.push(format!("{path}: committed {a}, now {b}")),
+        _ => {}
+    }
+}
+
+/// The committed `reports/<name>/design.json` of `problems/<file>.toml` is the one the problem
+/// gives today.
+fn assert_fresh(file: &str) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let problem = Problem::load(&root.join("problems").join(format!("{file}.toml"))).unwrap();
+    let committed = root.join("reports").join(&problem.name).join("design.json");
+    let committed: Value =
+        serde_json::from_str(&std::fs::read_to_string(&committed).unwrap()).unwrap();
+    let fresh = design_json(&Study::run(&problem).unwrap());
+    let mut found = Vec::new();
+    differences(&committed, &fresh, "", &mut found);
+    assert!(
+        found.is_empty(),
+        "reports/{}/design.json is stale (regenerate it with `flapsynth run problems/{file}.toml`): {}{}",
+        problem.name,
+        found[..found.len().min(8)].join("; "),
+        if found.len() > 8 { "; ..." } else { "" }
+    );
+}
+
+macro_rules! committed_reports_are_fresh {
+    ($($test:ident: $file:literal),* $(,)?) => {
+        $(
+            #[test]
+            fn $test() {
+                assert_fresh($file);
+            }
+        )*
+
+        /// Every committed problem has its freshness test above.
+        #[test]
+        fn every_problem_has_a_freshness_test() {
+            let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+            let mut files: Vec<String> = std::fs::read_dir(root.join("problems"))
+                .unwrap()
+                .filter_map(|e| {
+                    let path = e.ok()?.path();
+                    (path.extension()? == "toml")
+                        .then(|| path.file_stem().unwrap().to_string_lossy().into_owned())
+                })
+                .collect();
+            files.sort();
+            let mut tested = vec![$($file),*];
+            tested.sort();
+            assert_eq!(files, tested);
+        }
+    };
+}
+
+committed_reports_are_fresh! {
+    fresh_figure_eight_fold: "figure_eight_fold",
+    fresh_seed000_bat_lift: "seed000_bat_lift",
+    fresh_seed000_bat_wing: "seed000_bat_wing",
+    fresh_seed001_fold_lift: "seed001_fold_lift",
+    fresh_seed001_fold_wing: "seed001_fold_wing",
+    fresh_seed003_dual_crank: "seed003_dual_crank",
+    fresh_seed003_function_generation: "seed003_function_generation",
+    fresh_seed003_linkage: "seed003_linkage",
+    fresh_seed003_min_power: "seed003_min_power",
+    fresh_seed003_single_crank: "seed003_single_crank",
+    fresh_sine_flap_synthesis: "sine_flap_synthesis",
+    fresh_target_flap: "target_flap",
 }

@@ -6,11 +6,11 @@
 //! Designs are drawn in file units (mm, deg) so that a failing case prints readably. Failures
 //! are not persisted to a file; `PROPTEST_RNG_SEED` reproduces a run.
 
-use flapsynth::analysis::flapping::AnalysisError;
-use flapsynth::analysis::{analyze_four_bar, GrashofClass, GrashofTerms};
-use flapsynth::linkage::fourbar::{Circuit, FourBar, FourBarLinkage};
+use flapsynth::analysis::{analyze_cycle, AnalysisError, Figures, GrashofClass, GrashofTerms};
+use flapsynth::linkage::fourbar::{Circuit, FourBar, FourBarMechanism};
 use flapsynth::linkage::mechanism::CrankState;
 use flapsynth::linkage::{cross, Mechanism, PointId, Pose, Vec2};
+use flapsynth::problem::kinds::four_bar;
 use proptest::prelude::*;
 use std::f64::consts::TAU;
 
@@ -147,12 +147,70 @@ fn positions(mechanism: &Mechanism, angle: f64) -> Vec<Vec2> {
     let mut p = vec![Vec2::zeros(); mechanism.point_count()];
     mechanism
         .solve_positions(angle, &mut p)
-        .unwrap_or_else(|e| panic!("{}", mechanism.describe(&e, angle)));
+        .unwrap_or_else(|e| panic!("{}", mechanism.unassembled(&e, angle)));
     p
 }
 
+/// Transmission angle at B, between the coupler B -> A and the rocker B -> O4, radians in
+/// [0, pi] (law of cosines on the solved positions, not the library's signal).
+fn transmission_angle(bar: &FourBar, linkage: &FourBarMechanism, p: &[Vec2]) -> f64 {
+    let b = p[linkage.b.0];
+    let cos = (p[linkage.a.0] - b).dot(&(p[linkage.o4.0] - b)) / (bar.coupler * bar.rocker);
+    cos.clamp(-1.0, 1.0).acos()
+}
+
+/// Flap angle: direction of the spar O4 -> T above horizontal, radians, continuous over the
+/// swing: within half a turn of the spar's direction at crank angle 0.
+struct FlapAngle {
+    o4: usize,
+    tip: usize,
+    reference: Vec2,
+}
+
+impl FlapAngle {
+    fn new(linkage: &FourBarMechanism) -> Self {
+        let (o4, tip) = (linkage.o4.0, linkage.tip.0);
+        let p = positions(&linkage.mechanism, 0.0);
+        FlapAngle {
+            o4,
+            tip,
+            reference: p[tip] - p[o4],
+        }
+    }
+
+    fn spar(&self, p: &[Vec2]) -> Vec2 {
+        p[self.tip] - p[self.o4]
+    }
+
+    fn value(&self, p: &[Vec2]) -> f64 {
+        let (r, s) = (self.reference, self.spar(p));
+        r.y.atan2(r.x) + cross(&r, &s).atan2(r.dot(&s))
+    }
+}
+
+/// The figures of `bar` from the analysis over 360 crank angles; a spar swinging toward -x is
+/// refused (flap angles are for a wing pointing toward +x).
+fn figures(bar: &FourBar) -> Result<Figures, TestCaseError> {
+    let model = four_bar::model(bar).map_err(|e| TestCaseError::fail(e.to_string()))?;
+    match analyze_cycle(&model, 360) {
+        Err(AnalysisError::WingPointsInboard { .. }) => {
+            Err(TestCaseError::reject("left-pointing spar"))
+        }
+        other => other
+            .map(|(_, analysis)| analysis.figures)
+            .map_err(|e| TestCaseError::fail(e.to_string())),
+    }
+}
+
+/// The SI number of the first figure of `quantity`.
+fn si(figures: &Figures, quantity: &str) -> Result<f64, TestCaseError> {
+    figures
+        .si(quantity)
+        .ok_or_else(|| TestCaseError::fail(format!("no figure {quantity}")))
+}
+
 /// Every link of `linkage` has its length in `p`, to `RELATIVE` of that length.
-fn check_lengths(bar: &FourBar, linkage: &FourBarLinkage, p: &[Vec2], at: &str) {
+fn check_lengths(bar: &FourBar, linkage: &FourBarMechanism, p: &[Vec2], at: &str) {
     const RELATIVE: f64 = 1e-9;
     let (o2, a, b, o4, t) = (
         p[linkage.o2.0],
@@ -185,14 +243,14 @@ proptest! {
     fn link_lengths_are_kept_over_the_cycle(d in turning_design()) {
         const STEPS: usize = 360;
         let bar = d.bar();
-        let linkage = bar.linkage().unwrap();
+        let linkage = bar.mechanism().unwrap();
         let m = &linkage.mechanism;
         let mut visited = 0;
         m.sweep_positions(STEPS, |k, angle, p| {
             visited += 1;
             check_lengths(&bar, &linkage, p, &format!("sweep step {k}, crank angle {angle}"));
         })
-        .map_err(|lock| TestCaseError::fail(m.describe_lock(&lock)))?;
+        .map_err(|lock| TestCaseError::fail(m.lock_error(&lock).to_string()))?;
         prop_assert_eq!(visited, STEPS);
         for k in 0..STEPS {
             let angle = TAU * k as f64 / STEPS as f64;
@@ -233,7 +291,7 @@ impl Differences {
     const K_WIDE: f64 = 2e-3;
     const SAFETY: f64 = 4.0;
 
-    fn at(bar: &FourBar, linkage: &FourBarLinkage, angle: f64) -> Differences {
+    fn at(bar: &FourBar, linkage: &FourBarMechanism, angle: f64) -> Differences {
         let mechanism = &linkage.mechanism;
         let at = |offset: f64| positions(mechanism, angle + offset);
         let (h1, h2, k) = (Self::H_FIRST, Self::H_SECOND, Self::K_WIDE);
@@ -244,7 +302,7 @@ impl Differences {
         let unit = f64::EPSILON * scale(bar);
         let mut delta = vec![0.0; p0.len()];
         delta[linkage.a.0] = 4.0 * unit;
-        delta[linkage.b.0] = 16.0 * unit / linkage.transmission_angle(&p0).sin();
+        delta[linkage.b.0] = 16.0 * unit / transmission_angle(bar, linkage, &p0).sin();
         delta[linkage.tip.0] =
             delta[linkage.b.0] * (1.0 + bar.wing_length / bar.rocker) + 4.0 * unit;
         let n = p0.len();
@@ -284,16 +342,16 @@ proptest! {
         acceleration in -2.0e4..2.0e4f64,
     ) {
         let bar = d.bar();
-        let linkage = bar.linkage().unwrap();
+        let linkage = bar.mechanism().unwrap();
         let m = &linkage.mechanism;
-        let mu = linkage.transmission_angle(&positions(m, angle)).to_degrees();
+        let mu = transmission_angle(&bar, &linkage, &positions(m, angle)).to_degrees();
         prop_assume!((5.0..=175.0).contains(&mu), "near a toggle: transmission angle {} deg", mu);
         let fd = Differences::at(&bar, &linkage, angle);
         let mut pose = Pose::default();
         for (w, alpha) in [(1.0, 0.0), (speed, acceleration)] {
             let state = CrankState { angle, speed: w, acceleration: alpha };
             m.solve(state, &mut pose)
-                .map_err(|e| TestCaseError::fail(m.describe(&e, angle)))?;
+                .map_err(|e| TestCaseError::fail(m.unassembled(&e, angle).to_string()))?;
             for i in 0..m.point_count() {
                 let name = m.name(PointId(i));
                 let v = fd.first[i] * w;
@@ -344,7 +402,7 @@ proptest! {
     fn grashof_class_predicts_a_full_crank_turn(d in any_class_design()) {
         const STEPS: usize = 3600;
         let class = d.class();
-        let linkage = d.bar().linkage().unwrap();
+        let linkage = d.bar().mechanism().unwrap();
         let m = &linkage.mechanism;
         let mut p = vec![Vec2::zeros(); m.point_count()];
         let first_failure = (0..STEPS)
@@ -380,7 +438,7 @@ const SCAN_STEPS: usize = 200_000;
 /// Extremes over the dense scan of `value(positions)`, whose increments between neighbouring
 /// samples are `increment(previous, next)`.
 fn scan(
-    linkage: &FourBarLinkage,
+    linkage: &FourBarMechanism,
     value: impl Fn(&[Vec2]) -> f64,
     increment: impl Fn(&[Vec2], &[Vec2]) -> f64,
 ) -> Scan {
@@ -455,43 +513,37 @@ fn check_extreme(what: &str, refined: f64, scan: &Scan, sign: f64) -> Result<(),
 proptest! {
     #![proptest_config(config(128))]
 
-    /// Property 4a: the flap up and down angles of `analyze_four_bar` are the maximum and the
-    /// minimum of the flap angle over 200 000 crank angles, to within the scan's resolution,
-    /// and no sample exceeds them by more than 1e-12 rad.
+    /// Property 4a: the flap up and down angles of the analysis (`analyze_cycle`) are the
+    /// maximum and the minimum of the flap angle over 200 000 crank angles, to within the
+    /// scan's resolution, and no sample exceeds them by more than 1e-12 rad.
     #[test]
     fn flap_extremes_match_a_dense_scan(d in crank_rocker()) {
         let bar = d.bar();
-        let linkage = bar.linkage().unwrap();
+        let linkage = bar.mechanism().unwrap();
         // A spar swinging toward -x is refused (flap angles are for a wing pointing toward +x).
-        let analysis = match analyze_four_bar(&bar, &linkage, 360) {
-            Err(AnalysisError::SparPointsInboard(_)) => return Err(TestCaseError::reject("left-pointing spar")),
-            other => other.map_err(|e| TestCaseError::fail(e.to_string()))?,
-        };
-        let spar = |p: &[Vec2]| p[linkage.tip.0] - p[linkage.o4.0];
+        let f = figures(&bar)?;
+        let flap = FlapAngle::new(&linkage);
         let turn = |p: &[Vec2], q: &[Vec2]| {
-            let (u, v) = (spar(p), spar(q));
+            let (u, v) = (flap.spar(p), flap.spar(q));
             cross(&u, &v).atan2(u.dot(&v))
         };
-        let s = scan(&linkage, |p| linkage.flap_angle(p), turn);
+        let s = scan(&linkage, |p| flap.value(p), turn);
         // The flap angle follows the spar without a jump over the whole swing, so its extremes
         // are those of the spar's direction.
         prop_assert!(s.jump <= 1e-9, "the flap angle jumps by {} rad between samples", s.jump);
-        check_extreme("flap up", analysis.flap_up.value, &s, 1.0)?;
-        check_extreme("flap down (as a signed angle)", -analysis.flap_down.value, &s, -1.0)?;
+        check_extreme("flap up", si(&f, "flap_up")?, &s, 1.0)?;
+        check_extreme("flap down (as a signed angle)", -si(&f, "flap_down")?, &s, -1.0)?;
     }
 
     /// Property 4b: the same for the transmission angle's maximum and minimum.
     #[test]
     fn transmission_extremes_match_a_dense_scan(d in crank_rocker()) {
         let bar = d.bar();
-        let linkage = bar.linkage().unwrap();
-        let analysis = match analyze_four_bar(&bar, &linkage, 360) {
-            Err(AnalysisError::SparPointsInboard(_)) => return Err(TestCaseError::reject("left-pointing spar")),
-            other => other.map_err(|e| TestCaseError::fail(e.to_string()))?,
-        };
-        let mu = |p: &[Vec2]| linkage.transmission_angle(p);
+        let linkage = bar.mechanism().unwrap();
+        let f = figures(&bar)?;
+        let mu = |p: &[Vec2]| transmission_angle(&bar, &linkage, p);
         let s = scan(&linkage, mu, |p, q| mu(q) - mu(p));
-        check_extreme("transmission max", analysis.transmission.max.value, &s, 1.0)?;
-        check_extreme("transmission min", analysis.transmission.min.value, &s, -1.0)?;
+        check_extreme("transmission max", si(&f, "transmission_angle_max")?, &s, 1.0)?;
+        check_extreme("transmission min", si(&f, "transmission_angle_min")?, &s, -1.0)?;
     }
 }

@@ -19,7 +19,7 @@ use std::path::Path;
 /// Rocker angle O4 -> B from the ground line (deg) of `bar` at crank angle `crank_deg`, from
 /// the project's solver.
 fn rocker_deg(bar: &FourBar, crank_deg: f64) -> Option<f64> {
-    let linkage = bar.linkage().unwrap();
+    let linkage = bar.mechanism().unwrap();
     let mut x = vec![Vec2::zeros(); linkage.mechanism.point_count()];
     linkage
         .mechanism
@@ -103,10 +103,33 @@ fn three_pairs_are_interpolated_exactly() {
     let points = spec.precision_points();
     let three: [PrecisionPoint; 3] = points.clone().try_into().unwrap();
     let k = interpolate_three(&three).unwrap();
-    for (got, want) in outcome.synthesis.fit.k.iter().zip(k) {
+    // The same 3 x 3 system by Cramer's rule, independent of the library's solvers:
+    // K1 cos(psi) - K2 cos(phi) + K3 = cos(phi - psi) at each pair.
+    let rows = three.map(|p| {
+        let (phi, psi) = (p.input, p.output);
+        ([psi.cos(), -phi.cos(), 1.0], (phi - psi).cos())
+    });
+    let det = |m: [[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let matrix = rows.map(|r| r.0);
+    let cramer: [f64; 3] = std::array::from_fn(|c| {
+        let mut m = matrix;
+        for (r, row) in m.iter_mut().enumerate() {
+            row[c] = rows[r].1;
+        }
+        det(m) / det(matrix)
+    });
+    for ((got, want), independent) in outcome.synthesis.fit.k.iter().zip(k).zip(cramer) {
         assert!(
             (got - want).abs() < 1e-9 * want.abs().max(1.0),
             "{got} vs {want}"
+        );
+        assert!(
+            (got - independent).abs() < 1e-9 * independent.abs().max(1.0),
+            "{got} vs {independent} (Cramer's rule)"
         );
     }
     let bar = match &study.problem.mechanism {

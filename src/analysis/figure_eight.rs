@@ -1481,38 +1481,4 @@ mod tests {
             }
         }
     }
-
-    #[test]
-    #[ignore = "timing: run with --release -- --ignored --nocapture"]
-    fn timing_at_3600_samples() {
-        let cases: [(&str, Vec<Vec2>); 4] = [
-            ("lemniscate", sample(N, PHASE, lemniscate(A))),
-            (
-                "Lissajous 1:3, samples on its crossings",
-                sample(N, 0.0, |t| Vec2::new(t.cos(), (3.0 * t).sin())),
-            ),
-            (
-                "lemniscate started at its crossing",
-                sample(N, FRAC_PI_2, lemniscate(A)),
-            ),
-            (
-                "ellipse",
-                sample(N, 0.0, |t| Vec2::new(0.03 * t.cos(), 0.01 * t.sin())),
-            ),
-        ];
-        for (name, path) in &cases {
-            // Best of ten batches: the least disturbed by other work on the machine.
-            let runs = 200;
-            let best = (0..10)
-                .map(|_| {
-                    let start = std::time::Instant::now();
-                    for _ in 0..runs {
-                        std::hint::black_box(analyze_path(std::hint::black_box(path)));
-                    }
-                    start.elapsed().as_secs_f64() / runs as f64
-                })
-                .fold(f64::INFINITY, f64::min);
-            println!("{name}: {:.1} us per analysis", best * 1e6);
-        }
-    }
 }

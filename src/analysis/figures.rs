@@ -176,6 +176,14 @@ impl Figures {
         self.get(quantity).and_then(Figure::shown)
     }
 
+    /// The name the first figure of `quantity` gives (`None` for a number or a missing value).
+    pub fn text(&self, quantity: &str) -> Option<&str> {
+        match &self.get(quantity)?.value {
+            Value::Text(t) => Some(t),
+            _ => None,
+        }
+    }
+
     /// The crank angle (rad) at which the first figure of `quantity` occurs.
     pub fn at(&self, quantity: &str) -> Option<f64> {
         self.get(quantity).and_then(|f| f.at)

@@ -317,7 +317,8 @@ impl<'a> Reading<'a> {
                     (min, min_point) = candidate;
                 }
             }
-            if !(min.value > 0.0) {
+            // Zero, negative or not a number: no ratio.
+            if min.value.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
                 return Err(AnalysisError::NoRatio {
                     what: extent.label.clone(),
                     least: format!("{:.3} mm", min.value * 1e3),
@@ -411,7 +412,8 @@ impl<'a> Reading<'a> {
                 };
                 (sampled(|a, b| a > b), sampled(|a, b| a < b))
             };
-            if !(min.value > 0.0) {
+            // Zero, negative or not a number: no ratio.
+            if min.value.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
                 return Err(AnalysisError::NoRatio {
                     what: area.label.clone(),
                     least: format!("{:.3} mm2", min.value * 1e6),
@@ -574,12 +576,12 @@ impl<'a> Reading<'a> {
             ));
             figures.push(Figure::text(
                 key("point"),
-                format!("{}: the point that sets it", gap.label),
+                format!("{}, at point", gap.label),
                 self.mechanism.name(nearest.1),
             ));
             figures.push(Figure::number(
                 key("crank"),
-                format!("{}: crank angle where it is least", gap.label),
+                format!("{}, at crank angle", gap.label),
                 Unit::Angle,
                 nearest.2,
             ));
@@ -602,7 +604,7 @@ impl<'a> Reading<'a> {
         }
         figures.push(Figure::number(
             "mirror_error",
-            "mirror error (largest distance of a point from its twin's mirror image)",
+            "mirror error",
             Unit::Length,
             error,
         ));

@@ -1,6 +1,7 @@
 use super::*;
-use crate::linkage::fourbar::{Circuit, FourBar, FourBarLinkage};
-use crate::linkage::{cross, CrankDrive, Pose};
+use crate::linkage::fourbar::{Circuit, FourBar, FourBarMechanism};
+use crate::linkage::mechanism::CrankState;
+use crate::linkage::{cross, LineAngle, Pose, Vec2};
 use std::f64::consts::{PI, TAU};
 
 const MM: f64 = 1e-3;
@@ -12,7 +13,7 @@ const WING_MASS_MOMENT: f64 = 0.02 * 0.12;
 /// Seed 003's dual-crank four-bar (15 / 29 / 30 / 42 mm, base 67 deg from horizontal, open
 /// circuit), its 120 mm wing spar continuing the rocker beyond O4 as in
 /// `problems/seed003_dual_crank.toml`: flap angle from -6.2 to 55.3 deg.
-fn seed_linkage() -> FourBarLinkage {
+fn seed_linkage() -> FourBarMechanism {
     let mut bar = FourBar::new(
         15.0 * MM,
         29.0 * MM,
@@ -23,15 +24,20 @@ fn seed_linkage() -> FourBarLinkage {
     );
     bar.spar_offset = PI;
     bar.wing_length = 120.0 * MM;
-    bar.linkage().expect("well-defined four-bar")
+    bar.mechanism().expect("well-defined four-bar")
 }
 
-fn flap_signal(linkage: &FourBarLinkage, angle: f64, pose: &mut Pose) -> Signal {
+/// The flap angle, the spar O4 -> T's direction measured from its direction at crank angle 0,
+/// with its derivatives per radian of crank angle.
+fn flap_signal(linkage: &FourBarMechanism, angle: f64, pose: &mut Pose) -> Signal {
+    let mut first = vec![Vec2::zeros(); linkage.mechanism.point_count()];
+    linkage.mechanism.solve_positions(0.0, &mut first).unwrap();
+    let spar = LineAngle::at(linkage.o4, linkage.tip, &first);
     linkage
         .mechanism
-        .solve(CrankDrive::PER_RADIAN.at(angle), pose)
+        .solve(CrankState::per_radian(angle), pose)
         .expect("a crank-rocker assembles at every crank angle");
-    linkage.flap_signal(pose)
+    spar.signal(pose)
 }
 
 fn crank_angles(steps: usize) -> Vec<f64> {

@@ -1,8 +1,8 @@
 //! Tests of the bat-wing report of the seed wing `problems/seed000_bat_wing.toml`: every file
 //! is written, the SVGs are well formed and name the joints, `report.md` quotes the analysis's
-//! figures and `design.json` has the bat-wing keys.
+//! figures and `design.json` has the bat-wing keys, its ratios those of a dense scan.
 
-use super::bat_markdown::{mm, mm2};
+use super::markdown::{deg, num};
 use super::tests::{assert_clean, assert_svg, no_partial, read, texts};
 use super::*;
 use crate::problem::Problem;
@@ -18,14 +18,17 @@ fn bat_study() -> &'static Study {
     })
 }
 
-fn bat(study: &Study) -> &BatWingEvaluation {
-    study.nominal.bat_wing().unwrap()
+/// A figure of the nominal design, shown units.
+fn shown(study: &Study, quantity: &str) -> f64 {
+    study.nominal.figures().shown(quantity).unwrap()
 }
 
-const SVGS: [&str; 4] = [
+const SVGS: [&str; 6] = [
     "mechanism.svg",
-    "span_area.svg",
+    "flap_angle.svg",
+    "shape.svg",
     "transmission_angle.svg",
+    "tip_path.svg",
     "animation.svg",
 ];
 
@@ -104,31 +107,35 @@ fn bat_mechanism_labels_every_joint() {
 }
 
 #[test]
-fn span_area_and_transmission_plots_carry_the_figures() {
+fn shape_and_transmission_plots_carry_the_figures() {
     let study = bat_study();
-    let a = &bat(study).analysis;
     let files = render(study).unwrap();
     let get = |name: &str| &files.iter().find(|(f, _)| *f == name).unwrap().1;
-    let span_area = get("span_area.svg");
-    assert!(span_area.contains(&format!("span ratio {:.3}", a.span_ratio)));
-    assert!(span_area.contains(&format!("area ratio {:.3}", a.area_ratio)));
-    assert!(span_area.contains(&format!("max {:.1} mm", a.span_max.value * 1e3)));
-    assert!(span_area.contains(&format!("min {:.1} mm", a.span_min.value * 1e3)));
-    assert!(span_area.contains("mid-downstroke") && span_area.contains("mid-upstroke"));
+    let shape = get("shape.svg");
+    let f = |q: &str| shown(study, q);
+    assert!(shape.contains(&format!("span ratio {:.3}", f("span_ratio"))));
+    assert!(shape.contains(&format!("area ratio {:.3}", f("area_ratio"))));
+    assert!(shape.contains(&format!("max {:.2} mm", f("span_max"))));
+    assert!(shape.contains(&format!("min {:.2} mm", f("span_min"))));
+    assert!(shape.contains("mid-downstroke") && shape.contains("mid-upstroke"));
     let transmission = get("transmission_angle.svg");
-    for t in &a.transmission {
-        assert!(transmission.contains(&format!(
-            "{} min {:.2}°",
-            t.point,
-            t.range.min.value.to_degrees()
-        )));
-        assert!(transmission.contains(&format!(
-            "{} max {:.2}°",
-            t.point,
-            t.range.max.value.to_degrees()
-        )));
+    let figures = study.nominal.figures();
+    for name in figures.loops() {
+        for (q, word) in [
+            ("transmission_angle_min", "min"),
+            ("transmission_angle_max", "max"),
+        ] {
+            let v = figures.of_loop(name, q).unwrap().shown().unwrap();
+            assert!(
+                transmission.contains(&format!("{name} {word} {v:.2}°")),
+                "{name} {word}"
+            );
+        }
     }
     assert!(transmission.contains("40.0° to 140.0°"));
+    // The beat is prescribed: its curve is a sine of the beat's amplitude.
+    let flap = get("flap_angle.svg");
+    assert!(flap.contains("mid-downstroke"));
 }
 
 /// The row of `report.md` whose first cell is `name`.
@@ -142,60 +149,119 @@ fn row<'a>(report: &'a str, name: &str) -> &'a str {
 #[test]
 fn bat_markdown_reviews_the_design() {
     let study = bat_study();
-    let e = bat(study);
-    let a = &e.analysis;
-    let report = bat_markdown::render(study, e, None);
+    let dir = tempfile::tempdir().unwrap();
+    let report = read(&write_report(study, dir.path()).unwrap(), "report.md");
     assert!(report.starts_with("# Design review: seed000_bat_wing"));
-    for &key in study.nominal.spec.parameter_names() {
+    for key in study.nominal.spec.parameter_keys() {
         assert!(report.contains(&format!("| `{key}` |")), "{key} missing");
     }
     let has = |name: &str, value: String| {
         let r = row(&report, name);
         assert!(r.contains(&value), "{name}: {r} lacks {value}");
     };
-    has("span min (mm)", mm(a.span_min.value));
-    has("span max (mm)", mm(a.span_max.value));
-    has("span ratio (max / min)", review::num(a.span_ratio, 4));
-    has("membrane area min (mm²)", mm2(a.area_min.value));
-    has("membrane area max (mm²)", mm2(a.area_max.value));
-    has("area ratio (max / min)", review::num(a.area_ratio, 4));
-    has("y_P2 min (mm)", mm(a.y_p2.min.value));
-    has("y_P2 max (mm)", mm(a.y_p2.max.value));
-    has("span at mid-downstroke (mm)", mm(a.mid_downstroke.span));
-    has("span at mid-upstroke (mm)", mm(a.mid_upstroke.span));
+    let f = |q: &str| shown(study, q);
+    has("span least (mm)", num(f("span_min"), 3));
+    has("span largest (mm)", num(f("span_max"), 3));
+    has("span ratio, largest to least", num(f("span_ratio"), 4));
+    has("membrane area least (mm²)", num(f("area_min"), 1));
+    has("membrane area largest (mm²)", num(f("area_max"), 1));
+    has(
+        "membrane area ratio, largest to least",
+        num(f("area_ratio"), 4),
+    );
+    has("elbow y_P2 least (mm)", num(f("y_p2_min"), 3));
+    has("elbow y_P2 largest (mm)", num(f("y_p2_max"), 3));
+    has(
+        "span at mid-downstroke (mm)",
+        num(f("span_mid_downstroke"), 3),
+    );
+    has("span at mid-upstroke (mm)", num(f("span_mid_upstroke"), 3));
     has(
         "membrane area at mid-downstroke (mm²)",
-        mm2(a.mid_downstroke.area),
+        num(f("area_mid_downstroke"), 1),
     );
     has(
         "membrane area at mid-upstroke (mm²)",
-        mm2(a.mid_upstroke.area),
+        num(f("area_mid_upstroke"), 1),
     );
-    for t in &a.transmission {
+    let figures = study.nominal.figures();
+    for name in figures.loops() {
         has(
-            &format!("transmission angle at {} min (deg)", t.point),
-            review::deg(t.range.min.value),
+            &format!("transmission angle at {name}, least (deg)"),
+            deg(figures
+                .of_loop(name, "transmission_angle_min")
+                .unwrap()
+                .si()
+                .unwrap()),
         );
         has(
-            &format!("transmission angle at {} max (deg)", t.point),
-            review::deg(t.range.max.value),
+            &format!("transmission angle at {name}, largest (deg)"),
+            deg(figures
+                .of_loop(name, "transmission_angle_max")
+                .unwrap()
+                .si()
+                .unwrap()),
         );
     }
     has("mobility (degrees of freedom)", "1".into());
     assert!(report.contains("## Constraints"));
-    for file in SVGS {
+    for file in SVGS.iter().filter(|f| **f != "tip_path.svg") {
         assert!(report.contains(&format!("]({file})")), "{file} not inline");
     }
+    assert!(report.contains("](tip_path.svg)"));
 }
 
 #[test]
 fn bat_design_json_has_the_ratios() {
+    // A dense scan of 3600 crank angles, the positions alone: the span is the largest x of the
+    // skeleton (P1, P5, P2, P4, P3 and the finger tips), the area the shoelace of the outline
+    // P10, P1, P2, P3, T1, T2, T3, P11. Each extreme is found to within half a step,
+    // (1/2) |f''| (pi / 3600)^2, under 1e-7 of these smooth signals.
     let study = bat_study();
-    let a = &bat(study).analysis;
+    let m = &study.nominal.model.mechanism;
+    let ids = |names: &[&str]| -> Vec<usize> { names.iter().map(|n| m.id(n).unwrap().0).collect() };
+    let skeleton = ids(&["P1", "P5", "P2", "P4", "P3", "T1", "T2", "T3"]);
+    let ring = ids(&["P10", "P1", "P2", "P3", "T1", "T2", "T3", "P11"]);
+    let (mut span, mut area) = (
+        (f64::INFINITY, f64::NEG_INFINITY),
+        (f64::INFINITY, f64::NEG_INFINITY),
+    );
+    m.sweep_positions(3600, |_, _, x| {
+        let s = skeleton
+            .iter()
+            .map(|&i| x[i].x)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let a = 0.5
+            * (0..ring.len())
+                .map(|k| {
+                    let (p, q) = (x[ring[k]], x[ring[(k + 1) % ring.len()]]);
+                    p.x * q.y - q.x * p.y
+                })
+                .sum::<f64>()
+                .abs();
+        span = (span.0.min(s), span.1.max(s));
+        area = (area.0.min(a), area.1.max(a));
+    })
+    .unwrap();
     let json = design_json(study);
     let number = |key: &str| json[key].as_f64().unwrap_or_else(|| panic!("{key}"));
-    assert!((number("span_ratio") - a.span_ratio).abs() < 1e-12);
-    assert!((number("area_ratio") - a.area_ratio).abs() < 1e-12);
+    let close = |got: f64, want: f64, what: &str| {
+        assert!(
+            ((got - want) / want).abs() < 1e-6,
+            "{what}: {got} vs {want}"
+        )
+    };
+    close(number("span_ratio"), span.1 / span.0, "span ratio");
+    close(number("area_ratio"), area.1 / area.0, "area ratio");
+    close(number("span_max_mm"), span.1 * 1e3, "span max");
+    close(number("area_min_mm2"), area.0 * 1e6, "area min");
     assert_eq!(json["mechanism"], Value::from("bat_wing"));
     assert!(json["design"]["crank_mm"].is_number());
+    let outline: Vec<&str> = json["membrane_outline"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(Value::as_str)
+        .collect();
+    assert_eq!(outline, ["P10", "P1", "P2", "P3", "T1", "T2", "T3", "P11"]);
 }

@@ -248,10 +248,10 @@ pub fn angles(file: &str, title: &str, shown: &[Shown]) -> Result<String, Report
             };
             for (k, c) in s.curves.angles.iter().enumerate() {
                 let colour = CURVE_COLOURS[k % CURVE_COLOURS.len()];
-                let label = Some(format!("{}{suffix}", c.label));
+                let label = format!("{}{suffix}", c.label);
                 let runs: [Run; 1] = [c.points.clone()];
                 if k == 0 {
-                    draw_line(&mut chart, &runs, colour.stroke_width(2), label)?;
+                    draw_line(&mut chart, &runs, colour.stroke_width(2), Some(label))?;
                 } else {
                     let style = colour.stroke_width(2);
                     chart
@@ -261,7 +261,7 @@ pub fn angles(file: &str, title: &str, shown: &[Shown]) -> Result<String, Report
                             4,
                             style,
                         )])?
-                        .label(label.unwrap_or_default())
+                        .label(label)
                         .legend(move |(x, y)| {
                             DashedPathElement::new(vec![(x, y), (x + 22, y)], 5, 3, style)
                         });

@@ -5,8 +5,9 @@ use super::tests::{
     analysis_study, assert_clean, assert_svg, no_partial, read, search_study, texts,
 };
 use super::*;
-use crate::linkage::Vec2;
+use crate::linkage::{Mechanism, PointId, Vec2};
 use crate::problem::Problem;
+use curves::Curves;
 use serde_json::Value;
 use std::sync::OnceLock;
 
@@ -94,9 +95,12 @@ fn reported(study: &Study) -> &Evaluation {
     study.search.as_ref().map_or(&study.nominal, |s| &s.best)
 }
 
-/// The reported design's folding-wing part.
-fn reported_fold(study: &Study) -> &FoldWingEvaluation {
-    reported(study).fold_wing().unwrap()
+/// The wing-tip H1 path's shape of the reported design.
+fn tip_shape(study: &Study) -> &crate::analysis::figure_eight::PathShape {
+    let e = reported(study);
+    let h1 = e.model.mechanism.id("H1").unwrap();
+    let t = e.analysis.traces.iter().find(|t| t.point == h1).unwrap();
+    t.shape.as_ref().unwrap()
 }
 
 /// The text of the element with `id` up to its closing tag.
@@ -132,18 +136,23 @@ fn animated(svg: &str, id: &str, attribute: &str) -> Vec<String> {
         .collect()
 }
 
-/// Positions of every point at frame `k` of the animation.
-fn solved(mechanism: &Mechanism, k: usize) -> Vec<Vec2> {
+/// Positions of every point at the crank angle of frame `k` of the animation of a cycle of
+/// `steps` samples (equally spaced from crank angle 0), solved afresh.
+fn solved(mechanism: &Mechanism, steps: usize, k: usize) -> Vec<Vec2> {
+    let sample = animation_samples(steps)[k];
     let mut p = vec![Vec2::zeros(); mechanism.point_count()];
     mechanism
-        .solve_positions(animation::frame_angle(k, animation::FRAMES), &mut p)
+        .solve_positions(std::f64::consts::TAU * sample as f64 / steps as f64, &mut p)
         .unwrap();
     p
 }
 
-/// The animation of a study's reported design is well formed, animates every moving link
-/// once and every moving joint, and its values at frame `k` are the solved positions (mm).
-fn check_animation(svg: &str, mechanism: &Mechanism, k: usize) {
+/// The animation of a design with a cycle of `steps` samples is well formed, animates every
+/// moving link once and every moving joint, and its values at frame `k` are the solved
+/// positions (mm).
+fn check_animation(svg: &str, mechanism: &Mechanism, steps: usize, k: usize) {
+    let frames = animation_samples(steps).len();
+    assert!(frames <= animation::FRAMES);
     assert!(svg.trim_start().starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
     assert_clean(svg, "animation.svg");
     assert!(svg.contains("<animate"));
@@ -160,20 +169,12 @@ fn check_animation(svg: &str, mechanism: &Mechanism, k: usize) {
         moving.len(),
         "one animated element per moving link"
     );
-    let position = solved(mechanism, k);
+    let position = solved(mechanism, steps, k);
     for link in &moving {
         let id = format!("link-{}", link.name);
         let values = animated(svg, &id, "points");
-        assert_eq!(
-            values.len(),
-            animation::FRAMES + 1,
-            "{id}: a value per frame, closed"
-        );
-        assert_eq!(
-            values[0],
-            values[animation::FRAMES],
-            "{id}: the cycle closes"
-        );
+        assert_eq!(values.len(), frames + 1, "{id}: a value per frame, closed");
+        assert_eq!(values[0], values[frames], "{id}: the cycle closes");
         // Every point of the link at frame k, in some order.
         let pts: Vec<(f64, f64)> = values[k]
             .split_whitespace()
@@ -201,7 +202,7 @@ fn check_animation(svg: &str, mechanism: &Mechanism, k: usize) {
         }
         let xs = animated(svg, &format!("joint-{name}"), "cx");
         let ys = animated(svg, &format!("joint-{name}"), "cy");
-        assert_eq!(xs.len(), animation::FRAMES + 1);
+        assert_eq!(xs.len(), frames + 1);
         let (x, y): (f64, f64) = (xs[k].parse().unwrap(), ys[k].parse().unwrap());
         assert!(
             (x - position[i.0].x * 1e3).abs() < 1e-3 && (y - position[i.0].y * 1e3).abs() < 1e-3,
@@ -239,7 +240,7 @@ fn fold_wing_report_has_every_file() {
         let folder = write_report(study, dir.path()).unwrap();
         let mut svgs = vec![
             "mechanism.svg",
-            "flap_fold.svg",
+            "flap_angle.svg",
             "transmission_angle.svg",
             "tip_path.svg",
             "animation.svg",
@@ -257,7 +258,8 @@ fn fold_wing_report_has_every_file() {
         for file in ["design.json", "report.md"] {
             assert_clean(&read(&folder, file), file);
         }
-        assert!(!folder.join("flap_angle.svg").exists());
+        // A folding wing has no extent, area or coordinate to plot.
+        assert!(!folder.join("shape.svg").exists());
         no_partial(dir.path());
     }
 }
@@ -289,8 +291,8 @@ fn animation_values_are_the_solved_positions() {
     for (study, k) in [(fold_study(), 17), (eight_study(), 40)] {
         let files = render(study).unwrap();
         let svg = &files.iter().find(|(f, _)| *f == "animation.svg").unwrap().1;
-        let e = reported_fold(study);
-        check_animation(svg, &e.linkage.mechanism, k);
+        let e = reported(study);
+        check_animation(svg, &e.model.mechanism, study.problem.analysis.steps, k);
         // 5 Hz: 0.2 s per cycle, slowed to 2 s, and said so.
         assert!(svg.contains("dur=\"2s\""));
         assert!(svg.contains("10x slower"), "the slowing is stated");
@@ -309,8 +311,8 @@ fn four_bar_report_has_an_animation() {
         let dir = tempfile::tempdir().unwrap();
         let folder = write_report(study, dir.path()).unwrap();
         let svg = read(&folder, "animation.svg");
-        let e = reported(study).four_bar().unwrap();
-        check_animation(&svg, &e.linkage.mechanism, 9);
+        let e = reported(study);
+        check_animation(&svg, &e.model.mechanism, study.problem.analysis.steps, 9);
         assert!(svg.contains("data-point=\"T\""));
         // 4 Hz: 0.25 s, shown at 2 s.
         assert!(svg.contains("dur=\"2s\"") && svg.contains("8x slower"));
@@ -325,8 +327,8 @@ fn a_long_cycle_plays_in_real_time() {
     assert_eq!(animation::played_period(3.5), 3.5);
     assert_eq!(animation::played_period(f64::NAN), 2.0);
     assert!(animation::caption(3.5).contains("real time"));
-    let mut study = fold_study().clone();
-    study.problem.analysis.frequency_hz = 0.25;
+    let text = format!("{FOLD}{SIDE_CLEARANCE}").replace("frequency_hz = 5", "frequency_hz = 0.25");
+    let study = Study::run(&Problem::parse(&text, "slow.toml").unwrap()).unwrap();
     let files = render(&study).unwrap();
     let svg = &files.iter().find(|(f, _)| *f == "animation.svg").unwrap().1;
     assert!(svg.contains("dur=\"4s\""), "4 s per cycle at 0.25 Hz");
@@ -335,25 +337,35 @@ fn a_long_cycle_plays_in_real_time() {
 /// Frames that cannot be assembled are skipped; their neighbours keep their times.
 #[test]
 fn animation_skips_unassembled_frames() {
-    let e = fold_study().nominal.fold_wing().unwrap();
-    let m = &e.linkage.mechanism;
-    let mut frames = animation::frames(m, 12);
+    let m = &fold_study().nominal.model.mechanism;
+    let mut frames: Vec<Option<Vec<Vec2>>> = (0..12)
+        .map(|k| {
+            let mut p = vec![Vec2::zeros(); m.point_count()];
+            m.solve_positions(std::f64::consts::TAU * k as f64 / 12.0, &mut p)
+                .ok()
+                .map(|_| p)
+        })
+        .collect();
+    let times: Vec<f64> = (0..12).map(|k| k as f64 / 12.0).collect();
     frames[0] = None;
     frames[5] = None;
     if let Some(p) = frames[7].as_mut() {
         p[3].x = f64::NAN;
     }
-    let links = animation::all_links(m);
+    let links: Vec<(usize, String)> = (0..m.links().len())
+        .map(|i| (i, "#1F64BE".to_string()))
+        .collect();
     let svg = animation::svg(&animation::Animation {
         title: "t",
         mechanism: m,
         frames: &frames,
+        times: &times,
         links: &links,
         traces: &[],
         period_s: 0.5,
     });
     assert_clean(&svg, "animation.svg");
-    let h1 = m.name(e.linkage.sides[0].h).to_string();
+    let h1 = "H1";
     let xs = animated(&svg, &format!("joint-{h1}"), "cx");
     // 9 frames kept, plus the closing value.
     assert_eq!(xs.len(), 10);
@@ -373,6 +385,7 @@ fn animation_skips_unassembled_frames() {
         title: "t",
         mechanism: m,
         frames: &none,
+        times: &times,
         links: &links,
         traces: &[],
         period_s: f64::NAN,
@@ -384,8 +397,7 @@ fn animation_skips_unassembled_frames() {
 #[test]
 fn tip_path_marks_the_crossing() {
     let study = eight_study();
-    let e = reported_fold(study);
-    let shape = &e.analysis.tip_path;
+    let shape = tip_shape(study);
     assert!(
         shape.is_figure_eight && shape.crossings.len() == 1,
         "the test design traces a figure-eight"
@@ -395,51 +407,45 @@ fn tip_path_marks_the_crossing() {
     let labels = texts(svg);
     let c = &shape.crossings[0];
     let want = format!(
-        "crossing 1: ({:.1}, {:.1}) mm",
+        "H1 crossing 1: ({:.1}, {:.1}) mm",
         c.point.x * 1e3,
         c.point.y * 1e3
     );
     assert!(labels.contains(&want), "{want} not in {labels:?}");
     for (k, lobe) in shape.lobes.iter().enumerate() {
         let sense = match lobe.sense {
-            crate::analysis::figure_eight::Sense::CounterClockwise => "counter-clockwise (ccw)",
-            crate::analysis::figure_eight::Sense::Clockwise => "clockwise (cw)",
+            crate::analysis::figure_eight::Sense::CounterClockwise => "counter-clockwise",
+            crate::analysis::figure_eight::Sense::Clockwise => "clockwise",
         };
-        let want = format!("lobe {}: {:.1} mm², {sense}", k + 1, lobe.area * 1e6);
+        let want = format!("H1 lobe {}: {:.1} mm², {sense}", k + 1, lobe.area * 1e6);
         assert!(labels.contains(&want), "{want}");
     }
     assert!(labels.contains(&format!("width {:.1} mm", shape.width * 1e3)));
     assert!(labels.contains(&format!("height {:.1} mm", shape.height * 1e3)));
-    assert!(labels.iter().any(|l| l == "H1 path: a figure-eight"));
+    assert!(labels.iter().any(|l| l == "H1: a figure-eight"));
+    // The inner-wing tip's path is drawn beside it.
+    assert!(labels.iter().any(|l| l.starts_with("E1: ")));
 
     // A single loop: no crossing marked, its one lobe listed.
     let files = render(fold_study()).unwrap();
     let svg = &files.iter().find(|(f, _)| *f == "tip_path.svg").unwrap().1;
     let labels = texts(svg);
-    assert!(fold_study()
-        .nominal
-        .fold_wing()
-        .unwrap()
-        .analysis
-        .tip_path
-        .crossings
-        .is_empty());
-    assert!(!labels.iter().any(|l| l.starts_with("crossing")));
-    assert!(labels.iter().any(|l| l.starts_with("lobe 1: ")));
+    assert!(tip_shape(fold_study()).crossings.is_empty());
+    assert!(!labels.iter().any(|l| l.contains("crossing 1")));
+    assert!(
+        labels.iter().any(|l| l.starts_with("H1 lobe 1: ")),
+        "{labels:?}"
+    );
 }
 
 /// The lobe outlines follow the analysis: their shoelace areas are the lobes' signed areas.
 #[test]
 fn lobe_outlines_enclose_the_lobe_areas() {
     let study = eight_study();
-    let e = reported_fold(study);
-    let steps = study.problem.analysis.steps;
-    let samples: Vec<Vec2> = fold_curves::tip_samples(e, steps)
-        .into_iter()
-        .map(Option::unwrap)
-        .collect();
-    for lobe in &e.analysis.tip_path.lobes {
-        let outline = fold_curves::lobe_outline(&samples, lobe);
+    let e = reported(study);
+    let samples = e.motion.path(e.model.mechanism.id("H1").unwrap());
+    for lobe in &tip_shape(study).lobes {
+        let outline = paths::lobe_outline(&samples, lobe);
         let n = outline.len();
         let area: f64 = (0..n)
             .map(|i| {
@@ -457,36 +463,50 @@ fn lobe_outlines_enclose_the_lobe_areas() {
 }
 
 #[test]
-fn flap_fold_shades_both_strokes_in_time() {
+fn flap_angle_shades_both_strokes() {
     let study = eight_study();
     let files = render(study).unwrap();
-    let svg = &files.iter().find(|(f, _)| *f == "flap_fold.svg").unwrap().1;
+    let svg = &files
+        .iter()
+        .find(|(f, _)| *f == "flap_angle.svg")
+        .unwrap()
+        .1;
     let labels = texts(svg);
     assert!(labels.iter().any(|l| l == "downstroke"));
     assert!(labels.iter().any(|l| l == "upstroke"));
-    assert!(labels.iter().any(|l| l == "time (s)"));
+    assert!(labels.iter().any(|l| l == "crank angle (deg)"));
     assert!(labels.iter().any(|l| l.starts_with("flap up ")));
-    assert!(labels.iter().any(|l| l.starts_with("fold min ")));
-    // Time runs over one period: 0.2 s at 5 Hz.
-    let c = fold_curves::sample(reported_fold(study), 5.0);
-    let last = c.flap.last().and_then(|r| r.last()).unwrap().0;
-    assert!((last - 0.2).abs() < 1e-12, "{last}");
+    assert!(
+        labels.iter().any(|l| l.starts_with("min ")),
+        "the fold's least"
+    );
+    // One cycle: 0.2 s at 5 Hz.
+    assert!(
+        labels
+            .iter()
+            .any(|l| l.contains("one cycle lasts 0.2000 s at 5 Hz")),
+        "{labels:?}"
+    );
 }
 
 #[test]
 fn strokes_wrap_around_the_turn() {
     use std::f64::consts::TAU;
-    let d = fold_curves::downstroke(1.0, 2.0);
-    assert_eq!(d, vec![(1.0, 2.0)]);
-    assert_eq!(fold_curves::complement(&d), vec![(0.0, 1.0), (2.0, TAU)]);
+    let d = cycle_plots::downstroke(1.0, 2.0);
+    assert_eq!(d.len(), 1);
+    assert!((d[0].0 - 1f64.to_degrees()).abs() < 1e-12);
+    assert!((d[0].1 - 2f64.to_degrees()).abs() < 1e-12);
+    let c = cycle_plots::complement(&d);
+    assert_eq!(c.len(), 2);
+    assert_eq!((c[0].0, c[1].1), (0.0, 360.0));
     // From 5 rad on past a whole turn to 1 rad.
-    let d = fold_curves::downstroke(5.0, 1.0 + TAU);
+    let d = cycle_plots::downstroke(5.0, 1.0 + TAU);
     assert_eq!(d.len(), 2);
-    assert_eq!(d[0], (5.0, TAU));
+    assert!((d[0].0 - 5f64.to_degrees()).abs() < 1e-12 && d[0].1 == 360.0);
     assert_eq!(d[1].0, 0.0);
-    assert!((d[1].1 - 1.0).abs() < 1e-12);
-    assert_eq!(fold_curves::complement(&d), vec![(d[1].1, 5.0)]);
-    assert!(fold_curves::downstroke(f64::NAN, 1.0).is_empty());
+    assert!((d[1].1 - 1f64.to_degrees()).abs() < 1e-9);
+    assert_eq!(cycle_plots::complement(&d), vec![(d[1].1, d[0].0)]);
+    assert!(cycle_plots::downstroke(f64::NAN, 1.0).is_empty());
 }
 
 #[test]
@@ -503,18 +523,43 @@ fn transmission_plot_has_every_loop_and_the_band() {
         assert!(labels.iter().any(|t| t == l), "{l} in {labels:?}");
     }
     assert!(svg.contains("allowed 40.0° to 140.0°"));
-    let c = fold_curves::sample(study.nominal.fold_wing().unwrap(), 5.0);
-    let names: Vec<&str> = c.transmission.iter().map(|l| l.point.as_str()).collect();
+    let c = Curves::of(&study.nominal);
+    let names: Vec<&str> = c.loops.iter().map(|l| l.key.as_str()).collect();
     assert_eq!(names, ["C1", "F1", "C2", "F2"]);
     // The left wing mirrors the right.
     for (r, l) in [(0, 2), (1, 3)] {
-        for (a, b) in c.transmission[r].runs[0]
-            .iter()
-            .zip(&c.transmission[l].runs[0])
-        {
+        for (a, b) in c.loops[r].points.iter().zip(&c.loops[l].points) {
             assert!((a.1 - b.1).abs() < 1e-6);
         }
     }
+}
+
+/// The gap between the two wings across the centreline by a dense scan of 200 000 crank
+/// angles: twice the smallest x of any right-side joint, the joint and the crank angle (mm,
+/// name, deg). A minimum between samples is missed by at most |a_x| h^2 / 8, under 1e-9 mm.
+fn dense_side_gap(e: &Evaluation) -> (f64, String, f64) {
+    let m = &e.model.mechanism;
+    let right: Vec<PointId> = ["O1", "A1", "C1", "D1", "E1", "B1", "F1", "H1"]
+        .iter()
+        .map(|n| m.id(n).unwrap())
+        .collect();
+    let mut x = vec![Vec2::zeros(); m.point_count()];
+    let mut best = (f64::INFINITY, right[0], 0.0);
+    let n = 200_000;
+    for k in 0..n {
+        let angle = std::f64::consts::TAU * k as f64 / n as f64;
+        m.solve_positions(angle, &mut x).unwrap();
+        for &p in &right {
+            if x[p.0].x < best.0 {
+                best = (x[p.0].x, p, angle);
+            }
+        }
+    }
+    (
+        2e3 * best.0,
+        m.name(best.1).to_string(),
+        best.2.to_degrees(),
+    )
 }
 
 #[test]
@@ -531,8 +576,9 @@ fn fold_markdown_reviews_the_design() {
         "## Outcome",
         "## Design variables",
         "## Dimensions",
+        "## Points and links",
         "## Analysis figures",
-        "## Figure-eight analysis",
+        "## Traced paths",
         "## Constraints",
         "## Search",
         "## Plots",
@@ -546,12 +592,12 @@ fn fold_markdown_reviews_the_design() {
             .unwrap();
         assert!(row.contains(&format!("{:.3}", v.value)), "{row}");
     }
-    for &key in study.nominal.spec.parameter_names() {
-        let nominal = study.nominal.spec.parameter(key).unwrap();
-        let best = s.best.spec.parameter(key).unwrap();
+    for key in study.nominal.spec.parameter_keys() {
+        let nominal = study.nominal.spec.parameter(&key).unwrap();
+        let best = s.best.spec.parameter(&key).unwrap();
         let row = format!(
             "| `{key}` | {} | {nominal:.3} | {best:.3} |",
-            review::unit_of(key)
+            markdown::unit_of(&key)
         );
         assert!(md.contains(&row), "{row}");
     }
@@ -559,22 +605,23 @@ fn fold_markdown_reviews_the_design() {
         "inner flap up",
         "inner flap down",
         "inner flap range",
-        "fold min",
-        "fold max",
-        "fold on upstroke",
-        "fold on downstroke",
-        "transmission angle at C1 min",
-        "transmission angle at F1 max",
-        "transmission angle at F2 min",
+        "fold angle least",
+        "fold angle largest",
+        "on the upstroke",
+        "on the downstroke",
+        "transmission angle at C1, least",
+        "transmission angle at F1, largest",
+        "transmission angle at F2, least",
         "time ratio",
-        "downstroke fraction",
+        "downstroke's share",
         "mobility",
         "mirror error",
         "fold anchor",
     ] {
         assert!(md.contains(figure), "{figure}");
     }
-    let shape = &reported_fold(study).analysis.tip_path;
+    let shape = tip_shape(study);
+    assert!(md.contains("### Path of H1"));
     assert!(md.contains("- figure-eight: **yes**"));
     let c = &shape.crossings[0];
     assert!(md.contains(&format!(
@@ -594,7 +641,7 @@ fn fold_markdown_reviews_the_design() {
     for plot in [
         "mechanism.svg",
         "mechanism_nominal.svg",
-        "flap_fold.svg",
+        "flap_angle.svg",
         "transmission_angle.svg",
         "tip_path.svg",
         "animation.svg",
@@ -613,19 +660,28 @@ fn fold_markdown_reviews_the_design() {
     assert_clean(&md, "report.md");
 
     // Without a search: one column, no optimum.
-    let md = fold_markdown::render(fold_study(), reported_fold(fold_study()), None);
-    assert!(md.contains("no design search") && !md.contains("optimum"));
-    // The side gap: its figure (value, joint, crank angle) and its constraint row, whose
-    // margin is the gap less the 4 mm asked.
-    let e = reported_fold(fold_study());
-    let g = e.analysis.side_gap;
-    let figure = format!(
-        "| gap between the wings across the centreline (mm) | {:.3} at {} (crank {:.3}) |",
-        g.gap * 1e3,
-        e.linkage.mechanism.name(g.point),
-        g.angle.to_degrees()
+    let dir = tempfile::tempdir().unwrap();
+    let md = read(
+        &write_report(fold_study(), dir.path()).unwrap(),
+        "report.md",
     );
-    assert!(md.contains(&figure), "{figure}");
+    assert!(md.contains("no design search") && !md.contains("optimum"));
+    // The side gap: its figures (value, joint, crank angle) are a dense scan's, and its
+    // constraint row's margin is the gap less the 4 mm asked.
+    let (gap, point, crank) = dense_side_gap(&fold_study().nominal);
+    let row = |start: &str| {
+        md.lines()
+            .find(|l| l.starts_with(start))
+            .unwrap_or_else(|| panic!("no row {start}"))
+            .to_string()
+    };
+    let g = row("| gap between the wings, least (mm) |");
+    assert!(g.contains(&format!("| {gap:.3} |")), "{g} vs {gap}");
+    let p = row("| gap between the wings, at point |");
+    assert!(p.contains(&format!("| {point} |")), "{p}");
+    let a = row("| gap between the wings, at crank angle (deg) |");
+    let shown: f64 = a.split('|').nth(2).unwrap().trim().parse().unwrap();
+    assert!((shown - crank).abs() < 0.01, "{a} vs {crank}");
     let row = md
         .lines()
         .find(|l| l.contains("| `side_clearance` |"))
@@ -633,7 +689,7 @@ fn fold_markdown_reviews_the_design() {
     assert!(
         row.starts_with(
             "| wings at least 4 mm apart across the centreline | `side_clearance` | mm | "
-        ) && row.contains(&format!("| {:.3} |", g.gap * 1e3 - 4.0)),
+        ) && row.contains(&format!("| {:.3} |", gap - 4.0)),
         "{row}"
     );
     assert!(md.contains("- figure-eight: **no**"));
@@ -647,6 +703,7 @@ fn fold_design_json_has_the_fold_wing_keys() {
         let folder = write_report(study, dir.path()).unwrap();
         let parsed: Value = serde_json::from_str(&read(&folder, "design.json")).unwrap();
         let built = design_json(study);
+        let (gap, point, crank) = dense_side_gap(reported(study));
         for v in [&parsed, &built] {
             for key in FOLD_KEYS {
                 assert!(!v[key].is_null(), "{key}");
@@ -670,18 +727,13 @@ fn fold_design_json_has_the_fold_wing_keys() {
             }
             let loops = v["transmission_by_loop"].as_array().unwrap();
             assert_eq!(loops.len(), 4);
-            let e = reported_fold(study);
-            let g = e.analysis.side_gap;
-            assert_eq!(v["side_gap_min_mm"].as_f64(), Some(g.gap * 1e3));
-            assert_eq!(
-                v["side_gap_point"].as_str(),
-                Some(e.linkage.mechanism.name(g.point))
-            );
-            assert_eq!(v["side_gap_crank_deg"].as_f64(), Some(g.angle.to_degrees()));
-        }
-        let figures = serde_json::to_value(reported(study).figures()).unwrap();
-        for (key, value) in figures.as_object().unwrap() {
-            assert_eq!(&built[key], value, "{key}");
+            // The gap, refined between samples, is at most the dense scan's and within
+            // 1e-6 mm of it, at the same joint and crank angle.
+            let g = v["side_gap_min_mm"].as_f64().unwrap();
+            assert!(g <= gap + 1e-9 && gap - g < 1e-6, "{g} vs {gap}");
+            assert_eq!(v["side_gap_point"].as_str(), Some(point.as_str()));
+            let at = v["side_gap_crank_deg"].as_f64().unwrap();
+            assert!((at - crank).abs() < 0.01, "{at} vs {crank}");
         }
         match &study.search {
             Some(s) => {
@@ -701,7 +753,7 @@ fn fold_design_json_has_the_fold_wing_keys() {
                 assert!(built["objective"].is_null() && built["optimizer"].is_null());
                 assert_eq!(
                     built["design"].as_object().unwrap().len(),
-                    study.nominal.spec.parameter_names().len()
+                    study.nominal.spec.parameter_keys().len()
                 );
             }
         }
@@ -714,6 +766,8 @@ fn odd_frequencies_still_give_clean_files() {
     for f in [f64::NAN, 0.0, -3.0, 1e-9, 1e9] {
         let mut study = fold_study().clone();
         study.problem.analysis.frequency_hz = f;
+        let e = &mut study.nominal;
+        e.motion = crate::motion::Motion::sample(&e.model, e.motion.steps(), f, false).unwrap();
         let files = render(&study).unwrap();
         for (file, text) in &files {
             assert_clean(text, file);

@@ -216,12 +216,18 @@ pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
     Ok(files)
 }
 
+/// The samples of a cycle of `steps` that the animation shows: every one, or every k-th so
+/// that there are at most [`animation::FRAMES`].
+pub fn animation_samples(steps: usize) -> Vec<usize> {
+    let stride = steps.div_ceil(animation::FRAMES).max(1);
+    (0..steps).step_by(stride).collect()
+}
+
 /// `animation.svg` of the design in front over its cycle, at its own frequency: at most
 /// [`animation::FRAMES`] of its samples, the traced points' paths faint in their colours.
 fn animation_file(study: &Study, e: &Evaluation) -> File {
     let motion = &e.motion;
-    let stride = motion.steps().div_ceil(animation::FRAMES).max(1);
-    let picked: Vec<usize> = (0..motion.steps()).step_by(stride).collect();
+    let picked = animation_samples(motion.steps());
     let frames: Vec<Option<Vec<crate::linkage::Vec2>>> = picked
         .iter()
         .map(|&k| Some(motion.positions(k).to_vec()))
@@ -385,3 +391,9 @@ fn remove(path: &Path) -> std::io::Result<()> {
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod fold_tests;
+
+#[cfg(test)]
+mod bat_tests;

@@ -63,6 +63,14 @@ pub fn lobe_outline(samples: &[Vec2], lobe: &Lobe) -> Vec<(f64, f64)> {
     out
 }
 
+/// Whether a path's lobes are worth showing: it has a crossing, or a lobe enclosing more than
+/// a thousandth of its bounding box (a path that swings back along one arc, as a point
+/// turning about a pivot does, encloses only the slivers between its samples' chords).
+fn has_lobes(shape: &PathShape) -> bool {
+    let bbox = shape.width * shape.height;
+    !shape.crossings.is_empty() || shape.lobes.iter().any(|l| l.area > 1e-3 * bbox)
+}
+
 /// A path's shape in words.
 fn verdict(shape: &PathShape) -> String {
     if shape.is_figure_eight {
@@ -99,7 +107,7 @@ pub fn tip_path(file: &str, title: &str, e: &Evaluation) -> Result<Option<String
             if let Some(&first) = path.first() {
                 path.push(first);
             }
-            let lobes = if shape.lobes.len() > 1 {
+            let lobes = if has_lobes(&shape) {
                 shape
                     .lobes
                     .iter()
@@ -139,7 +147,7 @@ pub fn tip_path(file: &str, title: &str, e: &Evaluation) -> Result<Option<String
             .lobes
             .iter()
             .enumerate()
-            .filter(|_| t.shape.lobes.len() > 1)
+            .filter(|_| has_lobes(&t.shape))
         {
             let sense = match l.sense {
                 Sense::CounterClockwise => "counter-clockwise",
@@ -248,7 +256,7 @@ pub fn tip_path(file: &str, title: &str, e: &Evaluation) -> Result<Option<String
                 .lobes
                 .iter()
                 .enumerate()
-                .filter(|_| t.shape.lobes.len() > 1)
+                .filter(|_| has_lobes(&t.shape))
             {
                 let c = (lobe.centroid.x * 1e3, lobe.centroid.y * 1e3);
                 if !(c.0.is_finite() && c.1.is_finite()) {

@@ -2,8 +2,9 @@
 //! design's table with its unit and the crank angle where it occurs, the synthesis when the
 //! problem fits one, and every constraint with its margin.
 
-use super::markdown::figure_cell;
-use crate::analysis::figures::Group;
+use super::markdown::num;
+use crate::analysis::figures::{Figure, Value};
+use crate::model::Unit;
 use crate::optimize::Study;
 use std::fmt::Write;
 
@@ -17,29 +18,56 @@ pub fn summary(study: &Study) -> String {
         let _ = writeln!(s, "  file: {}", path.display());
     }
     s.push('\n');
-    let label = |f: &crate::analysis::Figure| {
+    let label = |f: &Figure| {
         let unit = f.unit.symbol();
-        let loop_name = match &f.group {
-            Some(Group::Loop(name)) if !f.label.contains(name.as_str()) => format!(" ({name})"),
-            _ => String::new(),
-        };
         if unit.is_empty() {
-            format!("{}{loop_name}", f.label)
+            f.label.to_string()
         } else {
-            format!("{}{loop_name} ({unit})", f.label)
+            format!("{} ({unit})", f.label)
         }
     };
-    let rows: Vec<(String, String)> = e
-        .figures()
+    let figures = e.figures();
+    let mut rows: Vec<(String, String)> = figures
         .iter()
-        .filter(|f| !matches!(f.group, Some(Group::Breakdown(_))))
-        .map(|f| {
-            (
-                label(f),
-                figure_cell(f).replace(" at crank ", " at crank angle "),
-            )
-        })
+        .filter(|f| f.group.is_none() && f.value != Value::Missing)
+        .map(|f| (label(f), cell(f)))
         .collect();
+    // One line per loop, after the extremes over every loop.
+    let mut at = rows.len();
+    if let Some(k) = figures
+        .iter()
+        .filter(|f| f.group.is_none() && f.value != Value::Missing)
+        .position(|f| f.key == "transmission_angle_max")
+    {
+        at = k + 1;
+    }
+    for name in figures.loops() {
+        let deg = |q: &str| {
+            figures
+                .of_loop(name, q)
+                .and_then(Figure::shown)
+                .map_or("n/a".into(), |v| num(v, 2))
+        };
+        let class = figures
+            .of_loop(name, "grashof")
+            .map_or(String::new(), |g| match &g.value {
+                Value::Text(t) => format!(", a {t} loop"),
+                _ => String::new(),
+            });
+        rows.insert(
+            at,
+            (
+                format!("transmission at {name} (deg)"),
+                format!(
+                    "{} to {} ({} from a toggle){class}",
+                    deg("transmission_angle_min"),
+                    deg("transmission_angle_max"),
+                    deg("toggle_clearance")
+                ),
+            ),
+        );
+        at += 1;
+    }
     let width = rows.iter().map(|r| r.0.chars().count()).max().unwrap_or(0);
     for (name, value) in rows {
         let _ = writeln!(s, "  {name:<width$}  {value}");
@@ -89,4 +117,29 @@ pub fn summary(study: &Study) -> String {
         );
     }
     s
+}
+
+/// A figure's value for the terminal: angles and lengths to two places, ratios to four, with
+/// the crank angle where it occurs to one.
+fn cell(f: &Figure) -> String {
+    let text = match &f.value {
+        Value::Text(t) => t.clone(),
+        Value::Missing => return "n/a".into(),
+        Value::Number(_) => {
+            let decimals = match f.unit {
+                Unit::Ratio => 4,
+                Unit::Length if f.key.as_ref() == "mirror_error" => {
+                    return format!("{:.2e}", f.shown().unwrap_or(f64::NAN))
+                }
+                Unit::Angle | Unit::Length | Unit::Area => f.unit.decimals().saturating_sub(1),
+                Unit::Force | Unit::Power => 4,
+                unit => unit.decimals(),
+            };
+            num(f.shown().unwrap_or(f64::NAN), decimals)
+        }
+    };
+    match f.at.filter(|a| a.is_finite()) {
+        Some(at) => format!("{text} at crank angle {:.1} deg", at.to_degrees()),
+        None => text,
+    }
 }

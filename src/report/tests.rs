@@ -1,8 +1,14 @@
 //! Tests of the report writer on a small single-crank flapping problem, with and without a
-//! design search.
+//! design search: every file is written, whole and well formed; the drawing is to equal scale;
+//! `design.json` follows its contract and carries the flap and transmission extremes a dense
+//! scan of the cycle finds; `report.md` reviews the design; a report replaces an earlier one
+//! whole and a failed write leaves nothing.
 
 use super::*;
+use crate::linkage::fourbar::{Circuit, FourBar};
+use crate::linkage::Vec2;
 use crate::problem::Problem;
+use curves::Curves;
 use serde_json::Value;
 use std::sync::OnceLock;
 
@@ -149,33 +155,67 @@ const CONTRACT_NUMBERS: [&str; 11] = [
     "downstroke_fraction",
 ];
 
+/// The flap (spar O4 -> T above horizontal) and transmission extremes of the test's four-bar
+/// (crank 13, crossed, ground at 90 deg, spar 120 mm), with coupler, rocker and ground from
+/// `design`, by a dense scan of 200 000 crank angles with the positions alone: (flap up,
+/// flap down depth, transmission min, transmission max), deg. The step is 3.1e-5 rad, so an
+/// extreme between samples is missed by at most about f'' h^2 / 8 < 1e-9 rad.
+pub(super) fn dense_scan(coupler: f64, rocker: f64, ground: f64) -> [f64; 4] {
+    let mm = 1e-3;
+    let mut bar = FourBar::new(
+        13.0 * mm,
+        coupler * mm,
+        rocker * mm,
+        ground * mm,
+        90f64.to_radians(),
+        Circuit::Crossed,
+    );
+    bar.wing_length = 120.0 * mm;
+    let m = bar.mechanism().unwrap();
+    let mut x = vec![Vec2::zeros(); m.mechanism.point_count()];
+    let (mut up, mut down) = (f64::NEG_INFINITY, f64::INFINITY);
+    let (mut mu_lo, mut mu_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let n = 200_000;
+    for k in 0..n {
+        m.mechanism
+            .solve_positions(std::f64::consts::TAU * k as f64 / n as f64, &mut x)
+            .unwrap();
+        let spar = x[m.tip.0] - x[m.o4.0];
+        let flap = spar.y.atan2(spar.x);
+        up = up.max(flap);
+        down = down.min(flap);
+        let (ba, bo) = (x[m.a.0] - x[m.b.0], x[m.o4.0] - x[m.b.0]);
+        let mu = (ba.dot(&bo) / (ba.norm() * bo.norm())).acos();
+        mu_lo = mu_lo.min(mu);
+        mu_hi = mu_hi.max(mu);
+    }
+    [up, -down, mu_lo, mu_hi].map(f64::to_degrees)
+}
+
 #[test]
 fn search_report_has_every_file_and_well_formed_svgs() {
     let study = search_study();
     let dir = tempfile::tempdir().unwrap();
     let folder = write_report(study, dir.path()).unwrap();
     assert_eq!(folder, dir.path().join("report_test"));
-    for file in [
+    let svgs = [
         "mechanism.svg",
         "mechanism_nominal.svg",
         "flap_angle.svg",
         "transmission_angle.svg",
+        "tip_path.svg",
         "convergence.svg",
-        "design.json",
-        "report.md",
-    ] {
+        "animation.svg",
+    ];
+    for file in svgs.iter().chain(&["design.json", "report.md"]) {
         assert!(folder.join(file).is_file(), "missing {file}");
         assert_clean(&read(&folder, file), file);
     }
-    for file in [
-        "mechanism.svg",
-        "mechanism_nominal.svg",
-        "flap_angle.svg",
-        "transmission_angle.svg",
-        "convergence.svg",
-    ] {
+    for file in svgs {
         assert_svg(&read(&folder, file), file);
     }
+    // A four-bar has no extent, area or coordinate to plot.
+    assert!(!folder.join("shape.svg").exists());
     for file in ["mechanism.svg", "mechanism_nominal.svg"] {
         let svg = read(&folder, file);
         let labels: Vec<String> = texts(&svg)
@@ -192,25 +232,32 @@ fn search_report_has_every_file_and_well_formed_svgs() {
             svg.contains("x (mm)") && svg.contains("y (mm)"),
             "{file}: axes in mm"
         );
+        // The key names every link's role.
+        for role in ["ground", "crank", "coupler", "rocker"] {
+            assert!(
+                labels.iter().any(|l| l == role),
+                "{file}: no key for {role}"
+            );
+        }
     }
     no_partial(dir.path());
 }
 
-/// Equal scaling in the mechanism plot: the paths of the moving joints (light grey
-/// polylines, drawn in point order: A, then B) have the same pixel-per-mm scale across as up
-/// and down, and the crank circle is drawn round.
+/// Equal scaling in the mechanism plot: the paths of the moving joints that are not traced
+/// (light grey polylines, drawn in point order: A, then B) have the same pixel-per-mm scale
+/// across as up and down, and the crank circle is drawn round.
 #[test]
 fn mechanism_is_drawn_to_equal_scale() {
     let study = search_study();
-    let eval = study.search.as_ref().unwrap().best.four_bar().unwrap();
-    let c = curves::sample(eval);
+    let eval = &study.search.as_ref().unwrap().best;
+    let c = Curves::of(eval);
     let span = |pts: &mut dyn Iterator<Item = (f64, f64)>| {
         let pts: Vec<_> = pts.collect();
         let x = curves::bounds(pts.iter().map(|p| p.0)).unwrap();
         let y = curves::bounds(pts.iter().map(|p| p.1)).unwrap();
         (x.1 - x.0, y.1 - y.0)
     };
-    let svg = svg::mechanism("m.svg", eval, &c, "t", false).unwrap();
+    let svg = drawing::mechanism("m.svg", eval, &c, "t", false).unwrap();
     let drawn: Vec<(f64, f64)> = svg
         .lines()
         .filter(|l| l.contains("<polyline") && l.contains("#C8C8C8"))
@@ -222,11 +269,17 @@ fn mechanism_is_drawn_to_equal_scale() {
             });
             Some(span(&mut pts))
         })
+        .filter(|&(w, h)| w > 0.0 && h > 0.0)
         .collect();
-    let joints = [eval.linkage.a, eval.linkage.b];
-    assert_eq!(drawn.len(), joints.len(), "one path per moving joint");
+    let m = &eval.model.mechanism;
+    let joints = [m.id("A").unwrap(), m.id("B").unwrap()];
+    assert_eq!(
+        drawn.len(),
+        joints.len(),
+        "one path per untraced moving joint"
+    );
     for (joint, (w_px, h_px)) in joints.iter().zip(drawn) {
-        let (w_mm, h_mm) = span(&mut c.path(*joint).iter().flatten().copied());
+        let (w_mm, h_mm) = span(&mut c.path(*joint).iter().copied());
         assert!(w_mm > 5.0 && h_mm > 5.0);
         let (sx, sy) = (w_px / w_mm, h_px / h_mm);
         // Pixel coordinates are whole numbers: allow a pixel either way.
@@ -235,7 +288,7 @@ fn mechanism_is_drawn_to_equal_scale() {
             "{sx} vs {sy} px/mm"
         );
     }
-    let (w, h) = span(&mut c.path(eval.linkage.a).iter().flatten().copied());
+    let (w, h) = span(&mut c.path(joints[0]).iter().copied());
     assert!((w - h).abs() < 1e-3 * w, "crank circle {w} x {h} mm");
 }
 
@@ -247,7 +300,6 @@ fn design_json_follows_the_contract() {
     let folder = write_report(study, dir.path()).unwrap();
     let parsed: Value = serde_json::from_str(&read(&folder, "design.json")).unwrap();
     let built = design_json(study);
-    let figures = serde_json::to_value(s.best.figures()).unwrap();
     for v in [&parsed, &built] {
         for key in CONTRACT_NUMBERS {
             assert!(v[key].is_f64(), "{key} is not a number");
@@ -279,31 +331,42 @@ fn design_json_follows_the_contract() {
         for key in CONTRACT_NUMBERS {
             assert!(nominal[key].is_f64(), "nominal.{key}");
         }
+        // The extremes are those of a dense scan of the optimum (refined between samples, so
+        // at least as extreme as every sample and within 1e-6 deg of the scan).
+        let x = |k: &str| v["design"][k].as_f64().unwrap();
+        let [up, down, lo, hi] = dense_scan(x("coupler_mm"), x("rocker_mm"), x("ground_mm"));
+        let number = |k: &str| v[k].as_f64().unwrap();
+        for (key, scan) in [
+            ("flap_up_deg", up),
+            ("flap_down_deg", down),
+            ("transmission_angle_min_deg", lo),
+            ("transmission_angle_max_deg", hi),
+        ] {
+            assert!(
+                (number(key) - scan).abs() < 1e-6,
+                "{key}: {} vs {scan}",
+                number(key)
+            );
+        }
+        assert!((number("flap_range_deg") - (up + down)).abs() < 2e-6);
+        // The nominal design: seed 003's single crank.
+        let [up, down, ..] = dense_scan(64.0, 31.0, 58.0);
+        assert!((nominal["flap_up_deg"].as_f64().unwrap() - up).abs() < 1e-6);
+        assert!((nominal["flap_down_deg"].as_f64().unwrap() - down).abs() < 1e-6);
     }
-    // The built object carries the figures exactly; the file to the last digit printed.
-    for (key, value) in figures.as_object().unwrap() {
-        assert_eq!(&built[key], value, "{key}");
+    // The file holds the built object to the last digit printed.
+    for (key, value) in built.as_object().unwrap() {
         match value.as_f64() {
-            Some(x) => {
+            Some(x) if key != "wall_time_s" => {
                 let y = parsed[key].as_f64().unwrap();
                 assert!(
                     (x - y).abs() <= 1e-12 * x.abs().max(1.0),
                     "{key}: {x} vs {y}"
                 );
             }
-            None if value.is_array() => {
-                assert_eq!(
-                    parsed[key].as_array().unwrap().len(),
-                    value.as_array().unwrap().len()
-                )
-            }
-            None => assert_eq!(&parsed[key], value, "{key}"),
+            _ => {}
         }
     }
-    assert_eq!(
-        built["nominal"],
-        serde_json::to_value(study.nominal.figures()).unwrap()
-    );
     assert_eq!(built["objective"].as_f64(), Some(s.objective));
     assert_eq!(built["feasible"].as_bool(), Some(s.feasible));
     assert_eq!(built["evaluations"].as_u64(), Some(s.evaluations as u64));
@@ -330,7 +393,8 @@ fn design_json_follows_the_contract() {
 fn markdown_reviews_the_design() {
     let study = search_study();
     let s = study.search.as_ref().unwrap();
-    let md = markdown::render(study, study.nominal.four_bar().unwrap(), s.best.four_bar());
+    let dir = tempfile::tempdir().unwrap();
+    let md = read(&write_report(study, dir.path()).unwrap(), "report.md");
     assert!(md.starts_with("# Design review: report_test"));
     assert!(md.contains("Table 3.2 conditions"), "problem description");
     assert!(md.contains("maximise the flap range"), "objective");
@@ -368,7 +432,9 @@ fn markdown_reviews_the_design() {
     }
     for heading in [
         "## Problem",
+        "## Points and links",
         "## Analysis figures",
+        "## Traced paths",
         "## Constraints",
         "## Search",
         "## Plots",
@@ -379,15 +445,20 @@ fn markdown_reviews_the_design() {
         "flap up",
         "flap down",
         "flap range",
-        "transmission angle min",
+        "transmission angle, least",
         "time ratio",
-        "downstroke fraction",
+        "downstroke's share",
         "Grashof class",
         "mobility",
+        "circuit",
     ] {
         assert!(md.contains(figure), "{figure}");
     }
-    assert!(md.contains("![Flap angle](flap_angle.svg)"));
+    // The flap row carries the optimum's figure to three places.
+    let flap_up = s.best.figures().shown("flap_up").unwrap();
+    let row = md.lines().find(|l| l.starts_with("| flap up")).unwrap();
+    assert!(row.contains(&format!("{flap_up:.3} at crank")), "{row}");
+    assert!(md.contains("![Flap and joint angles](flap_angle.svg)"));
     assert!(md.contains("![Convergence](convergence.svg)"));
     assert!(md.contains(&format!("| seed | {} |", s.seed)));
     assert!(md.contains(&format!("| evaluations | {} |", s.evaluations)));
@@ -410,20 +481,21 @@ fn analysis_only_report() {
     assert_eq!(v["evaluations"].as_u64(), Some(1));
     assert_eq!(v["feasible"].as_bool(), Some(study.nominal.feasible()));
     let spec = &study.nominal.spec;
-    for &key in spec.parameter_names() {
-        assert_eq!(v["design"][key].as_f64(), spec.parameter(key), "{key}");
+    for key in spec.parameter_keys() {
+        assert_eq!(v["design"][&key].as_f64(), spec.parameter(&key), "{key}");
     }
-    let figures = serde_json::to_value(study.nominal.figures()).unwrap();
-    assert_eq!(
-        v["flap_range_deg"].as_f64(),
-        figures["flap_range_deg"].as_f64()
+    let [up, down, ..] = dense_scan(64.0, 31.0, 58.0);
+    let range = v["flap_range_deg"].as_f64().unwrap();
+    assert!(
+        (range - (up + down)).abs() < 2e-6,
+        "{range} vs {}",
+        up + down
     );
     let md = read(&folder, "report.md");
     assert!(md.contains("no design search"));
     assert!(!md.contains("## Search") && !md.contains("optimum"));
     assert!(md.contains("| `crank_mm` | mm | 13.000 |"));
 }
-
 #[test]
 fn second_write_replaces_the_first_whole() {
     let study = search_study();

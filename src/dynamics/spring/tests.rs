@@ -1,7 +1,8 @@
 use super::*;
 use crate::dynamics::{crank_torque, Terms};
 use crate::linkage::fourbar::{Circuit, FourBar};
-use crate::linkage::{CrankDrive, Pose};
+use crate::linkage::mechanism::CrankState;
+use crate::linkage::{LineAngle, Pose, Vec2};
 use std::f64::consts::TAU;
 
 const OMEGA: f64 = TAU * 5.0;
@@ -44,16 +45,19 @@ fn seed_wing(steps: usize) -> WingDrive {
     );
     bar.spar_offset = std::f64::consts::PI;
     bar.wing_length = 0.12;
-    let linkage = bar.linkage().unwrap();
+    let linkage = bar.mechanism().unwrap();
+    let mut first = vec![Vec2::zeros(); linkage.mechanism.point_count()];
+    linkage.mechanism.solve_positions(0.0, &mut first).unwrap();
+    let spar = LineAngle::at(linkage.o4, linkage.tip, &first);
     let mut pose = Pose::default();
     let signals: Vec<_> = angles(steps)
         .into_iter()
         .map(|a| {
             linkage
                 .mechanism
-                .solve(CrankDrive::PER_RADIAN.at(a), &mut pose)
+                .solve(CrankState::per_radian(a), &mut pose)
                 .unwrap();
-            linkage.flap_signal(&pose)
+            spar.signal(&pose)
         })
         .collect();
     let mut wing = WingDrive::from_signals(&signals, OMEGA, INERTIA, MASS_MOMENT);

@@ -342,7 +342,7 @@ impl FoldWing {
             }],
             joint_angles: vec![RelativeAngle {
                 key: "fold".into(),
-                label: "fold (outer wing E1 -> H1 relative to the inner wing)".into(),
+                label: "fold angle".into(),
                 angle: LinesAngle {
                     first: inner,
                     second: outer,
@@ -350,7 +350,7 @@ impl FoldWing {
             }],
             gaps: vec![MirrorGap {
                 key: "side_gap".into(),
-                label: "gap between the wings across the centreline".into(),
+                label: "gap between the wings".into(),
                 points: right.to_vec(),
             }],
             mirror_pairs: right.into_iter().zip(left).collect(),

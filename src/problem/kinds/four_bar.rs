@@ -244,7 +244,7 @@ pub fn model(bar: &FourBar) -> Result<Model, crate::linkage::DefinitionError> {
         }],
         gaps: vec![MirrorGap {
             key: "rocker_gap".into(),
-            label: "gap between the rocker (O4, B) and its mirror image across x = 0".into(),
+            label: "rocker's gap to its mirror image".into(),
             points: vec![m.o4, m.b],
         }],
         traces: coupler_points.chain([m.tip]).collect(),

@@ -19,7 +19,7 @@ fn known_output(phi: f64, circuit: Circuit) -> f64 {
         0.0,
         circuit,
     )
-    .linkage()
+    .mechanism()
     .unwrap();
     let mut x = vec![Vec2::zeros(); linkage.mechanism.point_count()];
     linkage.mechanism.solve_positions(phi, &mut x).unwrap();

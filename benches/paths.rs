@@ -1,0 +1,65 @@
+//! Benchmarks of the path-shape analysis ([`flapsynth::analysis::figure_eight::analyze_path`])
+//! on 3600 samples of four closed curves: a lemniscate, a 1:3 Lissajous figure whose samples
+//! fall on its crossings (every crossing a degenerate contact), the lemniscate started at its
+//! crossing, and an ellipse; and on 360 samples of a rocker point's arc travelled out and back
+//! (the path of a four-bar's spar tip, the costliest shape per sample: its two passes lie on one
+//! arc).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use flapsynth::analysis::figure_eight::analyze_path;
+use flapsynth::linkage::Vec2;
+use std::f64::consts::{FRAC_PI_2, TAU};
+use std::hint::black_box;
+
+/// `n` samples of the closed curve `f` over one period, the first at parameter `phase`.
+fn sample(n: usize, phase: f64, f: impl Fn(f64) -> Vec2) -> Vec<Vec2> {
+    (0..n)
+        .map(|k| f(phase + TAU * k as f64 / n as f64))
+        .collect()
+}
+
+/// Bernoulli's lemniscate of half-width `a`, m.
+fn lemniscate(a: f64) -> impl Fn(f64) -> Vec2 {
+    move |t| {
+        let d = 1.0 + t.sin().powi(2);
+        Vec2::new(a * t.cos() / d, a * t.sin() * t.cos() / d)
+    }
+}
+
+fn paths(c: &mut Criterion) {
+    let n = 3600;
+    let phase = 0.37 * TAU / n as f64;
+    let cases: [(&str, Vec<Vec2>); 5] = [
+        ("lemniscate_3600", sample(n, phase, lemniscate(0.05))),
+        (
+            "lissajous_1_3_on_crossings_3600",
+            sample(n, 0.0, |t| Vec2::new(t.cos(), (3.0 * t).sin())),
+        ),
+        (
+            "lemniscate_from_its_crossing_3600",
+            sample(n, FRAC_PI_2, lemniscate(0.05)),
+        ),
+        (
+            "ellipse_3600",
+            sample(n, 0.0, |t| Vec2::new(0.03 * t.cos(), 0.01 * t.sin())),
+        ),
+        (
+            "rocker_arc_out_and_back_360",
+            sample(360, 0.0, |t| {
+                // A 0.12 m arm swinging +-0.5 rad, faster one way than the other.
+                let swing = 0.5 * (t + 0.3 * t.sin()).sin();
+                Vec2::new(0.12 * swing.cos(), 0.12 * swing.sin())
+            }),
+        ),
+    ];
+    let mut group = c.benchmark_group("paths");
+    for (name, path) in &cases {
+        group.bench_function(*name, |b| {
+            b.iter(|| black_box(analyze_path(black_box(path))))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, paths);
+criterion_main!(benches);
