@@ -6,6 +6,8 @@
 //! design, everything about it) -> [`optimize`] (design search) -> [`report`] (Markdown,
 //! SVG, JSON). See ARCHITECTURE.md.
 
+#![warn(missing_docs)]
+
 pub mod aero;
 pub mod analysis;
 pub mod constraints;

@@ -17,8 +17,9 @@ pub enum Value {
     /// A name ("crank-rocker", "B1").
     Text(String),
     /// Declared but not available (an output without what it needs, a crank figure of a
-    /// prescribed beat): null in the JSON, "n/a" in reports.
-    Missing,
+    /// prescribed beat): null in the JSON, "n/a" in reports; with what the problem must give
+    /// for it, where it can.
+    Missing(Option<&'static str>),
 }
 
 /// What a figure belongs to besides the design as a whole.
@@ -94,9 +95,10 @@ impl Figure {
         self
     }
 
-    /// The figure with its value missing (declared, not available).
-    pub fn missing(mut self) -> Figure {
-        self.value = Value::Missing;
+    /// The figure with its value missing (declared, not available), and what the problem
+    /// must give for it, where it can.
+    pub fn missing(mut self, hint: Option<&'static str>) -> Figure {
+        self.value = Value::Missing(hint);
         self
     }
 

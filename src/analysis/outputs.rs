@@ -113,27 +113,22 @@ impl<'a> Reading<'a> {
                     ));
                     if primary {
                         let downstroke = (range.min.angle - range.max.angle).rem_euclid(TAU);
-                        stroke_figures(figures, Some(downstroke));
+                        stroke_figures(figures, Some(downstroke), None);
                         strokes = Some(Strokes {
                             top: range.max.angle,
                             downstroke,
                         });
                     }
                 }
-                Flap::Undeclared(_) => {
-                    figures.push(
-                        flap("flap_up", "up, above horizontal", 0.0)
-                            .at(f64::NAN)
-                            .missing(),
-                    );
-                    figures.push(
-                        flap("flap_down", "down, below horizontal", 0.0)
-                            .at(f64::NAN)
-                            .missing(),
-                    );
-                    figures.push(flap("flap_range", "range", 0.0).missing());
+                Flap::Undeclared(hint) => {
+                    let hint = Some(hint);
+                    let up = flap("flap_up", "up, above horizontal", 0.0).at(f64::NAN);
+                    let down = flap("flap_down", "down, below horizontal", 0.0).at(f64::NAN);
+                    figures.push(up.missing(hint));
+                    figures.push(down.missing(hint));
+                    figures.push(flap("flap_range", "range", 0.0).missing(hint));
                     if primary {
-                        stroke_figures(figures, None);
+                        stroke_figures(figures, None, hint);
                     }
                 }
                 Flap::Beat(beat) => beat_figures(figures, &beat),
@@ -369,7 +364,7 @@ impl<'a> Reading<'a> {
                     figures.push(if value.is_some() {
                         figure
                     } else {
-                        figure.missing()
+                        figure.missing(None)
                     });
                 }
             }
@@ -611,8 +606,9 @@ impl<'a> Reading<'a> {
     }
 }
 
-/// The time ratio and the downstroke's share of the turn (missing without a downstroke).
-fn stroke_figures(figures: &mut Figures, downstroke: Option<f64>) {
+/// The time ratio and the downstroke's share of the turn (missing without a downstroke, for
+/// want of `hint`).
+fn stroke_figures(figures: &mut Figures, downstroke: Option<f64>, hint: Option<&'static str>) {
     let (fraction, ratio) = match downstroke {
         Some(d) => {
             let upstroke = TAU - d;
@@ -637,7 +633,7 @@ fn stroke_figures(figures: &mut Figures, downstroke: Option<f64>) {
         figures.push(if downstroke.is_some() {
             figure
         } else {
-            figure.missing()
+            figure.missing(hint)
         });
     }
 }

@@ -26,7 +26,7 @@ fn value(figure: &Figure) -> Value {
         }
         FigureValue::Number(v) => number(figure.unit.shown(*v)),
         FigureValue::Text(t) => Value::from(t.clone()),
-        FigureValue::Missing => Value::Null,
+        FigureValue::Missing(_) => Value::Null,
     }
 }
 

@@ -283,7 +283,7 @@ impl Loads {
             figures.push(if value.is_some() {
                 figure
             } else {
-                figure.missing()
+                figure.missing(None)
             });
         }
         figures.push(Figure::number(

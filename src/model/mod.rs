@@ -218,27 +218,6 @@ impl Model {
             })
             .collect()
     }
-
-    /// Whether the model gives figures of `quantity`: `Yes`, or `Missing` with what the
-    /// problem must declare for them, or `No`.
-    pub fn provides(&self, quantity: &str) -> Provision {
-        if self.constants.iter().any(|c| c.key == quantity) {
-            return Provision::Yes;
-        }
-        self.outputs.provides(quantity, &self.mechanism)
-    }
-}
-
-/// Whether a model gives figures of a quantity.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Provision {
-    /// It does.
-    Yes,
-    /// An output that would give them is declared without what it needs: the problem must
-    /// give this (e.g. "a wing line (mechanism.wing = { from = ..., to = ... })").
-    Missing(&'static str),
-    /// Not a quantity of this model.
-    No,
 }
 
 impl fmt::Display for Drive {

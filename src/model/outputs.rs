@@ -1,9 +1,7 @@
 //! The named outputs of a model: what the analysis reads off its motion, what the loads act
-//! on, and what the report draws. Each output names the figures it gives (their quantities):
-//! [`Outputs::provides`] answers from these names alone, before anything is solved.
+//! on, and what the report draws.
 
-use super::Provision;
-use crate::linkage::signals::{dyads, LineAngle, RelativeAngle as LinesAngle, Signal};
+use crate::linkage::signals::{LineAngle, RelativeAngle as LinesAngle, Signal};
 use crate::linkage::{Mechanism, Placement, PointId, Vec2};
 use std::f64::consts::PI;
 
@@ -246,112 +244,6 @@ impl Outputs {
             Some(Flap::Undeclared(hint)) => Err(hint),
             _ => Ok(()),
         }
-    }
-
-    /// Every quantity the outputs give figures of, with its provision.
-    pub fn quantities(&self, mechanism: &Mechanism) -> Vec<(String, Provision)> {
-        let mut q: Vec<(String, Provision)> = Vec::new();
-        let mut add = |key: String, p: Provision| q.push((key, p));
-        for (i, w) in self.wings.iter().enumerate() {
-            let provision = match w.flap {
-                Flap::Undeclared(hint) => Provision::Missing(hint),
-                _ => Provision::Yes,
-            };
-            match w.flap {
-                Flap::Beat(_) => {
-                    for key in ["beat_amplitude", "crank_phase"] {
-                        add(key.into(), Provision::Yes);
-                    }
-                    for (phase, _) in Beat::PHASES {
-                        add(format!("crank_angle_{phase}"), Provision::Yes);
-                    }
-                }
-                _ => {
-                    let mut keys = vec!["flap_up", "flap_down", "flap_range"];
-                    if i == 0 {
-                        keys.extend(["time_ratio", "downstroke_fraction"]);
-                    }
-                    for key in keys {
-                        add(key.into(), provision);
-                    }
-                }
-            }
-        }
-        let strokes = self.stroke_line().is_some();
-        for a in &self.joint_angles {
-            add(format!("{}_min", a.key), Provision::Yes);
-            add(format!("{}_max", a.key), Provision::Yes);
-            if strokes {
-                add(format!("{}_upstroke", a.key), Provision::Yes);
-                add(format!("{}_downstroke", a.key), Provision::Yes);
-            }
-        }
-        let phases: Vec<&str> = match self.primary_wing().map(|w| w.flap) {
-            Some(Flap::Beat(_)) => Beat::PHASES.iter().map(|p| p.0).collect(),
-            _ => Vec::new(),
-        };
-        let flapping = self.primary_wing().is_some();
-        for e in &self.extents {
-            for s in ["min", "max", "ratio", "point", "min_point"] {
-                add(format!("{}_{s}", e.key), Provision::Yes);
-            }
-            if flapping {
-                for s in ["max", "min"] {
-                    add(format!("flap_angle_at_{}_{s}", e.key), Provision::Yes);
-                }
-            }
-        }
-        for a in &self.areas {
-            for s in ["min", "max", "ratio"] {
-                add(format!("{}_{s}", a.key), Provision::Yes);
-            }
-        }
-        for c in &self.coordinates {
-            for s in ["min", "max", "range"] {
-                add(format!("{}_{s}", c.key), Provision::Yes);
-            }
-        }
-        let measured = self.extents.iter().map(|e| &e.key);
-        let measured = measured
-            .chain(self.areas.iter().map(|a| &a.key))
-            .chain(self.coordinates.iter().map(|c| &c.key));
-        for key in measured {
-            for phase in &phases {
-                add(format!("{key}_{phase}"), Provision::Yes);
-            }
-        }
-        for g in &self.gaps {
-            for s in ["min", "point", "crank"] {
-                add(format!("{}_{s}", g.key), Provision::Yes);
-            }
-        }
-        if !self.mirror_pairs.is_empty() {
-            add("mirror_error".into(), Provision::Yes);
-        }
-        match (self.traces.is_empty(), self.traces_hint) {
-            (false, _) => add("figure_eight".into(), Provision::Yes),
-            (true, Some(hint)) => add("figure_eight".into(), Provision::Missing(hint)),
-            (true, None) => {}
-        }
-        let loops = dyads(mechanism);
-        if !loops.is_empty() {
-            add("transmission_angle_min".into(), Provision::Yes);
-            add("transmission_angle_max".into(), Provision::Yes);
-        }
-        let crank_loop = loops.iter().any(|&p| crank_loop(mechanism, p).is_some());
-        if crank_loop {
-            add("grashof".into(), Provision::Yes);
-        }
-        add("mobility".into(), Provision::Yes);
-        q
-    }
-
-    /// Whether the outputs give figures of `quantity`.
-    pub fn provides(&self, quantity: &str, mechanism: &Mechanism) -> Provision {
-        self.quantities(mechanism)
-            .into_iter()
-            .find(|(k, _)| k == quantity)
-            .map_or(Provision::No, |(_, p)| p)
     }
 }
 

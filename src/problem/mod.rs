@@ -15,8 +15,9 @@ pub use kinds::{Kind, MechanismSpec};
 pub use search::{Objective, OptimizeSpec, OptimizerSpec, Variable, FREQUENCY_VARIABLE};
 pub use synthesis::SynthesisSpec;
 
+use crate::analysis::{analyze_cycle, Figures, Value};
 use crate::constraints::Constraint;
-use crate::model::{Model, Provision};
+use crate::model::Model;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -262,7 +263,9 @@ impl Problem {
             (Some(_), None) => return Err(field("wing", "a [wing] needs a [flight] section")),
             (None, Some(_)) => return Err(field("flight", "a [flight] needs a [wing] section")),
         };
-        problem.validate_against(&model)?;
+        let (_, nominal) = analyze_cycle(&model, problem.analysis.steps)
+            .map_err(|e| field("mechanism", format!("nominal design: {e}")))?;
+        problem.validate_against(&model, &nominal.figures)?;
         Ok(problem)
     }
 
@@ -298,8 +301,9 @@ impl Problem {
     }
 
     /// What the problem asks of its model: every constraint and the objective read figures
-    /// the model gives; the loads' constraints and objectives need `[wing]` and `[flight]`.
-    fn validate_against(&self, model: &Model) -> Result<(), FieldError> {
+    /// the nominal design has (`figures`); the loads' constraints and objectives need `[wing]`
+    /// and `[flight]`.
+    fn validate_against(&self, model: &Model, figures: &Figures) -> Result<(), FieldError> {
         let kind = self.mechanism.kind();
         for (i, c) in self.constraints.iter().enumerate() {
             c.validate()
@@ -315,7 +319,7 @@ impl Problem {
                 ));
             }
             for quantity in c.quantities() {
-                match model.provides(quantity) {
+                match provision(model, figures, quantity) {
                     Provision::Yes => {}
                     Provision::Missing(hint) => {
                         return Err(field(at, format!("'{}' needs {hint}", c.label())))
@@ -336,7 +340,7 @@ impl Problem {
                     "needs the loads: give [wing] and [flight] sections",
                 ));
             }
-            opt.validate(&self.mechanism, model)?;
+            opt.validate(&self.mechanism, model, figures)?;
         }
         if let Some(sweep) = &self.sweep {
             if self.loads.is_none() {
@@ -348,6 +352,34 @@ impl Problem {
             sweep.validate()?;
         }
         Ok(())
+    }
+}
+
+/// Whether a design gives figures of a quantity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Provision {
+    /// It does.
+    Yes,
+    /// An output that would give them lacks what the problem must declare: this.
+    Missing(&'static str),
+    /// Not a quantity of this mechanism.
+    No,
+}
+
+/// Whether the design of `model`, whose figures are `figures`, gives figures of `quantity`:
+/// the shape of its first traced path, or a figure of its table.
+pub(crate) fn provision(model: &Model, figures: &Figures, quantity: &str) -> Provision {
+    if quantity == "figure_eight" {
+        return match (model.outputs.traces.is_empty(), model.outputs.traces_hint) {
+            (false, _) => Provision::Yes,
+            (true, Some(hint)) => Provision::Missing(hint),
+            (true, None) => Provision::No,
+        };
+    }
+    match figures.get(quantity).map(|f| &f.value) {
+        None | Some(Value::Missing(None)) => Provision::No,
+        Some(Value::Missing(Some(hint))) => Provision::Missing(hint),
+        Some(_) => Provision::Yes,
     }
 }
 

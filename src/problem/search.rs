@@ -2,8 +2,9 @@
 //! optimiser with its settings.
 
 use super::kinds::MechanismSpec;
-use super::{field, FieldError};
-use crate::model::{Model, Provision};
+use super::{field, provision, FieldError, Provision};
+use crate::analysis::Figures;
+use crate::model::Model;
 use serde::{Deserialize, Serialize};
 
 /// The design search.
@@ -192,6 +193,7 @@ impl OptimizeSpec {
         &self,
         mechanism: &MechanismSpec,
         model: &Model,
+        figures: &Figures,
     ) -> Result<(), FieldError> {
         let kind = mechanism.kind();
         let prescribed = model
@@ -205,7 +207,7 @@ impl OptimizeSpec {
             .quantity()
             .filter(|_| !self.objective.needs_loads())
         {
-            match model.provides(quantity) {
+            match provision(model, figures, quantity) {
                 Provision::Yes => {}
                 Provision::Missing(hint) => {
                     return refused(format!("'{}' needs {hint}", self.objective.describe()))

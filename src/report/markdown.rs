@@ -595,7 +595,7 @@ fn points_and_links(out: &mut String, m: &Mechanism) -> std::fmt::Result {
 pub fn figure_cell(f: &Figure) -> String {
     let text = match (&f.value, f.unit) {
         (Value::Text(t), _) => cell(t),
-        (Value::Missing, _) => return "n/a".into(),
+        (Value::Missing(_), _) => return "n/a".into(),
         (Value::Number(_), Unit::Length) if f.key.as_ref() == "mirror_error" => {
             format!("{:.3e}", f.shown().unwrap_or(f64::NAN))
         }

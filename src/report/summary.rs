@@ -29,14 +29,14 @@ pub fn summary(study: &Study) -> String {
     let figures = e.figures();
     let mut rows: Vec<(String, String)> = figures
         .iter()
-        .filter(|f| f.group.is_none() && f.value != Value::Missing)
+        .filter(|f| f.group.is_none() && !matches!(f.value, Value::Missing(_)))
         .map(|f| (label(f), cell(f)))
         .collect();
     // One line per loop, after the extremes over every loop.
     let mut at = rows.len();
     if let Some(k) = figures
         .iter()
-        .filter(|f| f.group.is_none() && f.value != Value::Missing)
+        .filter(|f| f.group.is_none() && !matches!(f.value, Value::Missing(_)))
         .position(|f| f.key == "transmission_angle_max")
     {
         at = k + 1;
@@ -124,7 +124,7 @@ pub fn summary(study: &Study) -> String {
 fn cell(f: &Figure) -> String {
     let text = match &f.value {
         Value::Text(t) => t.clone(),
-        Value::Missing => return "n/a".into(),
+        Value::Missing(_) => return "n/a".into(),
         Value::Number(_) => {
             let decimals = match f.unit {
                 Unit::Ratio => 4,
