@@ -57,57 +57,101 @@ impl FourBarLink {
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Constraint {
     /// The lengths must form this Grashof class (margin: smallest signed Grashof term, mm).
-    Grashof { class: GrashofClass },
+    Grashof {
+        /// The class the lengths must form.
+        class: GrashofClass,
+    },
     /// The transmission angle stays within the window over the whole cycle (deg).
     TransmissionAngle {
+        /// Smallest allowed transmission angle (deg); default 40.
         #[serde(default = "default_mu_min")]
         min_deg: f64,
+        /// Largest allowed transmission angle (deg); default 140.
         #[serde(default = "default_mu_max")]
         max_deg: f64,
     },
     /// This link is the shortest (margin: next-shortest minus this, mm).
-    ShortestLink { link: FourBarLink },
+    ShortestLink {
+        /// The link that must be the shortest.
+        link: FourBarLink,
+    },
     /// This link is the longest (margin: this minus next-longest, mm).
-    LongestLink { link: FourBarLink },
+    LongestLink {
+        /// The link that must be the longest.
+        link: FourBarLink,
+    },
     /// Bounds on one link's length (mm).
     Length {
+        /// The link whose length is bounded.
         link: FourBarLink,
+        /// Shortest allowed length (mm); at least one of the two bounds is given.
         min_mm: Option<f64>,
+        /// Longest allowed length (mm).
         max_mm: Option<f64>,
     },
     /// Bounds on the ratio of two links' lengths.
     LengthRatio {
+        /// The link whose length is divided.
         numerator: FourBarLink,
+        /// The link whose length divides it; not the numerator.
         denominator: FourBarLink,
+        /// Smallest allowed ratio; at least one of the two bounds is given.
         min: Option<f64>,
+        /// Largest allowed ratio.
         max: Option<f64>,
     },
     /// Mirrored dual-crank layout: the rocker (O4 and B) must stay on its own side of the mirror
     /// plane, which lies `mirror_offset_mm` on the -x side of the crank pivot O2 (mm).
     Clash {
+        /// How far the mirror plane lies on the -x side of O2 (mm); default 0.
         #[serde(default)]
         mirror_offset_mm: f64,
     },
     /// Highest flap angle within `tolerance_deg` of the target (deg).
-    FlapUp { target_deg: f64, tolerance_deg: f64 },
+    FlapUp {
+        /// The wanted highest flap angle, above horizontal (deg).
+        target_deg: f64,
+        /// How far either side of the target the angle may lie (deg); not negative.
+        tolerance_deg: f64,
+    },
     /// Lowest flap angle (positive below horizontal) within `tolerance_deg` of the target (deg).
-    FlapDown { target_deg: f64, tolerance_deg: f64 },
+    FlapDown {
+        /// The wanted lowest flap angle, below horizontal (deg).
+        target_deg: f64,
+        /// How far either side of the target the angle may lie (deg); not negative.
+        tolerance_deg: f64,
+    },
     /// At least this much flap range (deg).
-    MinFlapRange { min_deg: f64 },
+    MinFlapRange {
+        /// The smallest allowed flap range (deg).
+        min_deg: f64,
+    },
     /// Folding wing: the outer wing folds by at least this much during the upstroke (deg).
-    FoldUpstroke { min_deg: f64 },
+    FoldUpstroke {
+        /// The smallest allowed largest fold on the upstroke (deg).
+        min_deg: f64,
+    },
     /// Folding wing: the outer wing stays within this much of fully extended during the
     /// downstroke (deg).
-    FoldDownstroke { max_deg: f64 },
+    FoldDownstroke {
+        /// The largest fold allowed on the downstroke (deg).
+        max_deg: f64,
+    },
     /// Folding wing: the wing-tip path is a figure-eight whose smaller lobe covers at least
     /// `min_lobe_fraction` of the path's bounding box (margin in that fraction).
     FigureEight {
+        /// The smallest fraction of the bounding box the smaller lobe must cover, in (0, 1);
+        /// default 0.01.
         #[serde(default = "default_lobe_fraction")]
         min_lobe_fraction: f64,
     },
     /// Folding wing: the two wings' links stay at least `min_gap_mm` apart across the body
     /// centreline over the whole cycle (margin: smallest gap minus `min_gap_mm`, mm).
-    SideClearance { min_gap_mm: f64 },
+    SideClearance {
+        /// The smallest allowed gap between the two wings across the centreline (mm); not
+        /// negative.
+        min_gap_mm: f64,
+    },
     /// With a `[wing]` and `[flight]`: the wings' cycle-mean lift at least carries the flying
     /// weight (margin: mean lift minus weight, N).
     LiftSupportsWeight,
@@ -131,10 +175,13 @@ fn default_mu_max() -> f64 {
 /// The value of one constraint for one design.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Margin {
+    /// The margin's name in reports and JSON (`transmission_angle_min`, `crank_max_mm`).
     pub name: String,
     /// >= 0 when satisfied, in `unit`.
     pub margin: f64,
+    /// The margin's unit (`mm`, `deg`, `N`, `ratio`, `fraction`).
     pub unit: &'static str,
+    /// Whether the margin is >= 0.
     pub satisfied: bool,
 }
 
@@ -209,7 +256,9 @@ impl Constraint {
         }
     }
 
-    /// The quantities whose figures the constraint reads (the loads' aside).
+    /// The quantities of the motion analysis whose figures the constraint reads. The two load
+    /// constraints read the loads' figures (`mean_lift`, `weight`, `mean_thrust`,
+    /// `body_drag`) instead, which exist whenever [`Constraint::needs_loads`] is met.
     pub fn quantities(&self) -> Vec<&'static str> {
         let lengths = || FourBarLink::ALL.map(FourBarLink::quantity).to_vec();
         match self {

@@ -2,7 +2,7 @@
 //!
 //! Data flows one way: [`problem`] (a validated problem file, whose mechanism section is built
 //! into a [`model::Model`] by its kind) -> [`motion`] (one sampled cycle) -> [`analysis`] (the
-//! figure table) -> [`constraints`] (signed margins bound to figures) -> [`evaluate`] (one
+//! figure table) -> [`constraints`] (signed margins bound to figures) -> [`evaluate`](mod@evaluate) (one
 //! design, everything about it) -> [`optimize`] (design search) -> [`report`] (Markdown,
 //! SVG, JSON). See ARCHITECTURE.md.
 
@@ -11,6 +11,7 @@
 pub mod aero;
 pub mod analysis;
 pub mod constraints;
+pub mod convex;
 pub mod dynamics;
 pub mod evaluate;
 pub mod linkage;

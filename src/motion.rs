@@ -24,6 +24,24 @@ impl Motion {
     /// `rates`, every point's velocity and acceleration too. Fails at the first sample where
     /// the mechanism cannot be placed (naming the lock position when it brackets one) or, for
     /// rates, sits at a toggle.
+    ///
+    /// ```
+    /// use flapsynth::linkage::fourbar::{Circuit, FourBar};
+    /// use flapsynth::problem::kinds::four_bar;
+    /// use flapsynth::Motion;
+    ///
+    /// let bar = FourBar::new(0.013, 0.064, 0.031, 0.058, 1.5, Circuit::Crossed);
+    /// let model = four_bar::model(&bar)?;
+    /// let motion = Motion::sample(&model, 90, 8.0, true)?;
+    /// assert_eq!(motion.steps(), 90);
+    /// assert!((motion.period() - 0.125).abs() < 1e-15);
+    /// // The crank pin A runs on its circle about O2 at every sample.
+    /// let (o2, a) = (model.mechanism.id("O2").unwrap(), model.mechanism.id("A").unwrap());
+    /// for at in motion.samples() {
+    ///     assert!(((at[a.0] - at[o2.0]).norm() - 0.013).abs() < 1e-15);
+    /// }
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn sample(
         model: &Model,
         steps: usize,

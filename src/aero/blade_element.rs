@@ -41,8 +41,11 @@ pub const DEFAULT_STRIPS: usize = 50;
 /// Which terms of the model are evaluated and summed into the total.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Terms {
+    /// The translational term (attached circulation).
     pub translational: bool,
+    /// The rotational circulation from the pitch rate.
     pub rotational: bool,
+    /// The added-mass term.
     pub added_mass: bool,
 }
 
@@ -61,9 +64,13 @@ impl Default for Terms {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Term {
+    /// The translational term (attached circulation).
     Translational,
+    /// The rotational circulation from the pitch rate.
     Rotational,
+    /// The added-mass term.
     AddedMass,
+    /// The sum of the terms switched on.
     Total,
 }
 
@@ -80,6 +87,8 @@ pub struct Flow {
 }
 
 impl Flow {
+    /// Check every field: the density positive, the flight speed zero or positive and the
+    /// angle of attack finite.
     pub fn validate(&self) -> Result<(), AeroError> {
         positive("air density", self.density)?;
         non_negative("freestream speed", self.freestream)?;
@@ -93,8 +102,11 @@ impl Flow {
 pub struct WingMotion {
     /// f, Hz.
     pub frequency: f64,
+    /// Flap angle θ at each sample, rad.
     pub angle: Vec<f64>,
+    /// Flap rate θ̇ at each sample, rad/s.
     pub rate: Vec<f64>,
+    /// Flap acceleration θ̈ at each sample, rad/s².
     pub acceleration: Vec<f64>,
     /// The motion of the axis the wing (or wing panel) turns about, when it is not fixed to
     /// the body: an outer wing hinged at the tip of an inner one. `None`: a fixed flap axis.
@@ -106,7 +118,9 @@ pub struct WingMotion {
 /// (y, z) components, m/s and m/s², at each sample of a [`WingMotion`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RootMotion {
+    /// Velocity v_a of the axis at each sample, m/s.
     pub velocity: Vec<[f64; 2]>,
+    /// Acceleration of the axis at each sample, m/s².
     pub acceleration: Vec<[f64; 2]>,
 }
 
@@ -153,6 +167,9 @@ impl WingMotion {
         k as f64 / (self.samples() as f64 * self.frequency)
     }
 
+    /// Check the motion: the frequency positive; the angles, rates and accelerations equal in
+    /// number, at least one and all finite; the moving axis, if any, with a finite velocity and
+    /// acceleration at each sample.
     pub fn validate(&self) -> Result<(), AeroError> {
         positive("flap frequency", self.frequency)?;
         let (n, nr, na) = (self.angle.len(), self.rate.len(), self.acceleration.len());
@@ -199,25 +216,35 @@ impl WingMotion {
 /// Cycle means (the mean over the samples) of one term's loads.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct CycleMeans {
+    /// Mean lift, N.
     pub lift: f64,
+    /// Mean thrust, N.
     pub thrust: f64,
+    /// Mean drag, N (−thrust).
     pub drag: f64,
+    /// Mean moment about the flap axis, N m.
     pub moment: f64,
+    /// Mean power into the air, W.
     pub power: f64,
 }
 
 /// One term's loads at every sample (N, N, N, N, N m, W) and their cycle means.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TermLoads {
+    /// Lift at each sample, N.
     pub lift: Vec<f64>,
+    /// Thrust at each sample, N.
     pub thrust: Vec<f64>,
     /// −thrust.
     pub drag: Vec<f64>,
     /// The force along the body's y axis (out along the wing); a mirrored pair cancels it,
     /// but it does work on a moving flap axis and has a moment about the body's.
     pub side: Vec<f64>,
+    /// Aerodynamic moment about the flap axis at each sample, N m, positive in +θ.
     pub moment: Vec<f64>,
+    /// Power into the air at each sample, W.
     pub power: Vec<f64>,
+    /// Cycle means of the loads.
     pub mean: CycleMeans,
 }
 
@@ -325,10 +352,15 @@ fn mean(values: &[f64]) -> f64 {
 /// total of the terms switched on.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AeroLoads {
+    /// The terms switched on.
     pub terms: Terms,
+    /// The translational term's loads.
     pub translational: TermLoads,
+    /// The rotational term's loads.
     pub rotational: TermLoads,
+    /// The added-mass term's loads.
     pub added_mass: TermLoads,
+    /// The sum of the terms switched on.
     pub total: TermLoads,
 }
 
@@ -373,6 +405,7 @@ impl AeroLoads {
         }
     }
 
+    /// The loads of `term`.
     pub fn term(&self, term: Term) -> &TermLoads {
         match term {
             Term::Translational => &self.translational,
@@ -497,14 +530,17 @@ impl BladeElement {
         })
     }
 
+    /// Number of strips N.
     pub fn strip_count(&self) -> usize {
         self.strips.radius.len()
     }
 
+    /// The force-coefficient model.
     pub fn model(&self) -> CoefficientModel {
         self.model
     }
 
+    /// The terms evaluated.
     pub fn terms(&self) -> Terms {
         self.terms
     }

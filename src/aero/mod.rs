@@ -69,56 +69,114 @@ pub use wing::{MassDistribution, MassProperties, PitchLaw, Planform, Wing};
 
 /// Why a wing, a flow or a motion is refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum AeroError {
+    /// A quantity that must be positive and finite is not.
     #[error("{what} must be positive and finite, got {value}")]
-    NotPositive { what: &'static str, value: f64 },
+    NotPositive {
+        /// What must be positive.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A quantity that must be zero or positive and finite is not.
     #[error("{what} must be zero or positive and finite, got {value}")]
-    Negative { what: &'static str, value: f64 },
+    Negative {
+        /// What must be zero or positive.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A quantity that must be finite is not.
     #[error("{what} must be finite, got {value}")]
-    NotFinite { what: &'static str, value: f64 },
+    NotFinite {
+        /// What must be finite.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The blade-element model was asked for no strips.
     #[error("the blade-element model needs at least one strip")]
     NoStrips,
+    /// The pitch axis, a fraction of the chord, is not finite or lies outside [0, 1].
     #[error("pitch axis must be a fraction of the chord in [0, 1], got {0}")]
     PitchAxis(f64),
+    /// A station planform has fewer than two stations.
     #[error("a station planform needs at least two stations, got {0}")]
     TooFewStations(usize),
+    /// A planform station lies outside the wing.
     #[error("planform station {index} at {position} m lies outside the wing (0 to {length} m)")]
     StationOutsideWing {
+        /// Index of the station.
         index: usize,
+        /// Its distance from the root, m.
         position: f64,
+        /// The wing's length, m.
         length: f64,
     },
+    /// A planform station's chord is negative or not finite.
     #[error("planform station {index}: chord must be zero or positive and finite, got {chord}")]
-    StationChord { index: usize, chord: f64 },
+    StationChord {
+        /// Index of the station.
+        index: usize,
+        /// The chord given, m.
+        chord: f64,
+    },
+    /// A planform station is no further from the root than the one before it.
     #[error("planform station {index} is not further from the root than the one before")]
-    StationsNotIncreasing { index: usize },
+    StationsNotIncreasing {
+        /// Index of the station.
+        index: usize,
+    },
+    /// The wing motion has no samples.
     #[error("the wing motion has no samples")]
     NoSamples,
+    /// The wing motion's angles, rates and accelerations differ in number.
     #[error(
         "the wing motion's samples differ in number: {angle} angles, {rate} rates, \
          {acceleration} accelerations"
     )]
     SampleCounts {
+        /// Number of flap angles.
         angle: usize,
+        /// Number of flap rates.
         rate: usize,
+        /// Number of flap accelerations.
         acceleration: usize,
     },
+    /// A sample of the flap motion or of the moving axis's motion is not finite.
     #[error("wing motion sample {index}: {what} is not finite")]
-    MotionNotFinite { index: usize, what: &'static str },
+    MotionNotFinite {
+        /// Index of the sample.
+        index: usize,
+        /// What is not finite.
+        what: &'static str,
+    },
+    /// The moving axis's velocity or acceleration has a different number of samples from the
+    /// flap motion.
     #[error("the wing motion has {found} samples of its {what}, expected {expected}")]
     RootSamples {
+        /// Which of the axis's motions: its velocity or its acceleration.
         what: &'static str,
+        /// Its number of samples.
         found: usize,
+        /// The flap motion's number of samples.
         expected: usize,
     },
+    /// A wing panel is empty, not finite, not within the wing, or turns about an axis outboard
+    /// of its start.
     #[error(
         "a wing panel from {start} m to {end} m about an axis at {axis} m must lie within the \
          wing (0 to {length} m), with its axis at or inboard of its start"
     )]
     Panel {
+        /// Where the panel starts, m from the root.
         start: f64,
+        /// Where the panel ends, m from the root.
         end: f64,
+        /// Where the axis it turns about is, m from the root.
         axis: f64,
+        /// The wing's length, m.
         length: f64,
     },
 }

@@ -17,9 +17,15 @@ use std::ops::Range;
 #[serde(rename_all = "snake_case")]
 pub enum Planform {
     /// The same chord (m) from root to tip.
-    Rectangular { chord: f64 },
+    Rectangular {
+        /// Chord, m.
+        chord: f64,
+    },
     /// c(y) = c0 √(1 − (y/L)²): a quarter ellipse with root chord c0 (m).
-    Elliptic { root_chord: f64 },
+    Elliptic {
+        /// Root chord c0, m.
+        root_chord: f64,
+    },
     /// (distance from the root, chord), m, strictly increasing in distance and within the
     /// wing's length; the chord is linear between stations and zero outside the first and
     /// last station (e.g. a membrane outline).
@@ -85,13 +91,16 @@ pub struct Wing {
     pub length: f64,
     /// Flap axis to the wing root, m (the body's half-width, or zero).
     pub root_offset: f64,
+    /// Chord along the span.
     pub planform: Planform,
     /// kg.
     pub mass: f64,
+    /// How the mass is spread along the span.
     pub mass_distribution: MassDistribution,
     /// Position of the pitch (twist) axis as a fraction of the chord from the leading edge:
     /// 0 is a leading-edge spar, 0.25 the quarter chord.
     pub pitch_axis: f64,
+    /// The law of the passive pitch twist.
     pub pitch: PitchLaw,
 }
 

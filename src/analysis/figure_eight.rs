@@ -58,7 +58,9 @@ const GRID_MARGIN: f64 = 128.0;
 /// Direction in which a lobe is traversed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Sense {
+    /// Positive enclosed area (y up).
     CounterClockwise,
+    /// Negative enclosed area.
     Clockwise,
 }
 
@@ -82,7 +84,9 @@ pub struct Crossing {
 /// wrapping from the last sample to the first.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PathSpan {
+    /// Path parameter where the stretch begins.
     pub start: f64,
+    /// How many sample steps it covers.
     pub length: f64,
 }
 

@@ -136,6 +136,27 @@ impl Figure {
     }
 }
 
+/// "label: value unit", with the crank angle where it occurs: `flap range: 55.140 deg`.
+impl std::fmt::Display for Figure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: ", self.label)?;
+        match (&self.value, self.shown()) {
+            (Value::Text(text), _) => f.write_str(text)?,
+            (_, Some(v)) if v.is_finite() => {
+                write!(f, "{v:.*}", self.unit.decimals())?;
+                if !self.unit.symbol().is_empty() {
+                    write!(f, " {}", self.unit.symbol())?;
+                }
+            }
+            _ => f.write_str("n/a")?,
+        }
+        match self.at {
+            Some(at) if at.is_finite() => write!(f, " at crank angle {:.1} deg", at.to_degrees()),
+            _ => Ok(()),
+        }
+    }
+}
+
 /// The figures of one design, in the order they were found.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Figures(Vec<Figure>);

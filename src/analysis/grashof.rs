@@ -10,18 +10,28 @@ use std::fmt;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum GrashofClass {
+    /// Grashof, shortest link grounded: crank and output both turn fully (drag link).
     CrankCrank,
+    /// Grashof, crank shortest: the crank turns, the output rocks.
     CrankRocker,
+    /// Grashof, output shortest: the output turns, the crank rocks.
     RockerCrank,
+    /// Grashof, coupler shortest: both rock.
     RockerRocker,
+    /// Non-Grashof: both rock through zero.
     ZeroZeroRocker,
+    /// Non-Grashof: both rock through pi.
     PiPiRocker,
+    /// Non-Grashof: the crank rocks through pi, the output through zero.
     PiZeroRocker,
+    /// Non-Grashof: the crank rocks through zero, the output through pi.
     ZeroPiRocker,
+    /// A term is zero (s + l = p + q): the linkage can fold flat.
     ChangePoint,
 }
 
 impl GrashofClass {
+    /// Every class, in the order of Table 3.1.
     pub const ALL: [GrashofClass; 9] = [
         GrashofClass::CrankCrank,
         GrashofClass::CrankRocker,
@@ -61,6 +71,7 @@ impl GrashofClass {
         matches!(self, GrashofClass::CrankCrank | GrashofClass::CrankRocker)
     }
 
+    /// The class as reports print it.
     pub fn name(self) -> &'static str {
         use GrashofClass::*;
         match self {
@@ -95,8 +106,11 @@ impl fmt::Display for GrashofClass {
 /// The three Grashof terms of one four-bar, in the lengths' own unit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GrashofTerms {
+    /// T1 = g + h - a - b.
     pub t1: f64,
+    /// T2 = b + g - a - h.
     pub t2: f64,
+    /// T3 = b + h - a - g.
     pub t3: f64,
     /// Sum of the four lengths: the scale of the change-point tolerance.
     pub perimeter: f64,
@@ -117,10 +131,12 @@ impl GrashofTerms {
         }
     }
 
+    /// (T1, T2, T3).
     pub fn terms(&self) -> [f64; 3] {
         [self.t1, self.t2, self.t3]
     }
 
+    /// The class, with the default change-point tolerance.
     pub fn class(&self) -> GrashofClass {
         self.class_with_tolerance(CHANGE_POINT_TOLERANCE)
     }

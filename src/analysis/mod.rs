@@ -156,7 +156,7 @@ pub fn analyze(model: &Model, motion: &Motion, shapes: Shapes) -> Result<Analysi
     reading.joint_angles(&mut figures, strokes);
     reading.extents(&mut figures)?;
     reading.areas(&mut figures)?;
-    reading.coordinates(&mut figures);
+    reading.coordinates(&mut figures)?;
     reading.phases(&mut figures)?;
     reading.gaps(&mut figures);
     reading.mirror(&mut figures);

@@ -312,28 +312,18 @@ impl<'a> Reading<'a> {
                     (min, min_point) = candidate;
                 }
             }
-            // Zero, negative or not a number: no ratio.
-            if min.value.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
-                return Err(AnalysisError::NoRatio {
-                    what: extent.label.clone(),
-                    least: format!("{:.3} mm", min.value * 1e3),
-                });
-            }
+            push_extremes(
+                figures,
+                &extent.key,
+                &extent.label,
+                Unit::Length,
+                min,
+                max,
+                true,
+            )?;
             let key = |s: &str| format!("{}_{s}", extent.key);
             let label = |s: &str| format!("{} {s}", extent.label);
             let name = |p: PointId| self.mechanism.name(p).to_string();
-            figures.push(
-                Figure::number(key("min"), label("least"), Unit::Length, min.value).at(min.angle),
-            );
-            figures.push(
-                Figure::number(key("max"), label("largest"), Unit::Length, max.value).at(max.angle),
-            );
-            figures.push(Figure::number(
-                key("ratio"),
-                label("ratio, largest to least"),
-                Unit::Ratio,
-                max.value / min.value,
-            ));
             figures.push(Figure::text(
                 key("point"),
                 label("largest, at"),
@@ -347,12 +337,11 @@ impl<'a> Reading<'a> {
             if let Some(wing) = self.model.outputs.primary_wing() {
                 for (s, e) in [("max", max), ("min", min)] {
                     let value = match wing.flap {
-                        Flap::Line(line) => Some(line.value(&self.positions_at(e.angle)?)),
-                        Flap::Beat(beat) => Some(beat.angle(e.angle)),
                         Flap::Undeclared(_) => None,
+                        flap => flap.value(&self.positions_at(e.angle)?, e.angle),
                     };
                     let figure = Figure::number(
-                        format!("flap_angle_at_{}", key(s)),
+                        format!("flap_angle_at_{}_{s}", extent.key),
                         format!(
                             "flap angle at the {} {}",
                             if s == "max" { "largest" } else { "least" },
@@ -407,56 +396,36 @@ impl<'a> Reading<'a> {
                 };
                 (sampled(|a, b| a > b), sampled(|a, b| a < b))
             };
-            // Zero, negative or not a number: no ratio.
-            if min.value.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
-                return Err(AnalysisError::NoRatio {
-                    what: area.label.clone(),
-                    least: format!("{:.3} mm2", min.value * 1e6),
-                });
-            }
-            let key = |s: &str| format!("{}_{s}", area.key);
-            let label = |s: &str| format!("{} {s}", area.label);
-            figures.push(
-                Figure::number(key("min"), label("least"), Unit::Area, min.value).at(min.angle),
-            );
-            figures.push(
-                Figure::number(key("max"), label("largest"), Unit::Area, max.value).at(max.angle),
-            );
-            figures.push(Figure::number(
-                key("ratio"),
-                label("ratio, largest to least"),
-                Unit::Ratio,
-                max.value / min.value,
-            ));
+            push_extremes(figures, &area.key, &area.label, Unit::Area, min, max, true)?;
         }
         Ok(())
     }
 
     /// Each coordinate's extremes and range.
-    pub(super) fn coordinates(&self, figures: &mut Figures) {
+    pub(super) fn coordinates(&self, figures: &mut Figures) -> Result<(), AnalysisError> {
         for c in &self.model.outputs.coordinates {
             let (point, axis) = (c.point, c.axis);
             let values = self.samples(|x| x[point.0][axis]);
             let range = periodic_range(self.motion.angles(), &values, |a| {
                 self.at(a, |pose| coordinate_signal(point, axis, pose))
             });
-            let key = |s: &str| format!("{}_{s}", c.key);
-            let label = |s: &str| format!("{} {s}", c.label);
-            figures.push(
-                Figure::number(key("min"), label("least"), Unit::Length, range.min.value)
-                    .at(range.min.angle),
-            );
-            figures.push(
-                Figure::number(key("max"), label("largest"), Unit::Length, range.max.value)
-                    .at(range.max.angle),
-            );
+            push_extremes(
+                figures,
+                &c.key,
+                &c.label,
+                Unit::Length,
+                range.min,
+                range.max,
+                false,
+            )?;
             figures.push(Figure::number(
-                key("range"),
-                label("range"),
+                format!("{}_range", c.key),
+                format!("{} range", c.label),
                 Unit::Length,
                 range.max.value - range.min.value,
             ));
         }
+        Ok(())
     }
 
     /// With a prescribed beat, every extent, area and coordinate at each of the beat's phases.
@@ -663,6 +632,39 @@ fn beat_figures(figures: &mut Figures, beat: &Beat) {
 }
 
 /// The largest x of `points` at `position`.
+/// `<key>_min` and `<key>_max` at their crank angles and, with `ratio`, `<key>_ratio` of
+/// largest to least, which needs a least above zero.
+fn push_extremes(
+    figures: &mut Figures,
+    key: &str,
+    label: &str,
+    unit: Unit,
+    min: Extremum,
+    max: Extremum,
+    ratio: bool,
+) -> Result<(), AnalysisError> {
+    // Zero, negative or not a number: no ratio.
+    if ratio && min.value.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+        return Err(AnalysisError::NoRatio {
+            what: label.into(),
+            least: format!("{:.3} {}", unit.shown(min.value), unit.symbol()),
+        });
+    }
+    let key = |s: &str| format!("{key}_{s}");
+    let label = |s: &str| format!("{label} {s}");
+    figures.push(Figure::number(key("min"), label("least"), unit, min.value).at(min.angle));
+    figures.push(Figure::number(key("max"), label("largest"), unit, max.value).at(max.angle));
+    if ratio {
+        figures.push(Figure::number(
+            key("ratio"),
+            label("ratio, largest to least"),
+            Unit::Ratio,
+            max.value / min.value,
+        ));
+    }
+    Ok(())
+}
+
 fn reach_of(points: &[PointId], position: &[Vec2]) -> f64 {
     points
         .iter()

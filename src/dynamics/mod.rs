@@ -174,11 +174,17 @@ impl WingDrive {
                     values.iter().position(|v| !v.iter().all(|c| c.is_finite())),
                 )?;
             }
-            if !(root.mass.is_finite() && root.mass >= 0.0) {
+            if !root.mass.is_finite() {
                 return Err(DynamicsError::NotFinite {
                     wing,
                     field: "root.mass",
                     index: None,
+                });
+            }
+            if root.mass < 0.0 {
+                return Err(DynamicsError::NegativeMass {
+                    wing,
+                    mass: root.mass,
                 });
             }
         }
@@ -189,27 +195,34 @@ impl WingDrive {
 /// Which load terms enter the crank torque.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Terms {
+    /// The aerodynamic moment (and, on a moving axis, the aerodynamic force).
     pub aero: bool,
+    /// The wings' inertia.
     pub inertia: bool,
+    /// The wings' weight.
     pub gravity: bool,
 }
 
 impl Terms {
+    /// Every term.
     pub const ALL: Terms = Terms {
         aero: true,
         inertia: true,
         gravity: true,
     };
+    /// The aerodynamic term only.
     pub const AERO: Terms = Terms {
         aero: true,
         inertia: false,
         gravity: false,
     };
+    /// The inertia term only.
     pub const INERTIA: Terms = Terms {
         aero: false,
         inertia: true,
         gravity: false,
     };
+    /// The gravity term only.
     pub const GRAVITY: Terms = Terms {
         aero: false,
         inertia: false,
@@ -219,28 +232,57 @@ impl Terms {
 
 /// Why crank or motor loads cannot be computed.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum DynamicsError {
+    /// There is no wing, or the first wing has no samples.
     #[error("no samples: at least one wing sampled at one crank angle or more is needed")]
     NoSamples,
+    /// A wing's per-sample field has a different number of samples from the first wing's flap
+    /// angle.
     #[error("wing {wing}: {field} has {found} samples, expected {expected}")]
     LengthMismatch {
+        /// Index of the wing.
         wing: usize,
+        /// The field.
         field: &'static str,
+        /// Its number of samples.
         found: usize,
+        /// The number of samples of the first wing's flap angle.
         expected: usize,
     },
+    /// A wing's field is not finite.
     #[error("wing {wing}: {field} is not finite{}", .index.map(|i| format!(" at sample {i}")).unwrap_or_default())]
     NotFinite {
+        /// Index of the wing.
         wing: usize,
+        /// The field.
         field: &'static str,
+        /// The sample, or `None` for a field with one value per wing.
         index: Option<usize>,
     },
+    /// A wing's moment of inertia is negative.
     #[error("wing {wing}: moment of inertia {inertia} kg m^2 is negative")]
-    NegativeInertia { wing: usize, inertia: f64 },
+    NegativeInertia {
+        /// Index of the wing.
+        wing: usize,
+        /// The moment of inertia given, kg m^2.
+        inertia: f64,
+    },
+    /// A hinged panel's mass (`root.mass`) is negative.
+    #[error("wing {wing}: root.mass {mass} kg is negative")]
+    NegativeMass {
+        /// Index of the wing.
+        wing: usize,
+        /// The mass given, kg.
+        mass: f64,
+    },
+    /// The crank speed, rad/s, is zero or not finite.
     #[error("crank speed {0} rad/s must be finite and non-zero")]
     CrankSpeed(f64),
+    /// The gear ratio is not positive and finite.
     #[error("gear ratio {0} must be finite and positive")]
     GearRatio(f64),
+    /// The transmission efficiency is not in (0, 1].
     #[error("gear efficiency {0} must be in (0, 1]")]
     Efficiency(f64),
 }
@@ -251,10 +293,15 @@ pub enum DynamicsError {
 pub struct CrankLoads {
     /// rad/s, counter-clockwise positive.
     pub crank_speed: f64,
+    /// The terms included.
     pub terms: Terms,
+    /// Aerodynamic torque at each sample, N m.
     pub aero: Vec<f64>,
+    /// Inertial torque at each sample, N m.
     pub inertia: Vec<f64>,
+    /// Gravity torque at each sample, N m.
     pub gravity: Vec<f64>,
+    /// Total torque at each sample, N m: the sum of the terms included.
     pub total: Vec<f64>,
 }
 
@@ -339,6 +386,7 @@ fn mean(values: impl ExactSizeIterator<Item = f64>) -> f64 {
 }
 
 impl CrankLoads {
+    /// Number of samples over the turn.
     pub fn steps(&self) -> usize {
         self.total.len()
     }
@@ -429,7 +477,9 @@ impl CrankLoads {
 /// Torque and speed at the motor shaft over one crank turn.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MotorLoads {
+    /// Reduction `G`, motor turns per crank turn.
     pub gear_ratio: f64,
+    /// Transmission efficiency `eta`, in (0, 1] (1 for a lossless reduction).
     pub efficiency: f64,
     /// Motor shaft speed, rad/s.
     pub speed: f64,
@@ -443,10 +493,12 @@ impl MotorLoads {
         self.speed * 60.0 / TAU
     }
 
+    /// Largest |motor shaft torque| over the samples, N m.
     pub fn peak_torque(&self) -> f64 {
         peak(&self.torque)
     }
 
+    /// Root mean square motor shaft torque, N m.
     pub fn rms_torque(&self) -> f64 {
         rms(&self.torque)
     }

@@ -14,19 +14,20 @@
 //! mean positive crank power `(1/N) sum s_k`, `s_k >= tau_k omega`, `s_k >= 0`.
 
 use super::{CrankLoads, WingDrive};
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
-};
+use crate::convex::{Inequalities, Program, Refused};
+use clarabel::solver::SolverStatus;
 use thiserror::Error;
 
 /// Bounds on the spring: stiffness `k`, N m/rad, and rest angle `theta0`, radians.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpringBounds {
+    /// Least stiffness `k_min`, N m/rad: finite and zero or more.
     pub stiffness_min: f64,
     /// May be `f64::INFINITY`.
     pub stiffness_max: f64,
+    /// Least rest angle `theta0_min`, radians.
     pub rest_angle_min: f64,
+    /// Greatest rest angle `theta0_max`, radians.
     pub rest_angle_max: f64,
 }
 
@@ -42,6 +43,7 @@ pub enum SpringObjective {
 /// The best spring within the bounds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpringDesign {
+    /// What the spring was sized to minimise.
     pub objective: SpringObjective,
     /// N m/rad.
     pub stiffness: f64,
@@ -52,43 +54,64 @@ pub struct SpringDesign {
     pub value: f64,
     /// Crank torque with the spring, N m, at each sample.
     pub torque: Vec<f64>,
+    /// The solver's status: `Solved` or `AlmostSolved`.
     pub status: SolverStatus,
 }
 
 /// Why a spring cannot be sized.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum SpringError {
+    /// The bounds are not numbers, or admit no spring.
     #[error("spring bounds are infeasible: {reason} (stiffness {} to {} N m/rad, rest angle {} to {} rad)",
         .bounds.stiffness_min, .bounds.stiffness_max, .bounds.rest_angle_min, .bounds.rest_angle_max)]
     InvalidBounds {
+        /// What is wrong with them.
         reason: &'static str,
+        /// The bounds given.
         bounds: SpringBounds,
     },
+    /// A wing's flap angle or velocity ratio has a different number of samples from the crank
+    /// loads.
     #[error("wing {wing}: {field} has {found} samples, the crank loads have {expected}")]
     LengthMismatch {
+        /// Index of the wing.
         wing: usize,
+        /// The field.
         field: &'static str,
+        /// Its number of samples.
         found: usize,
+        /// The crank loads' number of samples.
         expected: usize,
     },
+    /// A wing's flap angle or velocity ratio is not finite at a sample.
     #[error("wing {wing}: {field} is not finite at sample {index}")]
     NotFinite {
+        /// Index of the wing.
         wing: usize,
+        /// The field.
         field: &'static str,
+        /// The sample.
         index: usize,
     },
+    /// The crank torque without a spring is not finite at the sample given.
     #[error("the crank torque without a spring is not finite at sample {0}")]
     BaseNotFinite(usize),
+    /// No wing turns about an axis fixed to the body, so none carries a spring.
     #[error("no wings: a spring needs at least one wing turning about an axis fixed to the body")]
     NoWings,
+    /// The solver did not solve the program.
     #[error("spring program not solved (solver status {status}) for stiffness {} to {} N m/rad, rest angle {} to {} rad",
         .bounds.stiffness_min, .bounds.stiffness_max, .bounds.rest_angle_min, .bounds.rest_angle_max)]
     Solver {
+        /// The solver's status.
         status: SolverStatus,
+        /// The bounds given.
         bounds: SpringBounds,
     },
+    /// The solver refused the program's settings or data.
     #[error("spring program could not be set up: {0}")]
-    Setup(String),
+    Setup(#[from] Refused),
 }
 
 impl SpringBounds {
@@ -169,29 +192,6 @@ fn coefficients(wings: &[WingDrive], base: &CrankLoads) -> Result<Coefficients, 
     })
 }
 
-/// Rows of `A x <= b` in triplet form.
-#[derive(Default)]
-struct Rows {
-    i: Vec<usize>,
-    j: Vec<usize>,
-    v: Vec<f64>,
-    b: Vec<f64>,
-}
-
-impl Rows {
-    fn push(&mut self, entries: &[(usize, f64)], bound: f64) {
-        let row = self.b.len();
-        for &(col, value) in entries {
-            if value != 0.0 {
-                self.i.push(row);
-                self.j.push(col);
-                self.v.push(value);
-            }
-        }
-        self.b.push(bound);
-    }
-}
-
 const STIFFNESS: usize = 0;
 const MOMENT: usize = 1;
 
@@ -204,7 +204,7 @@ fn solve_program(
     objective: SpringObjective,
 ) -> Result<(f64, f64, SolverStatus), SpringError> {
     let steps = c.base.len();
-    let mut rows = Rows::default();
+    let mut rows = Inequalities::default();
     let mut q = vec![0.0, 0.0];
     match objective {
         SpringObjective::PeakTorque => {
@@ -236,32 +236,21 @@ fn solve_program(
     // k theta0_min <= m <= k theta0_max.
     rows.push(&[(STIFFNESS, bounds.rest_angle_min), (MOMENT, -1.0)], 0.0);
     rows.push(&[(STIFFNESS, -bounds.rest_angle_max), (MOMENT, 1.0)], 0.0);
-    let vars = q.len();
-    let count = rows.b.len();
-    let p = CscMatrix::new_from_triplets(vars, vars, vec![], vec![], vec![]);
-    let a = CscMatrix::new_from_triplets(count, vars, rows.i, rows.j, rows.v);
-    let cones = [NonnegativeConeT(count)];
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .tol_gap_abs(1e-12)
-        .tol_gap_rel(1e-12)
-        .tol_feas(1e-12)
-        .tol_ktratio(1e-10)
-        .max_iter(500)
-        .build()
-        .map_err(|e| SpringError::Setup(e.to_string()))?;
-    let mut solver = DefaultSolver::new(&p, &q, &a, &rows.b, &cones, settings)
-        .map_err(|e| SpringError::Setup(e.to_string()))?;
-    solver.solve();
-    let status = solver.solution.status;
-    if !matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+    let solution = Program {
+        variables: q.len(),
+        quadratic: Vec::new(),
+        linear: q,
+        constraints: rows,
+        kkt_ratio_tolerance: Some(1e-10),
+    }
+    .solve()?;
+    if !solution.solved() {
         return Err(SpringError::Solver {
-            status,
+            status: solution.status,
             bounds: *bounds,
         });
     }
-    let x = &solver.solution.x;
-    Ok((x[STIFFNESS], x[MOMENT], status))
+    Ok((solution.x[STIFFNESS], solution.x[MOMENT], solution.status))
 }
 
 /// The solver's verdict on the bounds alone, for a cycle that needs no torque: `Solved` when

@@ -15,8 +15,11 @@ pub struct SweepPoint {
     pub parameter: &'static str,
     /// Its value, in that unit.
     pub value: f64,
+    /// Cycle-mean lift, N.
     pub mean_lift_N: f64,
+    /// Largest lift over the cycle, N.
     pub peak_lift_N: f64,
+    /// Cycle-mean thrust, N.
     pub mean_thrust_N: f64,
 }
 

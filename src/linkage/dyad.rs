@@ -10,11 +10,14 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Branch {
+    /// Left of the line from the first known point to the second.
     Left,
+    /// Right of that line.
     Right,
 }
 
 impl Branch {
+    /// +1 for left, -1 for right.
     #[inline]
     pub fn sign(self) -> f64 {
         match self {
@@ -37,9 +40,19 @@ impl Branch {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum DyadFailure {
     /// The two known points are farther apart than the links can reach.
-    TooFar { distance: f64, reach: f64 },
+    TooFar {
+        /// Distance between the known points.
+        distance: f64,
+        /// Sum of the two link lengths.
+        reach: f64,
+    },
     /// The two known points are closer than the difference of the links allows.
-    TooClose { distance: f64, minimum: f64 },
+    TooClose {
+        /// Distance between the known points.
+        distance: f64,
+        /// Difference of the two link lengths.
+        minimum: f64,
+    },
 }
 
 /// Relative slack under which a dyad exactly at full stretch or full fold is still accepted

@@ -19,26 +19,39 @@ pub enum Placement {
     /// A crank pin: `pivot + radius * direction(ratio * crank_angle + phase)`. Gear-coupled
     /// cranks share the crank angle with their own ratio (-1: the opposite sense).
     Crank {
+        /// The crank's ground pivot.
         pivot: PointId,
+        /// Pivot to pin, m.
         radius: f64,
+        /// Turns of this crank per turn of the crank angle.
         ratio: f64,
+        /// Its direction at crank angle 0, rad.
         phase: f64,
     },
     /// An RRR dyad: `|x - first| = first_length`, `|x - second| = second_length`, on the given
     /// side of the directed line `first -> second`.
     Dyad {
+        /// The first known point.
         first: PointId,
+        /// Distance to it, m.
         first_length: f64,
+        /// The second known point.
         second: PointId,
+        /// Distance to it, m.
         second_length: f64,
+        /// Which of the two circle intersections.
         branch: Branch,
     },
     /// A point of the rigid link through `origin` and `toward`, at `along` on the line
     /// `origin -> toward` and `across` to its left (metres).
     Rigid {
+        /// The frame's origin.
         origin: PointId,
+        /// The point its first axis points to.
         toward: PointId,
+        /// Along `origin -> toward`, m.
         along: f64,
+        /// To its left, m.
         across: f64,
     },
 }
@@ -46,7 +59,9 @@ pub enum Placement {
 /// A rigid body: the points it carries (the ground link carries every fixed point).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Link {
+    /// Its name.
     pub name: String,
+    /// The points it carries.
     pub points: Vec<PointId>,
 }
 
@@ -85,8 +100,11 @@ impl CrankState {
 /// Positions, velocities and accelerations of every point at one crank state.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Pose {
+    /// m, by point.
     pub position: Vec<Vec2>,
+    /// m/s (per radian of crank angle at a crank speed of 1 rad/s), by point.
     pub velocity: Vec<Vec2>,
+    /// m/s², by point.
     pub acceleration: Vec<Vec2>,
 }
 
@@ -102,7 +120,9 @@ pub enum AssemblyFailure {
 /// A point that could not be placed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AssemblyError {
+    /// The point.
     pub point: PointId,
+    /// Why.
     pub failure: AssemblyFailure,
 }
 
@@ -120,30 +140,37 @@ pub struct Mechanism {
 }
 
 impl Mechanism {
+    /// How many points it has.
     pub fn point_count(&self) -> usize {
         self.names.len()
     }
 
+    /// A point's name.
     pub fn name(&self, id: PointId) -> &str {
         &self.names[id.0]
     }
 
+    /// Every point's name, in solving order.
     pub fn names(&self) -> &[String] {
         &self.names
     }
 
+    /// The point named `name`.
     pub fn id(&self, name: &str) -> Option<PointId> {
         self.names.iter().position(|n| n == name).map(PointId)
     }
 
+    /// How a point is placed.
     pub fn placement(&self, id: PointId) -> &Placement {
         &self.placements[id.0]
     }
 
+    /// Every point's placement, in solving order.
     pub fn placements(&self) -> &[Placement] {
         &self.placements
     }
 
+    /// The rigid links.
     pub fn links(&self) -> &[Link] {
         &self.links
     }
@@ -468,7 +495,9 @@ impl Mechanism {
 /// the two where it locks.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Lock {
+    /// The first crank angle sampled that cannot be assembled, rad.
     pub sample_angle: f64,
+    /// Why.
     pub error: AssemblyError,
     /// The lock position: the last crank angle that assembles (to [`LOCK_TOLERANCE`]), and why
     /// the mechanism cannot pass it.
@@ -491,32 +520,81 @@ pub fn rigid_point(origin: &Vec2, toward: &Vec2, along: f64, across: f64) -> Vec
 
 /// Why a mechanism definition is refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum DefinitionError {
+    /// Two points share a name.
     #[error("duplicate point name '{0}'")]
     DuplicateName(String),
+    /// A point (or link) refers to a point not placed before it.
     #[error("point '{point}' refers to unknown point '{missing}'")]
-    UnknownPoint { point: String, missing: String },
+    UnknownPoint {
+        /// The point (or link) that refers.
+        point: String,
+        /// The name it refers to.
+        missing: String,
+    },
+    /// A length that is not a positive finite number.
     #[error("point '{point}': {what} must be a positive finite length, got {value}")]
     BadLength {
+        /// The point.
         point: String,
+        /// Which length.
         what: &'static str,
+        /// Its value, m.
         value: f64,
     },
+    /// Two links share a name.
     #[error("duplicate link name '{0}'")]
     DuplicateLink(String),
+    /// A gear mesh names a link that is not declared.
     #[error("unknown link '{0}'")]
     UnknownLink(String),
+    /// The declared links do not carry what a placement assumes.
     #[error("point '{point}' needs {what}")]
-    MissingLink { point: String, what: String },
+    MissingLink {
+        /// The point.
+        point: String,
+        /// The link it needs.
+        what: String,
+    },
+    /// A number that is not finite.
     #[error("point '{point}': {what} must be finite, got {value}")]
     NotFinite {
+        /// The point.
         point: String,
+        /// Which number.
         what: &'static str,
+        /// Its value.
         value: f64,
     },
 }
 
 /// Builds a [`Mechanism`] by name, checking every reference and length as it goes.
+///
+/// ```
+/// use flapsynth::linkage::Branch;
+/// use flapsynth::{MechanismBuilder, Vec2};
+///
+/// // A four-bar: ground pivots O2 and O4, crank pin A, and B closing the loop.
+/// let mut b = MechanismBuilder::new();
+/// b.fixed("O2", Vec2::new(0.0, 0.0))?;
+/// b.fixed("O4", Vec2::new(0.0, 0.058))?;
+/// b.crank("A", "O2", 0.013, 1.0, 0.0)?;
+/// b.dyad("B", "A", 0.064, "O4", 0.031, Branch::Left)?;
+/// b.link("ground", &["O2", "O4"]).link("crank", &["O2", "A"]);
+/// b.link("coupler", &["A", "B"]).link("rocker", &["O4", "B"]);
+/// let mechanism = b.build()?;
+///
+/// let mut at = vec![Vec2::zeros(); mechanism.point_count()];
+/// // The solver's error is index-based (it is on the hot path); name it for a reader.
+/// mechanism
+///     .solve_positions(1.0, &mut at)
+///     .map_err(|e| mechanism.unassembled(&e, 1.0))?;
+/// let point = |name| at[mechanism.id(name).unwrap().0];
+/// assert!(((point("B") - point("A")).norm() - 0.064).abs() < 1e-12);
+/// assert!(((point("B") - point("O4")).norm() - 0.031).abs() < 1e-12);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug, Default)]
 pub struct MechanismBuilder {
     names: Vec<String>,
@@ -526,6 +604,7 @@ pub struct MechanismBuilder {
 }
 
 impl MechanismBuilder {
+    /// An empty mechanism.
     pub fn new() -> Self {
         Self::default()
     }
@@ -574,12 +653,15 @@ impl MechanismBuilder {
         }
     }
 
+    /// A ground point at `at` (m).
     pub fn fixed(&mut self, name: &str, at: Vec2) -> Result<PointId, DefinitionError> {
         Self::finite(name, "x", at.x)?;
         Self::finite(name, "y", at.y)?;
         self.push(name, Placement::Fixed(at))
     }
 
+    /// A crank pin at `radius` (m) from the ground point `pivot`, at `ratio` times the crank
+    /// angle plus `phase` (rad).
     pub fn crank(
         &mut self,
         name: &str,
@@ -603,6 +685,8 @@ impl MechanismBuilder {
         )
     }
 
+    /// A dyad point at `first_length` from `first` and `second_length` from `second` (m), on
+    /// the `branch` side of `first -> second`.
     pub fn dyad(
         &mut self,
         name: &str,
@@ -628,6 +712,8 @@ impl MechanismBuilder {
         )
     }
 
+    /// A point of the link through `origin` and `toward`: `along` that line and `across` to
+    /// its left (m).
     pub fn rigid(
         &mut self,
         name: &str,

@@ -16,6 +16,7 @@ pub struct Mobility {
 }
 
 impl Mobility {
+    /// Gruebler-Kutzbach count: 3 (n - 1) - 2 j1 - j2.
     pub fn degrees_of_freedom(&self) -> i64 {
         3 * (self.links as i64 - 1) - 2 * self.full_joints as i64 - self.half_joints as i64
     }

@@ -26,7 +26,9 @@ pub const REACHED: f64 = 1e-3;
 pub struct Comparison {
     /// The problem as given (its own optimiser and seed are not used).
     pub problem: Problem,
+    /// The problem's objective, which every run optimises.
     pub objective: Objective,
+    /// The seeds every optimiser is run with, in order.
     pub seeds: Vec<u64>,
     /// One entry per optimiser, in the order given.
     pub optimizers: Vec<OptimizerRuns>,
@@ -35,12 +37,14 @@ pub struct Comparison {
 /// One optimiser's runs, one per seed, and their summary.
 #[derive(Debug, Clone)]
 pub struct OptimizerRuns {
+    /// The optimiser and its settings.
     pub spec: OptimizerSpec,
     /// Name in tables and legends: the optimiser's kind, numbered when the same kind is
     /// compared more than once.
     pub label: String,
     /// In the order of [`Comparison::seeds`].
     pub runs: Vec<RunRecord>,
+    /// The runs in figures.
     pub summary: Summary,
 }
 
@@ -49,13 +53,17 @@ pub struct OptimizerRuns {
 pub struct RunRecord {
     /// The optimiser's kind (`particle_swarm`, `gpso`, ...).
     pub optimizer: &'static str,
+    /// The seed the run followed.
     pub seed: u64,
     /// Objective of the reported design, file units.
     pub objective: f64,
+    /// Whether the reported design satisfies every constraint.
     pub feasible: bool,
+    /// Designs evaluated.
     pub evaluations: usize,
     /// (evaluations, best feasible objective) at each improvement.
     pub feasible_progress: Vec<(usize, f64)>,
+    /// Wall time of the search.
     pub wall_time: Duration,
 }
 
@@ -64,35 +72,48 @@ pub struct RunRecord {
 /// feasible.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Summary {
+    /// Runs made.
     pub runs: usize,
+    /// Runs whose reported design is feasible.
     pub feasible_runs: usize,
-    /// Best, median and worst final objective, in the objective's sense.
+    /// The best final objective, in the objective's sense.
     pub best: Option<f64>,
     /// The middle value; the mean of the two middle ones for an even count.
     pub median: Option<f64>,
+    /// The worst final objective.
     pub worst: Option<f64>,
     /// Index into the runs of the median run: of the feasible runs whose final objective is
     /// within [`TIE`] of the median, the middle one by how soon it reached its final
     /// objective (see [`RunRecord::reached`]).
     pub median_run: Option<usize>,
+    /// Mean evaluations per run, over every run.
     pub mean_evaluations: f64,
+    /// Mean wall time per run, over every run.
     pub mean_wall_time: Duration,
 }
 
 /// Why a comparison cannot be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum CompareError {
+    /// The problem has no `[optimize]` section.
     #[error("the problem has no [optimize] section: there is nothing to search")]
     NoSearch,
+    /// No optimiser is given.
     #[error("no optimiser to compare")]
     NoOptimizers,
+    /// No seed is given.
     #[error("no seed to run")]
     NoSeeds,
+    /// An optimiser's settings would evaluate nothing.
     #[error("optimiser {optimizer}: {message}")]
     Optimizer {
+        /// The optimiser's kind.
         optimizer: &'static str,
+        /// What is wrong with its settings.
         message: String,
     },
+    /// A run's study failed.
     #[error(transparent)]
     Study(#[from] StudyError),
 }

@@ -16,7 +16,9 @@ use std::rc::Rc;
 
 /// Shared state of one search: the merit function and the history all runs append to.
 pub struct Search<'a> {
+    /// The merit every run minimises.
     pub merit: Merit<'a>,
+    /// Every iteration of every run so far.
     pub history: Rc<RefCell<Vec<HistoryPoint>>>,
     runs: usize,
 }
@@ -31,6 +33,7 @@ pub const POLISH_ITERATIONS: u64 = 300;
 const POLISH_RESTARTS: usize = 2;
 
 impl<'a> Search<'a> {
+    /// A search of `merit`, with no runs yet.
     pub fn new(merit: Merit<'a>) -> Self {
         Search {
             merit,
@@ -39,6 +42,7 @@ impl<'a> Search<'a> {
         }
     }
 
+    /// Optimiser runs made so far.
     pub fn runs(&self) -> usize {
         self.runs
     }

@@ -78,41 +78,75 @@ pub enum Crossover {
     Arithmetic,
     /// BLX-alpha: each coordinate uniform on the parents' interval widened by `alpha` times
     /// its length on both sides, clipped to the box.
-    Blend { alpha: f64 },
+    Blend {
+        /// How far the interval is widened on each side, as a fraction of its length.
+        alpha: f64,
+    },
     /// Each coordinate taken from either parent with probability 1/2.
     Uniform,
 }
 
 /// Why GPSO cannot be set up or run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum GpsoError {
+    /// The box's two corners have different numbers of coordinates.
     #[error("GPSO bounds: the lower corner has {lower} coordinates, the upper corner {upper}")]
-    BoundsLength { lower: usize, upper: usize },
+    BoundsLength {
+        /// Coordinates of the lower corner.
+        lower: usize,
+        /// Coordinates of the upper corner.
+        upper: usize,
+    },
+    /// The box has no coordinates.
     #[error("GPSO bounds: the box has no dimension")]
     NoDimension,
+    /// A coordinate's bounds are not finite or are reversed.
     #[error(
         "GPSO bounds: coordinate {index} has lower {lower} and upper {upper}; both must be \
          finite with lower <= upper"
     )]
     BoundsOrder {
+        /// The coordinate.
         index: usize,
+        /// Its lower bound.
         lower: f64,
+        /// Its upper bound.
         upper: f64,
     },
+    /// A swarm of fewer than two particles.
     #[error("GPSO swarm size {0}: at least 2 particles are needed")]
     SwarmSize(usize),
+    /// A setting outside its range.
     #[error("GPSO {name} = {value}: {expected}")]
     Setting {
+        /// The setting, in words.
         name: &'static str,
+        /// The value given.
         value: f64,
+        /// What it must be.
         expected: &'static str,
     },
+    /// More elite particles than particles.
     #[error("GPSO elite count {elite} exceeds the swarm size {swarm}")]
-    Elite { elite: usize, swarm: usize },
+    Elite {
+        /// The elite count given.
+        elite: usize,
+        /// The swarm size.
+        swarm: usize,
+    },
+    /// An initial population of the wrong size.
     #[error("GPSO initial population has {given} particles, the swarm has {expected}")]
-    PopulationSize { given: usize, expected: usize },
+    PopulationSize {
+        /// Particles given.
+        given: usize,
+        /// The swarm size.
+        expected: usize,
+    },
+    /// An initial particle outside the box (its index).
     #[error("GPSO initial particle {0} does not lie in the bounds")]
     PopulationOutside(usize),
+    /// An iteration before the swarm was initialised.
     #[error("GPSO iterated before its swarm was initialised")]
     NotInitialised,
 }

@@ -11,6 +11,7 @@ use std::rc::Rc;
 pub struct HistoryPoint {
     /// Which run (start) of the optimiser.
     pub run: usize,
+    /// The run's iteration.
     pub iteration: u64,
     /// Evaluations made by the whole search so far.
     pub evaluations: usize,
@@ -20,8 +21,11 @@ pub struct HistoryPoint {
 
 /// Observer that appends a [`HistoryPoint`] per iteration to a shared list.
 pub struct HistoryObserver {
+    /// The run it observes.
     pub run: usize,
+    /// The search's evaluation count, shared with the merit.
     pub evaluations: Rc<Cell<usize>>,
+    /// The list it appends to.
     pub history: Rc<RefCell<Vec<HistoryPoint>>>,
 }
 

@@ -11,7 +11,7 @@ use nalgebra::{DMatrix, DVector};
 
 /// Unit-box distance under which a variable is put onto its bound.
 const SNAP: f64 = 1e-4;
-/// Margins (deg, mm or ratio) this close to zero are taken as active.
+/// Margins (each in its own unit: deg, mm, ratio, N or a fraction) this close to zero are taken as active.
 const NEAR_ACTIVE: f64 = 1e-3;
 /// Objective terms this close to the extreme one count as tied (a minimax optimum).
 const TIE: f64 = 1e-5;

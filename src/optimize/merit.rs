@@ -10,8 +10,9 @@ use argmin::core::{CostFunction, Error};
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 
-/// Penalty weight per unit of violation (deg, mm or ratio). Larger than any Lagrange
-/// multiplier of these problems, so the penalised minimum is the constrained one.
+/// Penalty weight per unit of violation, each violation in its constraint's own unit (deg,
+/// mm, ratio, N or a fraction), summed across units. Larger than any Lagrange multiplier of
+/// these problems, so the penalised minimum is the constrained one.
 pub const PENALTY: f64 = 1e3;
 /// Added to the merit of a design that cannot be assembled over the whole turn.
 pub const UNASSEMBLED: f64 = 1e7;
@@ -21,16 +22,20 @@ pub const UNASSEMBLED: f64 = 1e7;
 pub struct Trial {
     /// Position in the unit box.
     pub unit: Vec<f64>,
+    /// The penalised objective there.
     pub merit: f64,
     /// Objective value, `None` if the design could not be evaluated.
     pub objective: Option<f64>,
+    /// Whether the design satisfies every constraint.
     pub feasible: bool,
 }
 
 /// Everything the search has seen.
 #[derive(Debug, Default)]
 pub struct Record {
+    /// The trial of lowest merit.
     pub best_merit: Option<Trial>,
+    /// The feasible trial of best objective.
     pub best_feasible: Option<Trial>,
     /// (evaluations so far, best feasible objective) at each improvement.
     pub feasible_progress: Vec<(usize, f64)>,
@@ -38,10 +43,15 @@ pub struct Record {
 
 /// The penalised objective over the unit box.
 pub struct Merit<'a> {
+    /// The problem whose designs are evaluated.
     pub problem: &'a Problem,
+    /// The design space.
     pub space: &'a SearchSpace,
+    /// What is optimised.
     pub objective: Objective,
+    /// Evaluations made so far, shared with the history observers.
     pub evaluations: Rc<Cell<usize>>,
+    /// Everything seen so far.
     pub record: RefCell<Record>,
     /// Told of the search's progress every [`PROGRESS_EVERY`] evaluations and at each new
     /// best feasible design.
@@ -53,6 +63,7 @@ pub struct Merit<'a> {
 /// How far a search has come.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Progress {
+    /// Evaluations made so far.
     pub evaluations: usize,
     /// The best feasible objective so far (file units), if any design was feasible.
     pub best_feasible: Option<f64>,
@@ -62,6 +73,7 @@ pub struct Progress {
 pub const PROGRESS_EVERY: usize = 50;
 
 impl<'a> Merit<'a> {
+    /// The merit of `objective` over `space` for `problem`, reporting no progress.
     pub fn new(problem: &'a Problem, space: &'a SearchSpace, objective: Objective) -> Self {
         Merit {
             problem,

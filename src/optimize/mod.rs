@@ -26,15 +26,19 @@ use space::SearchSpace;
 use std::borrow::Cow;
 use std::time::{Duration, Instant};
 
-/// Margins within this distance of zero (in their own unit: deg, mm or ratio) are reported
+/// Margins within this distance of zero (in their own unit: deg, mm, ratio, N or a fraction) are reported
 /// as active.
 pub const ACTIVE_TOLERANCE: f64 = 1e-4;
 
 /// A problem analysed, and optimised when it asks for it.
 #[derive(Debug, Clone)]
 pub struct Study {
+    /// The problem as studied (with the synthesised four-bar, when it has a `[synthesis]`
+    /// section).
     pub problem: Problem,
+    /// The nominal design's evaluation.
     pub nominal: Evaluation,
+    /// The design search, when the problem has an `optimize` section.
     pub search: Option<SearchResult>,
     /// The reported design's loads at the problem's sweep of operating points.
     pub sweep: Vec<crate::evaluate::sweep::SweepPoint>,
@@ -129,15 +133,25 @@ fn synthesised(
 /// What the design search found.
 #[derive(Debug, Clone)]
 pub struct SearchResult {
+    /// The reported design's evaluation, with every traced path's shape.
     pub best: Evaluation,
+    /// The reported design's objective, in its unit.
     pub objective: f64,
+    /// Whether the reported design satisfies every constraint.
     pub feasible: bool,
+    /// The reported design's variables, in the problem's order.
     pub variables: Vec<VariableValue>,
+    /// The optimiser's kind, as written in files.
     pub optimizer: String,
+    /// The seed every stochastic choice followed.
     pub seed: u64,
+    /// Optimiser runs made, the polishing Nelder-Mead runs included.
     pub runs: usize,
+    /// Designs evaluated.
     pub evaluations: usize,
+    /// Wall time of the whole search.
     pub wall_time: Duration,
+    /// Every iteration of every run.
     pub history: Vec<HistoryPoint>,
     /// (evaluations, best feasible objective) at each improvement.
     pub feasible_progress: Vec<(usize, f64)>,
@@ -146,9 +160,13 @@ pub struct SearchResult {
 /// A design variable's value at the optimum, in file units.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct VariableValue {
+    /// The variable's name (a mechanism key, or the frequency).
     pub name: String,
+    /// Its value, in the key's unit.
     pub value: f64,
+    /// Its lower bound, in the key's unit.
     pub min: f64,
+    /// Its upper bound, in the key's unit.
     pub max: f64,
     /// "lower", "upper" or none.
     pub at_bound: Option<&'static str>,
@@ -167,11 +185,15 @@ impl SearchResult {
 
 /// Why a study cannot be run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum StudyError {
+    /// The nominal design cannot be evaluated.
     #[error("nominal design: {0}")]
     Nominal(EvaluationError),
+    /// The reported design cannot be evaluated at one of the sweep's operating points.
     #[error("sweep: {0}")]
     Sweep(EvaluationError),
+    /// The `[synthesis]` section gives no four-bar.
     #[error("synthesis: {0}")]
     Synthesis(SynthesisError),
 }
@@ -179,6 +201,33 @@ pub enum StudyError {
 impl Study {
     /// Analyse the nominal design (first synthesised, when the problem has a `[synthesis]`
     /// section) and, when the problem has an `optimize` section, search from it.
+    ///
+    /// ```
+    /// use flapsynth::{Problem, Study};
+    ///
+    /// let text = r#"
+    /// name = "sketch"
+    /// [mechanism]
+    /// kind = "four_bar"
+    /// crank_mm = 13
+    /// coupler_mm = 64
+    /// rocker_mm = 31
+    /// ground_mm = 58
+    /// ground_angle_deg = 90
+    /// circuit = "crossed"
+    ///
+    /// [[constraints]]
+    /// kind = "transmission_angle"
+    /// min_deg = 40
+    /// max_deg = 140
+    /// "#;
+    /// let study = Study::run(&Problem::parse(text, "sketch.toml")?)?;
+    /// let least = study.nominal.figures().shown("transmission_angle_min").unwrap();
+    /// let margin = &study.nominal.margins[0];
+    /// assert_eq!(margin.name, "transmission_angle_min");
+    /// assert!((margin.margin - (least - 40.0)).abs() < 1e-12 && margin.satisfied);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn run(problem: &Problem) -> Result<Study, StudyError> {
         Study::run_with_progress(problem, None)
     }

@@ -6,16 +6,19 @@ use crate::problem::{AnalysisSettings, MechanismSpec, Variable, FREQUENCY_VARIAB
 /// Design variables and their bounds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SearchSpace {
+    /// The variables, in the order of the unit box's coordinates.
     pub variables: Vec<Variable>,
 }
 
 impl SearchSpace {
+    /// The space of `variables`.
     pub fn new(variables: &[Variable]) -> Self {
         SearchSpace {
             variables: variables.to_vec(),
         }
     }
 
+    /// The number of variables.
     pub fn dimension(&self) -> usize {
         self.variables.len()
     }
@@ -44,6 +47,7 @@ impl SearchSpace {
             .collect()
     }
 
+    /// A unit-box point moved into the box, coordinate by coordinate.
     pub fn clamp(&self, unit: &[f64]) -> Vec<f64> {
         unit.iter().map(|u| u.clamp(0.0, 1.0)).collect()
     }

@@ -17,7 +17,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PlanformKind {
+    /// Constant chord from root to tip.
     Rectangular,
+    /// Elliptic chord distribution, largest at the root.
     Elliptic,
     /// The bat wing's membrane outline (its chord along the span at mid-downstroke).
     Membrane,
@@ -27,7 +29,9 @@ pub enum PlanformKind {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MassKind {
+    /// Equal mass per unit span (a spar-dominated wing).
     Uniform,
+    /// Mass per unit span proportional to the chord (a membrane of uniform areal density).
     Chord,
 }
 
@@ -35,6 +39,7 @@ pub enum MassKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WingSpec {
+    /// The wing's outline.
     pub planform: PlanformKind,
     /// Root to tip, mm (the membrane planform takes the outline's own length when omitted; a
     /// folding wing's is always its links').
@@ -52,6 +57,7 @@ pub struct WingSpec {
     /// Mass of one wing, g.
     #[serde(default)]
     pub mass_g: f64,
+    /// How the mass is spread along the span; default uniform.
     #[serde(default = "default_mass_kind")]
     pub mass_distribution: MassKind,
     /// Pitch (twist) axis, fraction of the chord from the leading edge.
@@ -60,8 +66,11 @@ pub struct WingSpec {
     /// Passive pitch law (seed 003, section 7.3.1): tip twist offset, amplitude and phase.
     #[serde(default)]
     pub pitch_offset_deg: f64,
+    /// Amplitude of the tip twist, deg; default 0.
     #[serde(default)]
     pub pitch_amplitude_deg: f64,
+    /// Phase of the tip twist against the flap's fundamental harmonic, deg; default 90 (leading
+    /// edge up while the wing rises).
     #[serde(default = "default_pitch_phase")]
     pub pitch_phase_deg: f64,
 }
@@ -83,35 +92,43 @@ pub struct FlightSpec {
     /// Flight speed, m/s (0: hover).
     #[serde(default)]
     pub speed_m_s: f64,
+    /// Air density, kg/m^3; default 1.225.
     #[serde(default = "default_density")]
     pub density_kg_m3: f64,
     /// Body (stroke-plane normal) angle above the flight path, deg.
     #[serde(default)]
     pub angle_of_attack_deg: f64,
+    /// The lift and drag coefficient model; default `dickinson`.
     #[serde(default = "default_model")]
     pub coefficients: CoefficientModel,
+    /// Blade-element strips along the span (1..100000); default 50.
     #[serde(default = "default_strips")]
     pub strips: usize,
     /// Wings driven by the crank (a mirrored pair: 2).
     #[serde(default = "default_wings")]
     pub wings: usize,
+    /// Whether the translational (quasi-steady lift and drag) term counts; default true.
     #[serde(default = "default_true")]
     pub translational: bool,
+    /// Whether the rotational term (circulation from the pitch rate) counts; default true.
     #[serde(default = "default_true")]
     pub rotational: bool,
+    /// Whether the added-mass term counts; default true.
     #[serde(default = "default_true")]
     pub added_mass: bool,
+    /// Whether the wings' inertia enters the crank torque; default true.
     #[serde(default = "default_true")]
     pub inertia: bool,
+    /// Whether the wings' weight enters the crank torque; default true.
     #[serde(default = "default_true")]
     pub gravity: bool,
     /// Motor turns per crank turn.
     #[serde(default = "default_gear")]
     pub gear_ratio: f64,
-    /// Flying mass, g (its weight is what a `lift` constraint asks for).
+    /// Flying mass, g (its weight is what a `lift_supports_weight` constraint asks for).
     #[serde(default)]
     pub body_mass_g: f64,
-    /// Body drag at the flight speed, N (what a `thrust` constraint asks for).
+    /// Body drag at the flight speed, N (what a `thrust_overcomes_drag` constraint asks for).
     #[serde(default)]
     pub body_drag_n: f64,
 }
@@ -139,7 +156,9 @@ fn default_gear() -> f64 {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SpringGoal {
+    /// The largest |crank torque| over the turn.
     PeakTorque,
+    /// The mean positive crank power over the turn (no storage at the drive).
     MeanPositivePower,
 }
 
@@ -147,11 +166,16 @@ pub enum SpringGoal {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SpringSpec {
+    /// What the spring is sized to minimise.
     pub minimize: SpringGoal,
+    /// Least stiffness, N m/rad; default 0.
     #[serde(default)]
     pub stiffness_min_nm_per_rad: f64,
+    /// Greatest stiffness, N m/rad.
     pub stiffness_max_nm_per_rad: f64,
+    /// Least rest angle (the flap angle at which the spring exerts no moment), deg.
     pub rest_min_deg: f64,
+    /// Greatest rest angle, deg.
     pub rest_max_deg: f64,
 }
 
@@ -160,10 +184,13 @@ pub struct SpringSpec {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SweepSpec {
+    /// Flight speeds, m/s (each zero or positive); default none.
     #[serde(default)]
     pub speed_m_s: Vec<f64>,
+    /// Body angles above the flight path, deg; default none.
     #[serde(default)]
     pub angle_of_attack_deg: Vec<f64>,
+    /// Crank frequencies, Hz (each positive); default none.
     #[serde(default)]
     pub frequency_hz: Vec<f64>,
 }
@@ -191,20 +218,29 @@ impl SweepSpec {
 /// The load model in SI, ready for an evaluation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadSpec {
+    /// One wing: planform, mass and pitch law.
     pub wing: Wing,
     /// The membrane planform is taken from the mechanism at evaluation.
     pub membrane: bool,
+    /// The air and the flight condition.
     pub flow: Flow,
+    /// The lift and drag coefficient model.
     pub model: CoefficientModel,
+    /// Blade-element strips along the span.
     pub strips: usize,
+    /// Wings driven by the crank.
     pub wings: usize,
+    /// Which aerodynamic terms are summed.
     pub aero_terms: AeroTerms,
+    /// Which loads enter the crank torque.
     pub drive_terms: DriveTerms,
+    /// Motor turns per crank turn.
     pub gear_ratio: f64,
     /// N.
     pub weight: f64,
     /// N.
     pub body_drag: f64,
+    /// The spring's bounds and what it minimises, when one is sized.
     pub spring: Option<(SpringBounds, SpringObjective)>,
 }
 

@@ -17,7 +17,9 @@ pub fn line_of(text: &str, offset: usize) -> usize {
 /// One step of a field path.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Step {
+    /// A table key (`constraints`, `min_deg`).
     Key(String),
+    /// A 0-based array index (`[2]`).
     Index(usize),
 }
 

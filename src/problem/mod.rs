@@ -187,7 +187,36 @@ impl Problem {
         Ok((problem, text))
     }
 
-    /// Parse and validate problem-file text; `file` names it in errors.
+    /// Parse and validate problem-file text; `file` names it in errors, which give the field
+    /// and the line of the value.
+    ///
+    /// ```
+    /// use flapsynth::Problem;
+    ///
+    /// let text = r#"
+    /// name = "sketch"
+    /// [mechanism]
+    /// kind = "four_bar"
+    /// crank_mm = 13
+    /// coupler_mm = 64
+    /// rocker_mm = 31
+    /// ground_mm = 58
+    /// ground_angle_deg = 90
+    /// circuit = "crossed"
+    ///
+    /// [[constraints]]
+    /// kind = "transmission_angle"
+    /// min_deg = 40
+    /// max_deg = 140
+    /// "#;
+    /// let problem = Problem::parse(text, "sketch.toml")?;
+    /// assert_eq!(problem.name, "sketch");
+    ///
+    /// let bad = text.replace("crank_mm = 13", "crank_mm = -13");
+    /// let error = Problem::parse(&bad, "sketch.toml").unwrap_err();
+    /// assert!(error.to_string().starts_with("sketch.toml:5: mechanism.crank_mm:"), "{error}");
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn parse(text: &str, file: &str) -> Result<Problem, ProblemError> {
         let raw: ProblemFile = toml::from_str(text).map_err(|e| {
             let (field, line) = match e.span() {

@@ -11,9 +11,13 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OptimizeSpec {
+    /// What the search maximises or minimises.
     pub objective: Objective,
+    /// The design variables and their bounds (at least one).
     pub variables: Vec<Variable>,
+    /// The optimiser and its settings.
     pub optimizer: OptimizerSpec,
+    /// Seed that every stochastic choice follows; default 0.
     #[serde(default)]
     pub seed: u64,
 }
@@ -35,6 +39,7 @@ pub enum Objective {
 }
 
 impl Objective {
+    /// Whether the objective is maximised (else minimised).
     pub fn maximizes(self) -> bool {
         matches!(
             self,
@@ -82,6 +87,7 @@ impl Objective {
         }
     }
 
+    /// The objective in words, with its unit, for reports.
     pub fn describe(self) -> &'static str {
         match self {
             Objective::MaximizeFlapRange => "maximise the flap range (deg)",
@@ -106,8 +112,11 @@ pub const FREQUENCY_VARIABLE: &str = "frequency_hz";
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Variable {
+    /// The mechanism key, or `frequency_hz` for the crank frequency.
     pub name: String,
+    /// Lower bound, in the key's unit.
     pub min: f64,
+    /// Upper bound, in the key's unit; not below `min`.
     pub max: f64,
 }
 
@@ -118,38 +127,51 @@ pub enum OptimizerSpec {
     /// Every point of an equally spaced grid (the seed's own method), best one polished by
     /// Nelder-Mead when `polish`.
     Grid {
+        /// Grid values per variable, bounds included (at least 2); default 21.
         #[serde(default = "default_grid_points")]
         points_per_variable: usize,
+        /// Whether the best grid point is polished; default true.
         #[serde(default = "default_true")]
         polish: bool,
     },
-    /// Nelder-Mead from `starts` seeded random points.
+    /// Nelder-Mead from `starts` points: the nominal design when it lies inside the bounds,
+    /// then seeded random ones.
     NelderMead {
+        /// Starts (at least 1); default 12.
         #[serde(default = "default_starts")]
         starts: usize,
+        /// Iterations per start and per restart (at least 1); default 300.
         #[serde(default = "default_nm_iterations")]
         max_iterations: u64,
     },
     /// Particle swarm, best particle polished by Nelder-Mead when `polish`.
     ParticleSwarm {
+        /// Particles in the swarm (at least 2); default 40.
         #[serde(default = "default_particles")]
         particles: usize,
+        /// Iterations of each run (at least 1); default 150.
         #[serde(default = "default_pso_iterations")]
         iterations: u64,
+        /// Runs, seeded `seed`, `seed + 1`, ... (at least 1); default 1.
         #[serde(default = "default_one")]
         starts: usize,
+        /// Whether each run's best particle is polished; default true.
         #[serde(default = "default_true")]
         polish: bool,
     },
     /// The hybrid genetic-algorithm / particle swarm (GPSO, adaptive inertia and mutation),
     /// best particle polished by Nelder-Mead when `polish`.
     Gpso {
+        /// Particles in the swarm (at least 2); default 40.
         #[serde(default = "default_particles")]
         particles: usize,
+        /// Iterations of each run (at least 1); default 150.
         #[serde(default = "default_pso_iterations")]
         iterations: u64,
+        /// Runs, seeded `seed`, `seed + 1`, ... (at least 1); default 1.
         #[serde(default = "default_one")]
         starts: usize,
+        /// Whether each run's best particle is polished; default true.
         #[serde(default = "default_true")]
         polish: bool,
     },
@@ -178,6 +200,7 @@ fn default_pso_iterations() -> u64 {
 }
 
 impl OptimizerSpec {
+    /// The optimiser's kind, as written in files.
     pub fn name(&self) -> &'static str {
         match self {
             OptimizerSpec::Grid { .. } => "grid",

@@ -20,6 +20,7 @@ use serde::Deserialize;
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SynthesisFile {
+    /// What is synthesised (`function_generation`).
     pub kind: SynthesisKind,
     /// Ground length O2 -> O4 of the synthesised four-bar, mm.
     pub ground_mm: f64,
@@ -45,7 +46,9 @@ pub enum SynthesisKind {
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LengthRange {
+    /// Shortest allowed length, mm (positive).
     pub min: f64,
+    /// Longest allowed length, mm (not below `min`).
     pub max: f64,
 }
 
@@ -53,7 +56,9 @@ pub struct LengthRange {
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PairFile {
+    /// Crank angle, deg.
     pub crank_deg: f64,
+    /// Rocker angle wanted at that crank angle, deg.
     pub rocker_deg: f64,
 }
 
@@ -62,15 +67,20 @@ pub struct PairFile {
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SineTargetFile {
+    /// Mean rocker angle, deg.
     pub mean_deg: f64,
     /// Half the peak-to-peak swing.
     pub amplitude_deg: f64,
+    /// Phase added to the crank angle, deg; default 0.
     #[serde(default)]
     pub phase_deg: f64,
+    /// First crank angle of the range, deg; default 0.
     #[serde(default)]
     pub from_deg: f64,
+    /// Last crank angle of the range, deg (above `from_deg`); default 360.
     #[serde(default = "full_turn")]
     pub to_deg: f64,
+    /// Number of precision pairs sampled (3..10000).
     pub points: usize,
 }
 
@@ -87,6 +97,7 @@ pub struct SynthesisSpec {
     pub crank: Option<Interval>,
     /// Rocker length range, m.
     pub rocker: Option<Interval>,
+    /// The rocker motion wanted.
     pub wanted: WantedMotion,
 }
 
@@ -102,10 +113,15 @@ pub enum WantedMotion {
 /// `rocker = mean + amplitude sin(crank + phase)` over crank angles `from` to `to`, radians.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SineTarget {
+    /// Mean rocker angle, rad.
     pub mean: f64,
+    /// Half the peak-to-peak swing, rad.
     pub amplitude: f64,
+    /// Phase added to the crank angle, rad.
     pub phase: f64,
+    /// First crank angle of the range, rad.
     pub from: f64,
+    /// Last crank angle of the range, rad.
     pub to: f64,
     /// Number of precision pairs.
     pub count: usize,

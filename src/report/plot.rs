@@ -818,12 +818,15 @@ where
 
 /// What the convergence plot shows: all in objective units (deg), the sign of the objective.
 pub struct Convergence<'a> {
+    /// Plot title.
     pub title: &'a str,
+    /// Y-axis label, with unit.
     pub objective_label: &'a str,
     /// (evaluations, best feasible objective) at each improvement.
     pub feasible_progress: &'a [(usize, f64)],
     /// Per run: (evaluations, best objective-equivalent merit) over its iterations.
     pub runs: Vec<Run>,
+    /// Evaluations spent in total (the x-axis extent).
     pub evaluations: usize,
     /// The reported optimum.
     pub optimum: f64,

@@ -22,12 +22,10 @@
 //! actual rocker angle, from the project's solver on the circuit that matches the first pair,
 //! minus the desired function.
 
+use crate::convex::{Inequalities, Program, Refused};
 use crate::linkage::fourbar::{Circuit, FourBar, FourBarMechanism};
 use crate::linkage::{angle_of, Vec2};
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
-};
+use clarabel::solver::SolverStatus;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use std::f64::consts::{PI, TAU};
 use thiserror::Error;
@@ -36,23 +34,29 @@ use thiserror::Error;
 /// ground line O2 -> O4.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PrecisionPoint {
+    /// Crank angle `phi`, radians.
     pub input: f64,
+    /// Rocker angle `psi` wanted at `phi`, radians.
     pub output: f64,
 }
 
 /// A closed interval; either end may be infinite.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Interval {
+    /// Lower end.
     pub min: f64,
+    /// Upper end.
     pub max: f64,
 }
 
 impl Interval {
+    /// The whole real line.
     pub const ALL: Interval = Interval {
         min: f64::NEG_INFINITY,
         max: f64::INFINITY,
     };
 
+    /// The interval from `min` to `max`.
     pub fn new(min: f64, max: f64) -> Self {
         Interval { min, max }
     }
@@ -61,12 +65,16 @@ impl Interval {
 /// Box bounds on the Freudenstein coefficients.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CoefficientBounds {
+    /// Bounds on `K1 = d / a`.
     pub k1: Interval,
+    /// Bounds on `K2 = d / c`.
     pub k2: Interval,
+    /// Bounds on `K3 = (a^2 - b^2 + c^2 + d^2) / (2 a c)`.
     pub k3: Interval,
 }
 
 impl CoefficientBounds {
+    /// No bound on any coefficient.
     pub const UNBOUNDED: CoefficientBounds = CoefficientBounds {
         k1: Interval::ALL,
         k2: Interval::ALL,
@@ -92,35 +100,54 @@ impl CoefficientBounds {
 
 /// Why a function generator cannot be synthesised.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum SynthesisError {
+    /// Fewer than three precision points.
     #[error("at least three precision points are needed, got {0}")]
     TooFewPoints(usize),
+    /// The precision point of the index given is not finite.
     #[error("precision point {0} is not finite")]
     NotFinite(usize),
+    /// A coefficient's bounds are empty or not numbers.
     #[error("bounds on {coefficient}: [{min}, {max}] is empty or not a number")]
     InvalidBounds {
+        /// The coefficient: K1, K2 or K3.
         coefficient: &'static str,
+        /// The lower bound given.
         min: f64,
+        /// The upper bound given.
         max: f64,
     },
+    /// The solver did not solve the least-squares program; its status.
     #[error("Freudenstein least-squares program not solved (solver status {0})")]
     Solver(SolverStatus),
+    /// The solver refused the program's settings or data.
     #[error("Freudenstein least-squares program could not be set up: {0}")]
-    Setup(String),
+    Setup(#[from] Refused),
+    /// The ground length, m, is not positive and finite.
     #[error("ground length {0} m must be positive and finite")]
     InvalidGround(f64),
+    /// A coefficient gives no positive, finite crank or rocker length.
     #[error("{coefficient} = {value} gives no positive {link} length (it must be > 0)")]
     NonPositiveLength {
+        /// The coefficient: K1 or K2.
         coefficient: &'static str,
+        /// The link whose length it gives: the crank or the rocker.
         link: &'static str,
+        /// The coefficient's value.
         value: f64,
     },
+    /// The coefficients give a coupler length squared, m^2, that is not positive and finite.
     #[error("the coefficients give a coupler length squared of {0} m^2: no such four-bar")]
     ImaginaryCoupler(f64),
+    /// The synthesised four-bar is not a valid linkage.
     #[error("the synthesised four-bar is not a valid linkage: {0}")]
     Linkage(#[from] crate::linkage::DefinitionError),
+    /// The four-bar assembles on neither circuit at the first precision point's crank angle
+    /// (rad).
     #[error("the synthesised four-bar cannot be assembled at the first precision point (crank angle {0} rad)")]
     NotAssembled(f64),
+    /// The structural-error range is not finite or has fewer than two samples.
     #[error("structural error needs a finite input range and at least two samples")]
     InvalidRange,
 }
@@ -136,6 +163,7 @@ pub struct FreudensteinFit {
     pub residuals: Vec<f64>,
     /// Which coefficients sit on a bound (lower or upper).
     pub active: [bool; 3],
+    /// The solver's status: `Solved` or `AlmostSolved`.
     pub status: SolverStatus,
 }
 
@@ -149,9 +177,13 @@ impl FreudensteinFit {
 /// Link lengths of a four-bar, metres.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Lengths {
+    /// Crank O2 -> A, `a`.
     pub crank: f64,
+    /// Coupler A -> B, `b`.
     pub coupler: f64,
+    /// Rocker O4 -> B, `c`.
     pub rocker: f64,
+    /// Ground O2 -> O4, `d`.
     pub ground: f64,
 }
 
@@ -218,7 +250,12 @@ pub fn fit(
     }
     let box_ = bounds.as_array();
     for (i, b) in box_.iter().enumerate() {
-        if b.min.is_nan() || b.max.is_nan() || b.min > b.max || b.min == f64::INFINITY {
+        if b.min.is_nan()
+            || b.max.is_nan()
+            || b.min > b.max
+            || b.min == f64::INFINITY
+            || b.max == f64::NEG_INFINITY
+        {
             return Err(SynthesisError::InvalidBounds {
                 coefficient: NAMES[i],
                 min: b.min,
@@ -239,54 +276,34 @@ pub fn fit(
     // minimise |M K - y|^2 / 2 = K'(M'M)K / 2 - (M'y)'K + const.
     let normal = m.transpose() * &m;
     let linear = m.transpose() * &y;
-    let (mut pi, mut pj, mut pv) = (Vec::new(), Vec::new(), Vec::new());
+    let mut quadratic = Vec::new();
     for c in 0..3 {
         for r in 0..=c {
-            pi.push(r);
-            pj.push(c);
-            pv.push(normal[(r, c)]);
+            quadratic.push((r, c, normal[(r, c)]));
         }
     }
-    let p = CscMatrix::new_from_triplets(3, 3, pi, pj, pv);
-    let q: Vec<f64> = linear.iter().map(|v| -v).collect();
-    let (mut ai, mut aj, mut av, mut b) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut constraints = Inequalities::default();
     for (j, bound) in box_.iter().enumerate() {
         if bound.max.is_finite() {
-            ai.push(b.len());
-            aj.push(j);
-            av.push(1.0);
-            b.push(bound.max);
+            constraints.push(&[(j, 1.0)], bound.max);
         }
         if bound.min.is_finite() {
-            ai.push(b.len());
-            aj.push(j);
-            av.push(-1.0);
-            b.push(-bound.min);
+            constraints.push(&[(j, -1.0)], -bound.min);
         }
     }
-    let rows = b.len();
-    let a = CscMatrix::new_from_triplets(rows, 3, ai, aj, av);
-    let cones = [NonnegativeConeT(rows)];
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .tol_gap_abs(1e-12)
-        .tol_gap_rel(1e-12)
-        .tol_feas(1e-12)
-        .max_iter(500)
-        .build()
-        .map_err(|e| SynthesisError::Setup(e.to_string()))?;
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
-        .map_err(|e| SynthesisError::Setup(e.to_string()))?;
-    solver.solve();
-    let status = solver.solution.status;
-    if !matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+    let solution = Program {
+        variables: 3,
+        quadratic,
+        linear: linear.iter().map(|v| -v).collect(),
+        constraints,
+        kkt_ratio_tolerance: None,
+    }
+    .solve()?;
+    let status = solution.status;
+    if !solution.solved() {
         return Err(SynthesisError::Solver(status));
     }
-    let x = Vector3::new(
-        solver.solution.x[0],
-        solver.solution.x[1],
-        solver.solution.x[2],
-    );
+    let x = Vector3::from_column_slice(&solution.x);
     let (k, active) = polish(&m, &y, &box_, x).unwrap_or_else(|| {
         let clipped = Vector3::from_fn(|j, _| x[j].clamp(box_[j].min, box_[j].max));
         (clipped, [false; 3])
@@ -350,7 +367,9 @@ fn polish(
 /// A synthesised function generator.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Synthesis {
+    /// The fitted coefficients.
     pub fit: FreudensteinFit,
+    /// The link lengths for the ground length given.
     pub lengths: Lengths,
     /// The assembly circuit on which the rocker angle at the first precision point is nearest
     /// the one wanted.

@@ -21,6 +21,7 @@ pub struct LinkageSpec {
     /// Rigid bodies, each listing the points it carries; the ground link carries the ground
     /// points.
     pub links: Vec<LinkDefinition>,
+    /// Gear meshes between links (higher pairs).
     #[serde(default)]
     pub gears: Vec<GearDefinition>,
     /// Points whose paths the report draws and analyses; the first is the one a
