@@ -19,9 +19,11 @@
 //!   leaves the fewest crossings near it. Every small move leaves the same parity of
 //!   crossings there, so a transversal passage keeps its one crossing and a tangential touch
 //!   gets none. Once no contact is left, no orientation test that decides a crossing is
-//!   within rounding of zero. Segments meeting at a grazing angle ([`GRAZING_SINE`]) do not
-//!   cross: a path that swings back along itself (a rocker point's arc, a stretch drawn
-//!   twice) then has no crossings however its two passes interleave.
+//!   within rounding of zero. Segments meeting at a grazing angle ([`GRAZING_SINE`]), or,
+//!   where the path is a sampled smooth curve, at an angle no larger than it turns at their
+//!   ends ([`SMOOTH_TURN`]), do not cross: a path that swings
+//!   back along itself (a rocker point's arc, a stretch drawn twice) then has no crossings
+//!   however its two passes interleave and however coarsely it is sampled.
 //! - Lobes: the path is cut at a crossing whose two passages are nearest along the path (the
 //!   loop between them goes first), giving two closed sub-paths; each sub-path that still
 //!   crosses itself is cut again. A lobe is a sub-path without self-crossings; lobes of a path
@@ -203,6 +205,7 @@ pub fn analyze_path(path: &[Vec2]) -> PathShape {
         contacts.fill(false);
         found = scan(&points, &grid, tol, &mut contacts);
     }
+    found.retain(|f| resolves(&points, f.segments[0], f.segments[1]));
 
     let params = Params {
         samples: &samples,
@@ -329,6 +332,31 @@ fn proper_crossing(a: &Vec2, b: &Vec2, c: &Vec2, d: &Vec2) -> Option<(f64, f64)>
         return None;
     }
     Some((o3 / (o3 - o4), o1 / (o1 - o2)))
+}
+
+/// Where the line of a path turns by less than this (20 degrees, in radians) at both ends of
+/// each of two segments, it is read as a sampled smooth curve there, and two such segments
+/// meeting at no more than the sum of those turns do not cross: they may be chords of one
+/// curve drawn twice (see the module documentation). A swing back counts as no turn of the
+/// line.
+pub const SMOOTH_TURN: f64 = 0.35;
+
+/// Whether the sampling resolves a crossing of segments `i` and `j` of the closed path
+/// `points`. Where the path is a sampled smooth curve, chords of one curve drawn twice (a
+/// rocker point's arc on its way out and back) meet at angles up to the turning of the path's
+/// line at their ends: a meeting at no more than that turning (summed over both segments)
+/// cannot be told from a swing back along the curve, and encloses nothing.
+fn resolves(points: &[Vec2], i: usize, j: usize) -> bool {
+    let m = points.len();
+    // The angle between two segments' lines, in [0, pi / 2].
+    let angle = |u: Vec2, v: Vec2| cross(&u, &v).abs().atan2(u.dot(&v).abs());
+    let segment = |i: usize| points[succ(i, m)] - points[i];
+    let turn = |k: usize| angle(segment(pred(k, m)), segment(k));
+    let span = |i: usize| turn(i).max(turn(succ(i, m)));
+    let (a, b) = (span(i), span(j));
+    // Two segments one apart meet at exactly the sum of the turns between them when those
+    // turn the same way: the margin keeps rounding from deciding that case.
+    a.max(b) >= SMOOTH_TURN || angle(segment(i), segment(j)) > (a + b) * (1.0 + 1e-9)
 }
 
 /// The index after `k` round a cycle of `m`.
@@ -1320,6 +1348,42 @@ mod tests {
         assert!(shape.signed_area.abs() < 1e-9, "area {}", shape.signed_area);
     }
 
+    /// The same swing sampled coarsely, its fast middle in chords of several degrees: chords
+    /// of the two passes meet at angles well past the grazing angle, yet no more than the
+    /// path turns at their ends, so the samples resolve no crossing.
+    #[test]
+    fn a_coarsely_sampled_swing_back_does_not_cross_itself() {
+        let arc = |t: f64| {
+            // Swing of 95 deg, the return twice as fast as the way out.
+            let s = t + 0.5 * t.sin();
+            let angle = 47.5f64.to_radians() * s.cos();
+            Vec2::new(0.2 * angle.cos(), 0.2 * angle.sin())
+        };
+        for n in [60, 90, 360] {
+            let path = sample(n, 0.1, arc);
+            let m = path.len();
+            let turning = (0..m)
+                .map(|k| {
+                    let (u, v) = (path[k] - path[pred(k, m)], path[succ(k, m)] - path[k]);
+                    cross(&u, &v).abs().atan2(u.dot(&v))
+                })
+                .filter(|t| *t < 1.0)
+                .fold(0.0, f64::max);
+            assert!(turning.sin() > GRAZING_SINE, "n = {n}: turning {turning}");
+            let shape = analyze_path(&path);
+            assert!(
+                shape.crossings.is_empty(),
+                "n = {n}: {} crossings",
+                shape.crossings.len()
+            );
+            assert!(
+                shape.signed_area.abs() < 1e-9,
+                "n = {n}: area {}",
+                shape.signed_area
+            );
+        }
+    }
+
     #[test]
     fn touching_without_crossing_is_not_a_crossing() {
         // A polygon whose sample (2, 0) lies on its edge from (0, 0) to (4, 0), from above.
@@ -1379,7 +1443,7 @@ mod tests {
         }
     }
 
-    /// Proper crossings of non-adjacent segments, every pair tried.
+    /// Proper crossings of non-adjacent segments that the sampling resolves, every pair tried.
     fn crossings_by_brute_force(path: &[Vec2]) -> usize {
         let m = path.len();
         let mut count = 0;
@@ -1388,6 +1452,7 @@ mod tests {
                 if !adjacent(i, j, m)
                     && proper_crossing(&path[i], &path[succ(i, m)], &path[j], &path[succ(j, m)])
                         .is_some()
+                    && resolves(path, i, j)
                 {
                     count += 1;
                 }
