@@ -6,8 +6,8 @@
 use super::curves::{bounds, mm, padded};
 use super::drawing::path_colours;
 use super::plot::{
-    draw_key, equal_height, equal_scale, font, key_rows, mm_mesh, render, titled, Swatch, CRANK,
-    GREY, KEY_ROW, MARGIN, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
+    draw_key, equal_height, equal_scale, font, key_rows, mm_mesh, render, text_width, titled,
+    Swatch, CRANK, GREY, KEY_ROW, MARGIN, TEXT_HEIGHT, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
 };
 use super::ReportError;
 use crate::analysis::figure_eight::{Lobe, PathShape, PathSpan, Sense};
@@ -287,8 +287,7 @@ pub fn tip_path(file: &str, title: &str, e: &Evaluation) -> Result<Option<String
                 let style = font(13.0)
                     .color(&CRANK)
                     .pos(Pos::new(HPos::Left, VPos::Bottom));
-                let (w, h) = plot.estimate_text_size(&label, &style)?;
-                let (w, h) = (w as i32, h as i32);
+                let (w, h) = (text_width(&label, 13.0), TEXT_HEIGHT);
                 plot.draw(
                     &(EmptyElement::at(p)
                         + Rectangle::new([(8, -11 - h), (14 + w, -7)], WHITE.mix(0.85).filled())

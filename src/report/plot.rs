@@ -119,7 +119,7 @@ fn key_layout(entries: &[(String, Swatch)], width: u32) -> Vec<(i32, usize)> {
     let mut out = Vec::with_capacity(entries.len());
     let (mut x, mut row) = (0i32, 0usize);
     for (text, _) in entries {
-        let w = 34 + (7.2 * text.chars().count() as f64) as i32 + 18;
+        let w = 34 + text_width(text, 13.0) + 18;
         if x > 0 && x + w > width as i32 {
             x = 0;
             row += 1;
@@ -184,6 +184,37 @@ pub(super) fn render(
 
 pub(super) fn font(size: f64) -> TextStyle<'static> {
     (FONT, size).into_font().color(&INK)
+}
+
+/// The height in pixels of a line set in `font(13.0)`, as the SVG backend writes it.
+pub(super) const TEXT_HEIGHT: i32 = 10;
+
+/// The width in pixels of `text` set in `font(size)`, from the advance widths of a
+/// Helvetica-metric sans-serif (Arial, Liberation Sans), in em. Plotters' own estimate counts
+/// bytes at a fixed width and so overshoots; its SVG backend writes the font at `size / 1.24`.
+pub(super) fn text_width(text: &str, size: f64) -> i32 {
+    let em: f64 = text
+        .chars()
+        .map(|c| match c {
+            'i' | 'j' | 'l' => 0.222,
+            ' ' | '.' | ',' | ':' | ';' | '/' | 'f' | 't' | 'I' | '!' => 0.278,
+            'r' | '-' | '(' | ')' | '[' | ']' | '²' => 0.333,
+            '°' => 0.4,
+            'c' | 'k' | 's' | 'v' | 'x' | 'y' | 'z' | 'J' => 0.5,
+            'w' => 0.722,
+            'm' => 0.833,
+            '0'..='9' | 'a'..='z' | '_' => 0.556,
+            '+' | '=' | '<' | '>' => 0.584,
+            'F' | 'T' | 'Z' => 0.611,
+            'C' | 'D' | 'H' | 'N' | 'R' | 'U' => 0.722,
+            'G' | 'O' | 'Q' => 0.778,
+            'M' => 0.833,
+            '%' => 0.889,
+            'W' => 0.944,
+            _ => 0.667,
+        })
+        .sum();
+    (em * size / 1.24).ceil() as i32
 }
 
 /// Title and subtitle lines at the top; the rest of the area below them, inside the margin.
@@ -524,7 +555,7 @@ pub(super) fn joint_labels(m: &Mechanism, pose: &[(f64, f64)], mm_per_px: f64) -
             None => groups.push((i, vec![i])),
         }
     }
-    groups
+    let mut labels: Vec<JointLabel> = groups
         .into_iter()
         .map(|(first, members)| {
             let p = pose[first];
@@ -560,7 +591,80 @@ pub(super) fn joint_labels(m: &Mechanism, pose: &[(f64, f64)], mm_per_px: f64) -
                 direction: dir,
             }
         })
-        .collect()
+        .collect();
+    // Move a label that would cover one placed before it: to the other side, then above or
+    // below; where every side is taken it keeps its first place.
+    let mut placed: Vec<[f64; 4]> = Vec::with_capacity(labels.len());
+    for label in &mut labels {
+        let (dx, dy) = label.direction;
+        let candidates = [
+            (dx, dy),
+            (-dx, dy),
+            (dx, -dy),
+            (-dx, -dy),
+            (0.0, 1.0),
+            (0.0, -1.0),
+        ];
+        let free = candidates.into_iter().find(|&d| {
+            let b = label_box(label.at, &label.text, d, mm_per_px);
+            !placed
+                .iter()
+                .any(|q| b[0] < q[2] && q[0] < b[2] && b[1] < q[3] && q[1] < b[3])
+        });
+        if let Some(d) = free {
+            label.direction = d;
+        }
+        placed.push(label_box(label.at, &label.text, label.direction, mm_per_px));
+    }
+    labels
+}
+
+/// Offset of a joint label from its joint along its direction, px.
+const LABEL_OFFSET: f64 = 10.0;
+/// Font size of joint labels.
+const LABEL_FONT: f64 = 15.0;
+
+/// How a label in direction `(dx, dy)` is anchored: beside, above or below its offset point.
+fn label_anchor((dx, dy): (f64, f64)) -> (HPos, VPos) {
+    let h = if dx > 0.35 {
+        HPos::Left
+    } else if dx < -0.35 {
+        HPos::Right
+    } else {
+        HPos::Center
+    };
+    let v = if dy > 0.35 {
+        VPos::Bottom
+    } else if dy < -0.35 {
+        VPos::Top
+    } else {
+        VPos::Center
+    };
+    (h, v)
+}
+
+/// The box a label covers, mm (x0, y0, x1, y1, y up).
+fn label_box(at: (f64, f64), text: &str, direction: (f64, f64), mm_per_px: f64) -> [f64; 4] {
+    let (w, h) = (
+        text_width(text, LABEL_FONT) as f64 * mm_per_px,
+        LABEL_FONT / 1.24 * mm_per_px,
+    );
+    let (x, y) = (
+        at.0 + direction.0 * LABEL_OFFSET * mm_per_px,
+        at.1 + direction.1 * LABEL_OFFSET * mm_per_px,
+    );
+    let (h_pos, v_pos) = label_anchor(direction);
+    let x0 = match h_pos {
+        HPos::Left => x,
+        HPos::Right => x - w,
+        HPos::Center => x - w / 2.0,
+    };
+    let y0 = match v_pos {
+        VPos::Bottom => y,
+        VPos::Top => y - h,
+        VPos::Center => y - h / 2.0,
+    };
+    [x0, y0, x0 + w, y0 + h]
 }
 
 /// Every joint's name beside it ([`joint_labels`]), placed on the side facing away from its
@@ -580,25 +684,14 @@ pub(super) fn draw_joint_labels(
         .into_iter()
         .filter(|l| keep(l.at))
     {
-        let (h, v) = (
-            if dx > 0.35 {
-                HPos::Left
-            } else if dx < -0.35 {
-                HPos::Right
-            } else {
-                HPos::Center
-            },
-            if dy > 0.35 {
-                VPos::Bottom
-            } else if dy < -0.35 {
-                VPos::Top
-            } else {
-                VPos::Center
-            },
+        let (h, v) = label_anchor((dx, dy));
+        let offset = (
+            (dx * LABEL_OFFSET).round() as i32,
+            (-dy * LABEL_OFFSET).round() as i32,
         );
-        let offset = ((dx * 10.0).round() as i32, (-dy * 10.0).round() as i32);
         plot.draw(
-            &(EmptyElement::at(anchor) + Text::new(text, offset, font(15.0).pos(Pos::new(h, v)))),
+            &(EmptyElement::at(anchor)
+                + Text::new(text, offset, font(LABEL_FONT).pos(Pos::new(h, v)))),
         )?;
     }
     Ok(())
@@ -777,8 +870,7 @@ where
             (VPos::Top, 9)
         };
         let style = font(13.0).color(&color).pos(Pos::new(h, v));
-        let (w, t) = chart.plotting_area().estimate_text_size(&note, &style)?;
-        let (w, t) = (w as i32, t as i32);
+        let (w, t) = (text_width(&note, 13.0), TEXT_HEIGHT);
         let x0 = match h {
             HPos::Left => dx,
             HPos::Right => dx - w,
