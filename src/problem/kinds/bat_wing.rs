@@ -194,18 +194,6 @@ impl Kind for BatWingSpec {
         "bat_wing"
     }
 
-    fn parameter_keys(&self) -> Vec<String> {
-        Self::PARAMETERS.iter().map(|k| k.to_string()).collect()
-    }
-
-    fn parameter(&self, key: &str) -> Option<f64> {
-        self.parameter_of(key)
-    }
-
-    fn parameter_mut(&mut self, key: &str) -> Option<&mut f64> {
-        self.parameter_of_mut(key)
-    }
-
     fn validate(&self) -> Result<(), FieldError> {
         self.check_parameters()?;
         let a = self.beat_amplitude_deg;

@@ -200,18 +200,6 @@ impl Kind for FoldWingSpec {
         "fold_wing"
     }
 
-    fn parameter_keys(&self) -> Vec<String> {
-        Self::PARAMETERS.iter().map(|k| k.to_string()).collect()
-    }
-
-    fn parameter(&self, key: &str) -> Option<f64> {
-        self.parameter_of(key)
-    }
-
-    fn parameter_mut(&mut self, key: &str) -> Option<&mut f64> {
-        self.parameter_of_mut(key)
-    }
-
     fn validate(&self) -> Result<(), FieldError> {
         self.check_parameters()?;
         if self.half_spacing_mm < 0.0 {

@@ -3,7 +3,7 @@
 //! joint), O4 (rocker pivot) and T (the wing-spar point on the rocker); the flap angle is the
 //! direction of O4 -> T above horizontal.
 
-use super::{definition, field, finite, positive, FieldError, Kind};
+use super::{definition, field, finite, positive, DesignParameters, FieldError, Kind};
 use crate::linkage::fourbar::{AttachedPoint, Circuit, FourBar};
 use crate::linkage::LineAngle;
 use crate::model::{Constant, Flap, MirrorGap, Model, Outputs, Panel, PanelLength, Unit, Wing};
@@ -139,11 +139,7 @@ impl FourBarSpec {
     }
 }
 
-impl Kind for FourBarSpec {
-    fn name(&self) -> &'static str {
-        "four_bar"
-    }
-
+impl DesignParameters for FourBarSpec {
     fn parameter_keys(&self) -> Vec<String> {
         Self::PARAMETERS.iter().map(|k| k.to_string()).collect()
     }
@@ -175,6 +171,12 @@ impl Kind for FourBarSpec {
             }
             _ => return None,
         })
+    }
+}
+
+impl Kind for FourBarSpec {
+    fn name(&self) -> &'static str {
+        "four_bar"
     }
 
     fn validate(&self) -> Result<(), FieldError> {

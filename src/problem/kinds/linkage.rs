@@ -5,7 +5,7 @@
 //! point, a duplicate name, a link missing where a placement assumes one, or a mobility other
 //! than 1 is refused here, naming the point, link or count.
 
-use super::{field, FieldError, Kind};
+use super::{field, DesignParameters, FieldError, Kind};
 use crate::linkage::mechanism::DefinitionError;
 use crate::linkage::mobility::mobility;
 use crate::linkage::{Branch, LineAngle, Mechanism, MechanismBuilder, Vec2};
@@ -149,11 +149,7 @@ impl PointDefinition {
 /// Keys that must be positive lengths; every other number need only be finite.
 const LENGTH_KEYS: [&str; 3] = ["radius_mm", "first_mm", "second_mm"];
 
-impl Kind for LinkageSpec {
-    fn name(&self) -> &'static str {
-        "linkage"
-    }
-
+impl DesignParameters for LinkageSpec {
     /// `<point>.<key>` for every number of every point, e.g. `B.first_mm` or `A.phase_deg`.
     fn parameter_keys(&self) -> Vec<String> {
         let mut copy = self.clone();
@@ -182,6 +178,12 @@ impl Kind for LinkageSpec {
             .into_iter()
             .find(|(k, _)| *k == key)
             .map(|(_, v)| v)
+    }
+}
+
+impl Kind for LinkageSpec {
+    fn name(&self) -> &'static str {
+        "linkage"
     }
 
     fn validate(&self) -> Result<(), FieldError> {

@@ -19,11 +19,8 @@ use super::{field, FieldError};
 use crate::model::Model;
 use serde::{Deserialize, Serialize};
 
-/// What every kind's section does.
-pub trait Kind {
-    /// The kind's name in files (`kind = "four_bar"`).
-    fn name(&self) -> &'static str;
-
+/// The numbers of a section that a design variable may set, by key, in file units.
+pub trait DesignParameters {
     /// Keys a design variable may set.
     fn parameter_keys(&self) -> Vec<String>;
 
@@ -32,6 +29,12 @@ pub trait Kind {
 
     /// A key's value to change, file units.
     fn parameter_mut(&mut self, key: &str) -> Option<&mut f64>;
+}
+
+/// What every kind's section does.
+pub trait Kind: DesignParameters {
+    /// The kind's name in files (`kind = "four_bar"`).
+    fn name(&self) -> &'static str;
 
     /// Check the section's numbers (errors name the field).
     fn validate(&self) -> Result<(), FieldError>;
@@ -120,26 +123,32 @@ impl MechanismSpec {
 
 /// The design parameters of a section whose parameters are plain `f64` fields, declared once
 /// with the check each must pass (`positive` for a length, `finite` for any other number):
-/// `parameter_list`, `parameter_of`, `parameter_of_mut` and `check_parameters`.
+/// its [`DesignParameters`], `PARAMETERS` and `check_parameters`.
 macro_rules! design_parameters {
     ($spec:ty { $($name:ident: $check:ident),* $(,)? }) => {
-        impl $spec {
-            /// The keys a design variable may set.
-            pub const PARAMETERS: &'static [&'static str] = &[$(stringify!($name)),*];
+        impl super::DesignParameters for $spec {
+            fn parameter_keys(&self) -> Vec<String> {
+                Self::PARAMETERS.iter().map(|k| k.to_string()).collect()
+            }
 
-            fn parameter_of(&self, name: &str) -> Option<f64> {
+            fn parameter(&self, name: &str) -> Option<f64> {
                 match name {
                     $(stringify!($name) => Some(self.$name),)*
                     _ => None,
                 }
             }
 
-            fn parameter_of_mut(&mut self, name: &str) -> Option<&mut f64> {
+            fn parameter_mut(&mut self, name: &str) -> Option<&mut f64> {
                 match name {
                     $(stringify!($name) => Some(&mut self.$name),)*
                     _ => None,
                 }
             }
+        }
+
+        impl $spec {
+            /// The keys a design variable may set.
+            pub const PARAMETERS: &'static [&'static str] = &[$(stringify!($name)),*];
 
             /// Each parameter passes its declared check.
             fn check_parameters(&self) -> Result<(), FieldError> {
