@@ -2,7 +2,8 @@
 //! crossed circuit): one 360-step crank cycle of positions and transmission angle (the inner
 //! loop of every evaluation), the same with velocities and accelerations, the stages of one
 //! evaluation on their own (building the model, sampling the cycle, the analysis), one whole
-//! evaluation of the seed problem (with refined extremes and constraint margins), and the
+//! evaluation of the seed problem (with refined extremes and constraint margins; as a search
+//! makes it, and with the traced tip path's shape as well), and the
 //! problem's whole optimisation study.
 //!
 //! Also the two-sided folding wing of seed 001 (`problems/seed001_fold_wing.toml`): one
@@ -13,7 +14,7 @@
 //! The cycle benchmarks report crank steps per second (360 elements per cycle).
 
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
-use flapsynth::evaluate::evaluate;
+use flapsynth::evaluate::{evaluate, evaluate_with_loads};
 use flapsynth::linkage::fourbar::{Circuit, FourBar, FourBarMechanism};
 use flapsynth::linkage::mechanism::CrankState;
 use flapsynth::linkage::signals::dyad_transmission;
@@ -129,8 +130,24 @@ fn stages(c: &mut Criterion) {
     group.finish();
 }
 
+/// One evaluation as a search makes it (no traced path's shape), and as a user asks for it
+/// (every traced path's crossings and lobes as well).
 fn evaluation(c: &mut Criterion) {
     let problem = seed_problem();
+    c.bench_function("evaluate_four_bar_search", |b| {
+        b.iter(|| {
+            black_box(
+                evaluate_with_loads(
+                    black_box(&problem.mechanism),
+                    &problem.constraints,
+                    &problem.analysis,
+                    None,
+                    Shapes::None,
+                )
+                .expect("the seed design evaluates"),
+            )
+        })
+    });
     c.bench_function("evaluate_four_bar", |b| {
         b.iter(|| {
             black_box(
