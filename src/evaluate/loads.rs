@@ -34,6 +34,9 @@ pub enum LoadsError {
     /// The membrane cannot be the planform.
     #[error("the membrane does not reach outboard of the body")]
     NoMembrane,
+    /// The model declares no load panel.
+    #[error("the mechanism has no wing panel for the loads to act on")]
+    NoPanel,
     /// The motion was sampled without velocities.
     #[error("the loads need the cycle's velocities")]
     NoRates,
@@ -365,6 +368,9 @@ fn panels(
     motion: &Motion,
     wing: &Wing,
 ) -> Result<(Vec<PanelMotion>, bool, Option<f64>), LoadsError> {
+    if model.outputs.panels.is_empty() {
+        return Err(LoadsError::NoPanel);
+    }
     let poses: Vec<_> = (0..motion.steps())
         .map(|k| motion.pose(k).ok_or(LoadsError::NoRates))
         .collect::<Result<_, _>>()?;
@@ -601,7 +607,7 @@ pub fn loads(
         (None, None)
     };
     Ok(Loads {
-        motion: motions.into_iter().next().expect("a wing has a panel"),
+        motion: motions.into_iter().next().ok_or(LoadsError::NoPanel)?,
         aero,
         panels: panel_loads,
         wings: spec.wings,
