@@ -95,6 +95,21 @@ impl Figure {
         self
     }
 
+    /// A number of the design as a whole that may be missing (`None`: declared, not
+    /// available).
+    pub fn optional(
+        key: impl Into<Name>,
+        label: impl Into<Name>,
+        unit: Unit,
+        value: Option<f64>,
+    ) -> Figure {
+        let figure = Figure::number(key, label, unit, value.unwrap_or(0.0));
+        match value {
+            Some(_) => figure,
+            None => figure.missing(None),
+        }
+    }
+
     /// The figure with its value missing (declared, not available), and what the problem
     /// must give for it, where it can.
     pub fn missing(mut self, hint: Option<&'static str>) -> Figure {

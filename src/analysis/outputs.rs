@@ -340,7 +340,7 @@ impl<'a> Reading<'a> {
                         Flap::Undeclared(_) => None,
                         flap => flap.value(&self.positions_at(e.angle)?, e.angle),
                     };
-                    let figure = Figure::number(
+                    figures.push(Figure::optional(
                         format!("flap_angle_at_{}_{s}", extent.key),
                         format!(
                             "flap angle at the {} {}",
@@ -348,13 +348,8 @@ impl<'a> Reading<'a> {
                             extent.label
                         ),
                         Unit::Angle,
-                        value.unwrap_or(0.0),
-                    );
-                    figures.push(if value.is_some() {
-                        figure
-                    } else {
-                        figure.missing(None)
-                    });
+                        value,
+                    ));
                 }
             }
         }

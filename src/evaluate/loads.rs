@@ -282,12 +282,7 @@ impl Loads {
             ),
         ];
         for (key, label, unit, value) in optional {
-            let figure = Figure::number(key, label, unit, value.unwrap_or(0.0));
-            figures.push(if value.is_some() {
-                figure
-            } else {
-                figure.missing(None)
-            });
+            figures.push(Figure::optional(key, label, unit, value));
         }
         figures.push(Figure::number(
             "weight",
