@@ -27,6 +27,8 @@ pub struct Range {
 
 /// Newton steps at most, per extreme.
 const MAX_STEPS: usize = 60;
+/// Local extremes refined at most, per side, by [`periodic_range`].
+const MAX_CANDIDATES: usize = 4;
 /// Bracket width, radians, at which the refinement stops.
 const ANGLE_TOLERANCE: f64 = 1e-13;
 
@@ -121,21 +123,46 @@ where
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &s| {
             (a.min(s), b.max(s))
         });
-    // Refine every local extreme whose sample is near the global one: a lower sample may hide
-    // the true peak between samples.
+    // Refine the local extremes whose samples are near the global one (a lower sample may hide
+    // the true peak between samples): the few highest, so that a flat or nearly flat signal,
+    // where every sample is "near", costs a handful of refinements and not one per sample.
     let near = 0.05 * (hi - lo);
+    let mut peaks: Vec<usize> = Vec::new();
+    let mut troughs: Vec<usize> = Vec::new();
     for k in 0..n {
         let (prev, here, next) = (samples[(k + n - 1) % n], samples[k], samples[(k + 1) % n]);
         if here >= prev && here >= next && here >= hi - near {
-            if let Some(e) = refine(angles, k, &signal).filter(|e| e.value > max.value) {
-                max = e;
-            }
+            peaks.push(k);
         }
         if here <= prev && here <= next && here <= lo + near {
-            if let Some(e) = refine(angles, k, &signal).filter(|e| e.value < min.value) {
-                min = e;
-            }
+            troughs.push(k);
         }
+    }
+    peaks.sort_by(|&a, &b| samples[b].total_cmp(&samples[a]));
+    troughs.sort_by(|&a, &b| samples[a].total_cmp(&samples[b]));
+    for &k in peaks.iter().take(MAX_CANDIDATES) {
+        if let Some(e) = refine(angles, k, &signal).filter(|e| e.value > max.value) {
+            max = e;
+        }
+    }
+    for &k in troughs.iter().take(MAX_CANDIDATES) {
+        if let Some(e) = refine(angles, k, &signal).filter(|e| e.value < min.value) {
+            min = e;
+        }
+    }
+    // A signal that cannot be refined anywhere keeps its best sample.
+    let best_sample = |pick: fn(f64, f64) -> bool| {
+        let k = (0..n).fold(0, |b, k| if pick(samples[k], samples[b]) { k } else { b });
+        Extremum {
+            angle: angles[k],
+            value: samples[k],
+        }
+    };
+    if !max.value.is_finite() {
+        max = best_sample(|a, b| a > b);
+    }
+    if !min.value.is_finite() {
+        min = best_sample(|a, b| a < b);
     }
     Range { max, min }
 }

@@ -557,6 +557,22 @@ pub enum DefinitionError {
         /// The link it needs.
         what: String,
     },
+    /// Lengths too far apart for the solver to resolve ([`MAX_LENGTH_RATIO`]).
+    #[error(
+        "lengths {shortest:.3e} m (at point '{shortest_at}') and {longest:.3e} m (at point \
+         '{longest_at}') are more than {MAX_LENGTH_RATIO:e} times apart: the solver cannot \
+         resolve such a geometry"
+    )]
+    Scale {
+        /// The shortest length, m.
+        shortest: f64,
+        /// The point it belongs to.
+        shortest_at: String,
+        /// The longest length, m.
+        longest: f64,
+        /// The point it belongs to.
+        longest_at: String,
+    },
     /// A number that is not finite.
     #[error("point '{point}': {what} must be finite, got {value}")]
     NotFinite {
@@ -831,6 +847,7 @@ impl MechanismBuilder {
                 }
             }
         }
+        check_scale(&self.names, &self.placements)?;
         let rigid_frames = (0..self.placements.len())
             .map(|i| match self.placements[i] {
                 Placement::Rigid {
@@ -850,6 +867,57 @@ impl MechanismBuilder {
             rigid_frames,
         })
     }
+}
+
+/// The largest ratio of two of a mechanism's lengths (crank radii, dyad lengths, distances
+/// between ground points, rigid points' offsets) that it may have: past it, the squared lengths
+/// the dyads subtract lose every digit of the shorter one, and the solver cannot resolve the
+/// geometry.
+pub const MAX_LENGTH_RATIO: f64 = 1e6;
+
+/// Refuse a mechanism whose longest and shortest lengths are more than [`MAX_LENGTH_RATIO`]
+/// apart (zero offsets, such as a point on a line, do not count).
+fn check_scale(names: &[String], placements: &[Placement]) -> Result<(), DefinitionError> {
+    let mut lengths: Vec<(f64, usize)> = Vec::new();
+    let fixed: Vec<(usize, Vec2)> = placements
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| match p {
+            Placement::Fixed(at) => Some((i, *at)),
+            _ => None,
+        })
+        .collect();
+    for (k, &(i, a)) in fixed.iter().enumerate() {
+        for &(_, b) in &fixed[k + 1..] {
+            lengths.push(((b - a).norm(), i));
+        }
+    }
+    for (i, placement) in placements.iter().enumerate() {
+        match *placement {
+            Placement::Fixed(_) => {}
+            Placement::Crank { radius, .. } => lengths.push((radius, i)),
+            Placement::Dyad {
+                first_length,
+                second_length,
+                ..
+            } => lengths.extend([(first_length, i), (second_length, i)]),
+            Placement::Rigid { along, across, .. } => lengths.push((along.hypot(across), i)),
+        }
+    }
+    lengths.retain(|(l, _)| *l > 0.0);
+    let shortest = lengths.iter().min_by(|a, b| a.0.total_cmp(&b.0));
+    let longest = lengths.iter().max_by(|a, b| a.0.total_cmp(&b.0));
+    if let (Some(&(short, at_short)), Some(&(long, at_long))) = (shortest, longest) {
+        if long.is_nan() || long > MAX_LENGTH_RATIO * short {
+            return Err(DefinitionError::Scale {
+                shortest: short,
+                shortest_at: names[at_short].clone(),
+                longest: long,
+                longest_at: names[at_long].clone(),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The fixed distance between two points when the placements alone fix it: one is a crank
