@@ -141,7 +141,7 @@ fn assert_rejected(text: &str, names: &[&str], line: Option<usize>) {
         }
         match line {
             Some(line) => {
-                let prefix = format!("error: {}:{line}: ", case.path());
+                let prefix = format!("error: {}:{line}:", case.path());
                 assert!(
                     message.starts_with(&prefix),
                     "{what}: {message:?} does not start with {prefix:?}"

@@ -364,9 +364,7 @@ pub fn load_spec(
             format!("must be between 1 and 100000, got {}", flight.strips),
         ));
     }
-    if flight.wings == 0 {
-        return Err(field("flight.wings", "must be at least 1"));
-    }
+    super::limits::count("flight.wings", flight.wings, 1, super::limits::MAX_WINGS)?;
     let flow = Flow {
         density: check("flight.density_kg_m3", flight.density_kg_m3, true)?,
         freestream: check("flight.speed_m_s", flight.speed_m_s, false)?,

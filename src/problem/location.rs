@@ -14,6 +14,150 @@ pub fn line_of(text: &str, offset: usize) -> usize {
         + 1
 }
 
+/// 1-based column (in characters) of byte `offset` in its line of `text`.
+pub fn column_of(text: &str, offset: usize) -> usize {
+    let mut offset = offset.min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    text[start..offset].chars().count() + 1
+}
+
+/// The key a syntax error at byte `offset` is about, as well as the text shows it: the table
+/// whose header is above the line (or on it), and the key the line assigns, if any
+/// (`mechanism.crank_mm`).
+pub fn syntax_error_key(text: &str, offset: usize) -> String {
+    let line = line_of(text, offset);
+    let mut table = String::new();
+    let mut key = String::new();
+    for (i, raw) in text.split('\n').enumerate().take(line) {
+        let trimmed = raw.trim();
+        if trimmed.starts_with('[') {
+            table = trimmed
+                .trim_start_matches('[')
+                .split(']')
+                .next()
+                .unwrap_or("")
+                .trim()
+                .to_string();
+            key.clear();
+        } else if i + 1 == line {
+            if let Some((k, _)) = trimmed.split_once('=') {
+                if !k.trim_start().starts_with('#') {
+                    key = k.trim().to_string();
+                }
+            }
+        }
+    }
+    let valid = |s: &str| {
+        !s.is_empty()
+            && s.chars()
+                .all(|c| c.is_ascii_alphanumeric() || "_-.\"' ".contains(c))
+    };
+    match (valid(&table), valid(&key)) {
+        (true, true) => format!("{table}.{key}"),
+        (false, true) => key,
+        (true, false) => table,
+        (false, false) => String::new(),
+    }
+}
+
+/// A syntax error's message when the parser gives none, from what stands at byte `offset`.
+pub fn syntax_error_message(text: &str, offset: usize) -> String {
+    let rest = text.get(offset..).unwrap_or("");
+    if let Some(c) = rest
+        .chars()
+        .next()
+        .filter(|c| c.is_control() && *c != '\n' && *c != '\t')
+    {
+        return format!(
+            "the control character U+{:04X} is not allowed in a TOML file, not even in a comment",
+            c as u32
+        );
+    }
+    let line_start = text[..offset.min(text.len())]
+        .rfind('\n')
+        .map_or(0, |i| i + 1);
+    let before = text.get(line_start..offset).unwrap_or("").trim_end();
+    if before.ends_with('=') {
+        return "a value is missing after '='".to_string();
+    }
+    "this is not valid TOML".to_string()
+}
+
+/// The first number or list of `text` that a check refuses: its dotted path, its 1-based line
+/// and the complaint. `number` judges every number (integers as well as floats), `list` every
+/// array and array of tables by its length.
+pub fn first_refused(
+    text: &str,
+    number: impl Fn(&str, f64) -> Option<String>,
+    list: impl Fn(usize) -> Option<String>,
+) -> Option<(String, usize, String)> {
+    let doc = ImDocument::parse(text).ok()?;
+    let mut all = Vec::new();
+    entries(doc.as_table(), "", &mut all);
+    let refused_number = all.iter().find_map(|e| {
+        let complaint = match e.value {
+            Some(Value::Float(f)) => number(&e.path, f.value().to_owned()),
+            Some(Value::Integer(i)) => number(&e.path, i.value().to_owned() as f64),
+            _ => None,
+        }?;
+        let start = e
+            .key_span
+            .as_ref()
+            .or(e.span.as_ref())
+            .map_or(0, |s| s.start);
+        Some((e.path.clone(), line_of(text, start), complaint))
+    });
+    refused_number.or_else(|| {
+        lengths(doc.as_table(), "")
+            .into_iter()
+            .find_map(|(path, n)| {
+                let complaint = list(n)?;
+                let line = line_of_path(text, &path).unwrap_or(1);
+                Some((path, line, complaint))
+            })
+    })
+}
+
+/// The length of every array and array of tables under `table`, by dotted path.
+fn lengths(table: &dyn TableLike, prefix: &str) -> Vec<(String, usize)> {
+    let mut out = Vec::new();
+    for (name, item) in table.iter() {
+        let path = if prefix.is_empty() {
+            name.to_string()
+        } else {
+            format!("{prefix}.{name}")
+        };
+        match item {
+            Item::Table(t) => out.extend(lengths(t, &path)),
+            Item::ArrayOfTables(tables) => {
+                out.push((path.clone(), tables.len()));
+                for (i, t) in tables.iter().enumerate() {
+                    out.extend(lengths(t, &format!("{path}[{i}]")));
+                }
+            }
+            Item::Value(v) => value_lengths(v, &path, &mut out),
+            Item::None => {}
+        }
+    }
+    out
+}
+
+fn value_lengths(value: &Value, path: &str, out: &mut Vec<(String, usize)>) {
+    match value {
+        Value::Array(a) => {
+            out.push((path.to_string(), a.len()));
+            for (i, v) in a.iter().enumerate() {
+                value_lengths(v, &format!("{path}[{i}]"), out);
+            }
+        }
+        Value::InlineTable(t) => out.extend(lengths(t, path)),
+        _ => {}
+    }
+}
+
 /// One step of a field path.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Step {
@@ -268,7 +412,12 @@ fn unexpected(value: &Value) -> Option<String> {
     Some(match value {
         Value::String(s) => format!("string {:?}", s.value()),
         Value::Integer(i) => format!("integer `{}`", i.value()),
-        Value::Float(f) => format!("floating point `{}`", f.value()),
+        Value::Float(f) => {
+            // As serde writes it: with a decimal point when the number has none.
+            let shown = f.value().to_string();
+            let plain = shown.chars().all(|c| c.is_ascii_digit() || c == '-');
+            format!("floating point `{shown}{}`", if plain { ".0" } else { "" })
+        }
         Value::Boolean(b) => format!("boolean `{}`", b.value()),
         Value::Array(_) => "sequence".to_string(),
         Value::InlineTable(_) => "map".to_string(),
@@ -289,16 +438,57 @@ fn matches(entry: &Entry, culprit: &Culprit) -> bool {
 /// "invalid type: string "x"") is moved onto the one key or value inside it that the
 /// message names, when there is exactly one.
 pub fn error_field(text: &str, span: Range<usize>, message: &str) -> (String, usize) {
+    error_field_within(text, span, message, "")
+}
+
+/// A deserialiser's path (`constraints[1].target_deg`, `.` for the root, `?` for a step it
+/// could not name) cut at its first unnamed step.
+pub fn known_path(path: &str) -> String {
+    if path == "." {
+        return String::new();
+    }
+    let cut = path.find('?').map_or(path, |i| &path[..i]);
+    cut.trim_end_matches(['.', '[']).to_string()
+}
+
+/// [`error_field`], given also the path the deserialiser was at (`known`, possibly empty):
+/// when it lies inside the entry the span points to (an array of tables is reported with the
+/// whole array's span, the path names the entry), the field is looked for inside it.
+pub fn error_field_within(
+    text: &str,
+    span: Range<usize>,
+    message: &str,
+    known: &str,
+) -> (String, usize) {
     let line = line_of(text, span.start);
     let Ok(doc) = ImDocument::parse(text) else {
         return (String::new(), line);
     };
     let mut all = Vec::new();
     entries(doc.as_table(), "", &mut all);
-    let at = if span.is_empty() {
+    let from_span = if span.is_empty() {
         None
     } else {
         deepest(&all, &span)
+    };
+    let inside = |e: &&Entry| {
+        from_span.is_none_or(|s| {
+            e.path
+                .strip_prefix(s.path.as_str())
+                .is_some_and(|rest| rest.starts_with(['.', '[']))
+        })
+    };
+    let deeper = (!known.is_empty())
+        .then(|| all.iter().filter(inside).find(|e| e.path == known))
+        .flatten();
+    let at = deeper.or(from_span);
+    let line = match (
+        deeper,
+        at.and_then(|e| e.key_span.as_ref().or(e.span.as_ref())),
+    ) {
+        (Some(_), Some(s)) => line_of(text, s.start),
+        (Some(e), None) => line_of_path(text, &e.path).unwrap_or(line),
+        _ => line,
     };
     let on_table = at.is_none_or(|e| e.is_container && !contains(&e.key_span, &span));
     if on_table {

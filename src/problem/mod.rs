@@ -6,6 +6,7 @@
 
 pub mod flight;
 pub mod kinds;
+pub mod limits;
 pub mod location;
 pub mod search;
 pub mod synthesis;
@@ -108,6 +109,8 @@ pub struct ProblemError {
     pub file: String,
     /// The line of the field's value, where known.
     pub line: Option<usize>,
+    /// The column (in characters) on that line, for a syntax error.
+    pub column: Option<usize>,
     /// The field's path (empty for the file as a whole).
     pub field: String,
     /// What is wrong.
@@ -116,9 +119,10 @@ pub struct ProblemError {
 
 impl fmt::Display for ProblemError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.line {
-            Some(line) => write!(f, "{}:{}: ", self.file, line)?,
-            None => write!(f, "{}: ", self.file)?,
+        match (self.line, self.column) {
+            (Some(line), Some(column)) => write!(f, "{}:{}:{}: ", self.file, line, column)?,
+            (Some(line), None) => write!(f, "{}:{}: ", self.file, line)?,
+            _ => write!(f, "{}: ", self.file)?,
         }
         if self.field.is_empty() {
             write!(f, "{}", self.message)
@@ -160,6 +164,7 @@ impl ProblemError {
         ProblemError {
             file: file.into(),
             line: location::line_of_path(text, &field),
+            column: None,
             field,
             message: message.into(),
         }
@@ -176,11 +181,12 @@ impl Problem {
     /// about the problem can name the line of a field ([`ProblemError::at_field`]).
     pub fn load_with_source(path: &Path) -> Result<(Problem, String), ProblemError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ProblemError {
+        let text = read_text(path).map_err(|(line, message)| ProblemError {
             file: file.clone(),
-            line: None,
+            line,
+            column: None,
             field: String::new(),
-            message: format!("cannot read: {e}"),
+            message,
         })?;
         let mut problem = Problem::parse(&text, &file)?;
         problem.path = Some(path.to_path_buf());
@@ -218,21 +224,50 @@ impl Problem {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn parse(text: &str, file: &str) -> Result<Problem, ProblemError> {
-        let raw: ProblemFile = toml::from_str(text).map_err(|e| {
-            let (field, line) = match e.span() {
-                Some(s) => {
-                    let (field, line) = location::error_field(text, s, e.message());
-                    (field, Some(line))
-                }
-                None => (String::new(), None),
+        let error = |line, column, field: String, message: &str| ProblemError {
+            file: file.into(),
+            line,
+            column,
+            field,
+            message: one_line(message),
+        };
+        if let Err(e) = toml_edit::ImDocument::parse(text) {
+            let offset = e.span().map_or(0, |s| s.start);
+            let message = match one_line(e.message()) {
+                m if m.is_empty() => location::syntax_error_message(text, offset),
+                m => m,
             };
-            ProblemError {
-                file: file.into(),
-                line,
-                field,
-                message: one_line(e.message()),
-            }
-        })?;
+            return Err(error(
+                Some(location::line_of(text, offset)),
+                Some(location::column_of(text, offset)),
+                location::syntax_error_key(text, offset),
+                &message,
+            ));
+        }
+        if let Some((field, line, message)) =
+            location::first_refused(text, limits::number_problem, limits::list_problem)
+        {
+            return Err(error(Some(line), None, field, &message));
+        }
+        let raw: ProblemFile = serde_path_to_error::deserialize(toml::Deserializer::new(text))
+            .map_err(|e| {
+                // The path names array entries by index where the span covers the whole array.
+                let known = location::known_path(&e.path().to_string());
+                let e = e.into_inner();
+                let (field, line) = match e.span() {
+                    Some(s) => {
+                        let (field, line) =
+                            location::error_field_within(text, s, e.message(), &known);
+                        (field, Some(line))
+                    }
+                    None => (String::new(), None),
+                };
+                let message = match one_line(e.message()) {
+                    m if m.is_empty() => "this value is not what the key takes".to_string(),
+                    m => m,
+                };
+                error(line, None, field, &message)
+            })?;
         let at = |e: FieldError| ProblemError::at_field(file, text, e.field, e.message);
         Problem::from_file(raw).map_err(at)
     }
@@ -300,14 +335,8 @@ impl Problem {
 
     /// The file's own numbers: the name, the mechanism section, the sampling.
     fn validate_settings(&self) -> Result<(), FieldError> {
-        if self.name.trim().is_empty()
-            || self.name.contains(['/', '\\'])
-            || self.name.starts_with('.')
-        {
-            return Err(field(
-                "name",
-                "must be a plain, non-empty name (it names the report folder)",
-            ));
+        if let Some(why) = name_problem(&self.name) {
+            return Err(field("name", why));
         }
         self.mechanism.validate()?;
         if !(3..=MAX_STEPS).contains(&self.analysis.steps) {
@@ -327,6 +356,24 @@ impl Problem {
             ));
         }
         Ok(())
+    }
+
+    /// The cost of evaluating one design of this problem ([`limits::evaluation_cost`]).
+    pub fn evaluation_cost(&self) -> f64 {
+        let points = self
+            .mechanism
+            .build()
+            .map_or(0, |m| m.mechanism.point_count());
+        let strips = self.loads.as_ref().map(|l| l.strips * l.wings);
+        limits::evaluation_cost(self.analysis.steps, points, strips)
+    }
+
+    /// The most work the problem's design search may do, in sample-evaluations (0 without a
+    /// search).
+    pub fn search_work(&self) -> f64 {
+        self.optimize.as_ref().map_or(0.0, |opt| {
+            opt.optimizer.evaluation_budget(opt.variables.len()) * self.evaluation_cost()
+        })
     }
 
     /// What the problem asks of its model: every constraint and the objective read figures
@@ -370,6 +417,20 @@ impl Problem {
                 ));
             }
             opt.validate(&self.mechanism, model, figures)?;
+            let work = self.search_work();
+            if work > limits::MAX_WORK {
+                return Err(field(
+                    "optimize.optimizer",
+                    format!(
+                        "this search may make {:.3e} evaluations of {:.3e} sample-evaluations \
+                         each, {work:.2e} in all, more than the {:.0e} one run may do: lower \
+                         its particles, iterations, starts or grid points, or analysis.steps",
+                        opt.optimizer.evaluation_budget(opt.variables.len()),
+                        self.evaluation_cost(),
+                        limits::MAX_WORK
+                    ),
+                ));
+            }
         }
         if let Some(sweep) = &self.sweep {
             if self.loads.is_none() {
@@ -381,6 +442,64 @@ impl Problem {
             sweep.validate()?;
         }
         Ok(())
+    }
+}
+
+/// The text of the problem file at `path`, or why it cannot be had (with the line, where one
+/// is at fault): not there, a folder, more than [`limits::MAX_FILE_BYTES`], or not UTF-8 (a
+/// binary file).
+fn read_text(path: &Path) -> Result<String, (Option<usize>, String)> {
+    use std::io::Read;
+    let whole = |message: String| (None, message);
+    let meta =
+        std::fs::metadata(path).map_err(|e| whole(format!("cannot read: {}", io_reason(&e))))?;
+    if meta.is_dir() {
+        return Err(whole(
+            "cannot read: it is a folder, not a problem file".into(),
+        ));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(limits::MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|e| whole(format!("cannot read: {}", io_reason(&e))))?;
+    if bytes.len() as u64 > limits::MAX_FILE_BYTES {
+        return Err(whole(format!(
+            "cannot read: larger than {} bytes, too large for a problem file",
+            limits::MAX_FILE_BYTES
+        )));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let line = bytes_line(e.as_bytes(), e.utf8_error().valid_up_to());
+        (
+            Some(line),
+            "not a text file: this line holds bytes that are not UTF-8, and a problem file is \
+             TOML text"
+                .to_string(),
+        )
+    })
+}
+
+/// 1-based line of byte `offset` in `bytes`.
+fn bytes_line(bytes: &[u8], offset: usize) -> usize {
+    bytes[..offset.min(bytes.len())]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}
+
+/// An I/O error in words, without the operating system's error number.
+fn io_reason(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::NotFound => "no such file".into(),
+        std::io::ErrorKind::PermissionDenied => "permission denied".into(),
+        _ => {
+            let text = e.to_string();
+            match text.split_once(" (os error") {
+                Some((reason, _)) => reason.to_lowercase(),
+                None => text,
+            }
+        }
     }
 }
 
@@ -410,6 +529,43 @@ pub(crate) fn provision(model: &Model, figures: &Figures, quantity: &str) -> Pro
         Some(Value::Missing(Some(hint))) => Provision::Missing(hint),
         Some(_) => Provision::Yes,
     }
+}
+
+/// The longest problem name, bytes: the hidden working folders add about 40 bytes to it, and a
+/// file name may have 255.
+pub const MAX_NAME_BYTES: usize = 120;
+
+/// Why `name` cannot name a report folder, or `None` when it can: non-empty, at most
+/// [`MAX_NAME_BYTES`] bytes, no control characters, none of `/ \ : * ? " < > |`, not starting
+/// with a dot and not starting or ending with white space.
+pub fn name_problem(name: &str) -> Option<String> {
+    if name.is_empty() {
+        return Some("must not be empty (it names the report folder)".into());
+    }
+    if name.len() > MAX_NAME_BYTES {
+        return Some(format!(
+            "is {} bytes long, more than {MAX_NAME_BYTES} (it names the report folder)",
+            name.len()
+        ));
+    }
+    if let Some(c) = name.chars().find(|c| c.is_control()) {
+        return Some(format!(
+            "must not contain control characters such as {:?} (it names the report folder)",
+            c
+        ));
+    }
+    if let Some(c) = name.chars().find(|c| r#"/\:*?"<>|"#.contains(*c)) {
+        return Some(format!(
+            "must not contain '{c}' (it names the report folder, and no system allows all of / \\ : * ? \" < > | in one)"
+        ));
+    }
+    if name.starts_with('.') {
+        return Some("must not start with a dot (it names a visible report folder)".into());
+    }
+    if name.starts_with(char::is_whitespace) || name.ends_with(char::is_whitespace) {
+        return Some("must not start or end with white space (it names the report folder)".into());
+    }
+    None
 }
 
 fn one_line(message: &str) -> String {

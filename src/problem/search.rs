@@ -120,6 +120,10 @@ pub struct Variable {
     pub max: f64,
 }
 
+/// Evaluations per design variable that a Nelder-Mead polish and the final refinement take, at
+/// most, in the budget of [`OptimizerSpec::evaluation_budget`].
+pub const POLISH_EVALUATIONS_PER_VARIABLE: f64 = 600.0;
+
 /// The optimiser and its settings (`kind = "..."`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
@@ -200,6 +204,37 @@ fn default_pso_iterations() -> u64 {
 }
 
 impl OptimizerSpec {
+    /// The most evaluations a search with `variables` design variables may make: the
+    /// optimiser's own budget, with each start's Nelder-Mead polish (at most
+    /// [`POLISH_EVALUATIONS_PER_VARIABLE`] per variable) and the final refinement.
+    pub fn evaluation_budget(&self, variables: usize) -> f64 {
+        let n = variables as f64;
+        let polish = POLISH_EVALUATIONS_PER_VARIABLE * (n + 1.0);
+        match *self {
+            OptimizerSpec::Grid {
+                points_per_variable,
+                ..
+            } => (points_per_variable as f64).powi(variables as i32) + polish,
+            // A Nelder-Mead iteration costs one to n + 2 evaluations (a shrink), two on average.
+            OptimizerSpec::NelderMead {
+                starts,
+                max_iterations,
+            } => starts as f64 * (2.0 * max_iterations as f64 + n + 1.0) + polish,
+            OptimizerSpec::ParticleSwarm {
+                particles,
+                iterations,
+                starts,
+                ..
+            }
+            | OptimizerSpec::Gpso {
+                particles,
+                iterations,
+                starts,
+                ..
+            } => starts as f64 * (particles as f64 * (iterations as f64 + 1.0) + polish),
+        }
+    }
+
     /// The optimiser's kind, as written in files.
     pub fn name(&self) -> &'static str {
         match self {
@@ -295,36 +330,41 @@ impl OptimizeSpec {
                 }
             }
         }
-        let bad = |k: &str, m: String| Err(field(format!("optimize.optimizer.{k}"), m));
+        use super::limits::{self, count};
+        let at = |k: &str| format!("optimize.optimizer.{k}");
         match self.optimizer {
             OptimizerSpec::Grid {
                 points_per_variable,
                 ..
             } => {
+                count(
+                    &at("points_per_variable"),
+                    points_per_variable,
+                    2,
+                    limits::MAX_GRID_POINTS_PER_VARIABLE,
+                )?;
                 let total = (points_per_variable as f64).powi(self.variables.len() as i32);
-                if points_per_variable < 2 {
-                    return bad(
-                        "points_per_variable",
-                        format!("must be at least 2, got {points_per_variable}"),
-                    );
-                }
-                if total > 5e7 {
-                    return bad(
-                        "points_per_variable",
-                        format!("{total:.0} grid points is more than 50 million"),
-                    );
+                if total > limits::MAX_GRID_POINTS {
+                    return Err(field(
+                        at("points_per_variable"),
+                        format!(
+                            "{total:.0} grid points is more than {:.0} million",
+                            limits::MAX_GRID_POINTS / 1e6
+                        ),
+                    ));
                 }
             }
             OptimizerSpec::NelderMead {
                 starts,
                 max_iterations,
             } => {
-                if starts == 0 {
-                    return bad("starts", "must be at least 1".into());
-                }
-                if max_iterations == 0 {
-                    return bad("max_iterations", "must be at least 1".into());
-                }
+                count(&at("starts"), starts, 1, limits::MAX_STARTS)?;
+                count(
+                    &at("max_iterations"),
+                    max_iterations,
+                    1,
+                    limits::MAX_ITERATIONS,
+                )?;
             }
             OptimizerSpec::ParticleSwarm {
                 particles,
@@ -338,15 +378,9 @@ impl OptimizeSpec {
                 starts,
                 ..
             } => {
-                if particles < 2 {
-                    return bad("particles", format!("must be at least 2, got {particles}"));
-                }
-                if iterations == 0 {
-                    return bad("iterations", "must be at least 1".into());
-                }
-                if starts == 0 {
-                    return bad("starts", "must be at least 1".into());
-                }
+                count(&at("particles"), particles, 2, limits::MAX_PARTICLES)?;
+                count(&at("iterations"), iterations, 1, limits::MAX_ITERATIONS)?;
+                count(&at("starts"), starts, 1, limits::MAX_STARTS)?;
             }
         }
         Ok(())
