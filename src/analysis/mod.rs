@@ -115,6 +115,19 @@ pub enum AnalysisError {
         /// How to mirror it (" (...)", or empty).
         hint: String,
     },
+    /// A wing's line has no length at some sample, so it has no direction to flap.
+    #[error(
+        "{wing} has zero length ({from} and {to} coincide), so it has no flap angle: place {to} \
+         away from {from}"
+    )]
+    WingLineVanishes {
+        /// The wing.
+        wing: String,
+        /// The line's first point.
+        from: String,
+        /// Its second point.
+        to: String,
+    },
     /// An extent or area falls to zero or below, so it has no ratio.
     #[error("the {what} falls to {least} at its least: it has no ratio of largest to least")]
     NoRatio {

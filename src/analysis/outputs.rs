@@ -82,6 +82,15 @@ impl<'a> Reading<'a> {
             };
             match wing.flap {
                 Flap::Line(line) => {
+                    let shortest = self.samples(|x| (x[line.to.0] - x[line.from.0]).norm());
+                    let shortest = shortest.iter().copied().fold(f64::INFINITY, f64::min);
+                    if shortest.is_nan() || shortest <= 0.0 {
+                        return Err(AnalysisError::WingLineVanishes {
+                            wing: wing.label.clone(),
+                            from: self.mechanism.name(line.from).to_string(),
+                            to: self.mechanism.name(line.to).to_string(),
+                        });
+                    }
                     let keys = self.samples(|x| line.key(x));
                     self.turns_fully(wing, &keys)?;
                     let range = periodic_range(self.motion.angles(), &keys, |a| {
@@ -113,11 +122,18 @@ impl<'a> Reading<'a> {
                     ));
                     if primary {
                         let downstroke = (range.min.angle - range.max.angle).rem_euclid(TAU);
-                        stroke_figures(figures, Some(downstroke), None);
-                        strokes = Some(Strokes {
-                            top: range.max.angle,
-                            downstroke,
-                        });
+                        let flaps = range.max.value - range.min.value > STILL_WING
+                            && downstroke > 0.0
+                            && downstroke < TAU;
+                        if flaps {
+                            stroke_figures(figures, Some(downstroke), None);
+                            strokes = Some(Strokes {
+                                top: range.max.angle,
+                                downstroke,
+                            });
+                        } else {
+                            stroke_figures(figures, None, Some(STILL_WING_HINT));
+                        }
                     }
                 }
                 Flap::Undeclared(hint) => {
@@ -569,6 +585,14 @@ impl<'a> Reading<'a> {
         ));
     }
 }
+
+/// A flap range (rad) at or below which a wing is taken not to flap: it has no strokes, so no
+/// time ratio.
+const STILL_WING: f64 = 1e-12;
+
+/// Why a wing that does not flap has no time ratio, as the figure's hint.
+const STILL_WING_HINT: &str =
+    "a wing that flaps (this design's flap range is zero, so it has no strokes)";
 
 /// The time ratio and the downstroke's share of the turn (missing without a downstroke, for
 /// want of `hint`).

@@ -4,7 +4,9 @@
 //! `transmission_by_loop`; the traced paths' shapes (`traces`, and the first as
 //! `figure_eight`); the point names (`points`) and each area's outline; the constraint
 //! margins; with loads, every sample of the cycle (`cycle`). Keys are added, never renamed or
-//! removed; a number that is not finite (or a figure that is missing) is written as null.
+//! removed. Every number is finite; a figure the design does not give is null, and every
+//! object with a null holds `null_reasons`, which says for each such key why
+//! ([`explain_nulls`]).
 
 use super::Evaluation;
 use crate::analysis::figure_eight::{PathShape, Sense};
@@ -16,6 +18,76 @@ use serde_json::{json, Map, Value};
 /// A number, or null when it is not finite.
 pub fn number(value: f64) -> Value {
     serde_json::Number::from_f64(value).map_or(Value::Null, Value::Number)
+}
+
+/// The key, in every JSON object that has a null, of the object that maps each null key (or
+/// key of a list holding nulls) to why it is null.
+pub const NULL_REASONS: &str = "null_reasons";
+
+/// Why a number is null when nothing more is known: it was not finite.
+pub const NOT_FINITE: &str = "not a finite number";
+
+/// Write `reason` in `object`'s `null_reasons` for `key`, unless one is there.
+pub fn null_reason(object: &mut Map<String, Value>, key: &str, reason: &str) {
+    let reasons = object
+        .entry(NULL_REASONS)
+        .or_insert_with(|| Value::Object(Map::new()));
+    if let Value::Object(reasons) = reasons {
+        reasons
+            .entry(key.to_string())
+            .or_insert_with(|| Value::from(reason));
+    }
+}
+
+/// Give every null in `value` a reason: each object whose key holds a null, or a list with a
+/// null in it, gets [`NOT_FINITE`] in its `null_reasons` for that key unless a reason is there
+/// already. Lists inside lists are explained on the key of the outermost.
+pub fn explain_nulls(value: &mut Value) {
+    match value {
+        Value::Object(map) => {
+            let unexplained: Vec<String> = map
+                .iter()
+                .filter(|(k, v)| k.as_str() != NULL_REASONS && holds_null(v))
+                .map(|(k, _)| k.clone())
+                .filter(|k| {
+                    map.get(NULL_REASONS)
+                        .and_then(|r| r.get(k.as_str()))
+                        .is_none()
+                })
+                .collect();
+            for (k, v) in map.iter_mut() {
+                if k != NULL_REASONS {
+                    explain_nulls(v);
+                }
+            }
+            for k in unexplained {
+                null_reason(map, &k, NOT_FINITE);
+            }
+        }
+        Value::Array(items) => items.iter_mut().for_each(explain_nulls),
+        _ => {}
+    }
+}
+
+/// Whether `value` is null, or a list with a null among its entries (or theirs).
+fn holds_null(value: &Value) -> bool {
+    match value {
+        Value::Null => true,
+        Value::Array(items) => items
+            .iter()
+            .any(|v| v.is_null() || (v.is_array() && holds_null(v))),
+        _ => false,
+    }
+}
+
+/// Why a figure is null in the JSON, or `None` when it is not.
+fn why_null(figure: &Figure) -> Option<String> {
+    match &figure.value {
+        FigureValue::Missing(Some(hint)) => Some(format!("not given: it needs {hint}")),
+        FigureValue::Missing(None) => Some("not given by this design".into()),
+        FigureValue::Number(v) if !v.is_finite() => Some(NOT_FINITE.into()),
+        _ => None,
+    }
 }
 
 /// A figure's value as JSON, in the unit it is shown in.
@@ -36,12 +108,18 @@ pub fn figures(e: &Evaluation) -> Value {
     let figures = &e.analysis.figures;
     object.insert("mechanism".into(), Value::from(e.spec.kind()));
     for f in figures.iter().filter(|f| f.group.is_none()) {
-        object.insert(format!("{}{}", f.key, f.unit.suffix()), value(f));
+        let key = format!("{}{}", f.key, f.unit.suffix());
+        object.insert(key.clone(), value(f));
+        let why = why_null(f);
+        if let Some(why) = &why {
+            null_reason(&mut object, &key, why);
+        }
         if let Some(at) = f.at {
-            object.insert(
-                format!("{}_crank_angle_deg", f.key),
-                number(at.to_degrees()),
-            );
+            let at_key = format!("{}_crank_angle_deg", f.key);
+            object.insert(at_key.clone(), number(at.to_degrees()));
+            if let (false, Some(why)) = (at.is_finite(), &why) {
+                null_reason(&mut object, &at_key, why);
+            }
         }
     }
     for f in figures.iter() {
@@ -51,6 +129,9 @@ pub fn figures(e: &Evaluation) -> Value {
                 .or_insert_with(|| Value::Object(Map::new()));
             if let Value::Object(map) = entry {
                 map.insert(f.key.to_string(), value(f));
+                if let Some(why) = why_null(f) {
+                    null_reason(map, &f.key, &why);
+                }
             }
         }
     }
@@ -119,9 +200,21 @@ pub fn figures(e: &Evaluation) -> Value {
         .collect();
     object.insert("constraints".into(), Value::Array(margins));
     if let Some(loads) = &e.loads {
-        object.insert("cycle".into(), loads.cycle_json());
+        let mut cycle = loads.cycle_json();
+        if let Value::Object(map) = &mut cycle {
+            if map.get("crank_torque_Nm").is_some_and(Value::is_null) {
+                null_reason(
+                    map,
+                    "crank_torque_Nm",
+                    "no crank drives the wings (a prescribed beat)",
+                );
+            }
+        }
+        object.insert("cycle".into(), cycle);
     }
-    Value::Object(object)
+    let mut value = Value::Object(object);
+    explain_nulls(&mut value);
+    value
 }
 
 /// A closed path's shape: whether it is a figure-eight, its crossings (mm), each lobe's area

@@ -1,7 +1,7 @@
 //! `design.json`: the best design's figures ([`crate::evaluate::json`]) flattened at top
 //! level, with the design itself, the search's numbers and the nominal design's figures. The
-//! key names are a stable contract read by users' scripts; a non-finite number is written as
-//! `null`.
+//! key names are a stable contract read by users' scripts; every null is explained in its
+//! object's `null_reasons` ([`crate::evaluate::json::explain_nulls`]).
 
 use crate::evaluate::json::number;
 use crate::evaluate::Evaluation;
@@ -87,12 +87,17 @@ pub fn design_json(study: &Study) -> Value {
         );
     }
     for (key, value) in extra {
+        if value.is_null() && search.is_none() {
+            crate::evaluate::json::null_reason(&mut object, key, "no design search");
+        }
         object.insert(key.to_string(), value);
     }
     if let Some(synthesis) = &study.synthesis {
         object.insert("synthesis".into(), super::synthesis::json(synthesis));
     }
-    Value::Object(object)
+    let mut value = Value::Object(object);
+    crate::evaluate::json::explain_nulls(&mut value);
+    value
 }
 
 /// A design's figures as a JSON object.
