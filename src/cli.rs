@@ -7,8 +7,6 @@
 use flapsynth::optimize::{Progress, Study, StudyError};
 use flapsynth::problem::{Problem, ProblemError};
 use flapsynth::report::{self, ReportError};
-use std::collections::HashSet;
-use std::ffi::OsString;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -51,21 +49,24 @@ pub enum Mode {
 /// A nominal design that cannot be built or assembled over the full cycle is reported as an
 /// error of the file's `mechanism` table, with that table's line.
 pub fn study(path: &Path, mode: Mode) -> Result<Study, CliError> {
-    study_with_progress(path, mode, None)
+    let (problem, text) = Problem::load_with_source(path)?;
+    study_of(&problem, path, &text, mode, None)
 }
 
-/// [`study`], telling `progress` how a design search goes.
-pub fn study_with_progress(
+/// The study of `problem`, loaded from `path` whose text is `text`, telling `progress` how a
+/// design search goes.
+pub fn study_of(
+    problem: &Problem,
     path: &Path,
+    text: &str,
     mode: Mode,
     progress: Option<&dyn Fn(&Progress)>,
 ) -> Result<Study, CliError> {
-    let (problem, text) = Problem::load_with_source(path)?;
     let result = match mode {
-        Mode::Analyze => Study::analyze(&problem),
-        Mode::Run => Study::run_with_progress(&problem, progress),
+        Mode::Analyze => Study::analyze(problem),
+        Mode::Run => Study::run_with_progress(problem, progress),
     };
-    result.map_err(|e| CliError::Problem(nominal_error(path, &text, &e)))
+    result.map_err(|e| CliError::Problem(nominal_error(path, text, &e)))
 }
 
 /// A study error as an error of the `mechanism` table of the file `path` whose text is `text`.
@@ -87,6 +88,7 @@ pub fn figures_json(study: &Study) -> String {
             serde_json::to_value(&study.sweep).unwrap_or(serde_json::Value::Null),
         );
     }
+    flapsynth::evaluate::json::explain_nulls(&mut value);
     serde_json::to_string_pretty(&value)
         .expect("figures serialise to JSON: plain numbers, strings and lists")
 }
@@ -111,40 +113,48 @@ pub fn run_line(study: &Study, folder: &Path) -> String {
     s
 }
 
-/// Write the report of `study` under `out_root` ([`report::write_report`], which writes a
-/// partial folder and renames it into place). When that fails, nothing new is left for this
-/// problem: a report folder or partial folder that appeared meanwhile is removed, and so is
-/// `out_root` itself when it was created here and is left empty. Anything that was there
-/// before (an earlier report, or one moved aside while being replaced) is kept.
-pub fn write_report(study: &Study, out_root: &Path) -> Result<PathBuf, CliError> {
-    let existed = out_root.exists();
-    let before = entries(out_root);
-    report::write_report(study, out_root).map_err(|e| {
-        let name = study.problem.name.as_str();
-        let partial = format!(".{name}.partial");
-        for entry in entries(out_root).difference(&before) {
-            let entry_name = entry.to_string_lossy();
-            if entry_name == name || entry_name.starts_with(&partial) {
-                let path = out_root.join(entry);
-                let _ = if path.is_dir() {
-                    std::fs::remove_dir_all(&path)
-                } else {
-                    std::fs::remove_file(&path)
-                };
-            }
+/// Check before any work that the report of `problem` (read from `path`, text `text`) can be
+/// written under `out_root` as `folder_name` ([`report::folder::preflight`], which also tidies
+/// what a killed run left there). A folder flapsynth did not write at the report's place, or a
+/// name that cannot name a folder, is an error of the file's `name`.
+pub fn preflight(
+    path: &Path,
+    text: &str,
+    out_root: &Path,
+    folder_name: &str,
+) -> Result<(), CliError> {
+    report::folder::preflight(out_root, folder_name)
+        .map(|_| ())
+        .map_err(|e| output_error(path, text, e))
+}
+
+/// A report that cannot be written: an error of the file's `name` when the name or what
+/// stands at the report's place is the cause, else the report's own error.
+pub fn output_error(path: &Path, text: &str, error: ReportError) -> CliError {
+    match error {
+        ReportError::Name { .. } | ReportError::Occupied { .. } => {
+            CliError::Problem(ProblemError::at_field(
+                path.display().to_string(),
+                text,
+                "name",
+                one_line(&error.to_string()),
+            ))
         }
+        other => CliError::Report(other),
+    }
+}
+
+/// Write the report of `study` under `out_root` ([`report::write_report`]: marked, written
+/// aside and renamed into place, nothing left behind when it fails). When it fails and
+/// `out_root` was created here, it is removed again if empty.
+pub fn write_report(study: &Study, out_root: &Path) -> Result<PathBuf, ReportError> {
+    let existed = out_root.exists();
+    report::write_report(study, out_root).inspect_err(|_| {
         if !existed {
             // Only succeeds when empty.
             let _ = std::fs::remove_dir(out_root);
         }
-        CliError::Report(e)
     })
-}
-
-fn entries(dir: &Path) -> HashSet<OsString> {
-    std::fs::read_dir(dir)
-        .map(|rd| rd.filter_map(|e| e.ok().map(|e| e.file_name())).collect())
-        .unwrap_or_default()
 }
 
 /// A command-line usage error rendered by the argument parser (several lines: the error,

@@ -1,7 +1,8 @@
 //! `flapsynth`: analyse and optimise flapping-wing mechanisms from TOML problem files.
 //!
 //! Thin: argument parsing and printing; the command line's own work is in `cli`, the rest in
-//! the library. Every failure is one `error: ` line on standard error and exit code 2.
+//! the library. Every failure is one `error: ` line on standard error and exit code 2; a run
+//! whose reported design is infeasible exits 3 after writing its report.
 
 mod cli;
 
@@ -73,24 +74,41 @@ fn main() -> ExitCode {
                 "error: {}",
                 cli::usage_error_line("error: no command given: use analyze, run or compare")
             );
-            return ExitCode::from(2);
+            return ExitCode::from(EXIT_BAD_INPUT);
         }
         Err(e) => {
             eprintln!("error: {}", cli::usage_error_line(&e.to_string()));
-            return ExitCode::from(2);
+            return ExitCode::from(EXIT_BAD_INPUT);
         }
     };
     match execute(args.command) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(Outcome::Done) => ExitCode::SUCCESS,
+        Ok(Outcome::NoFeasibleDesign) => ExitCode::from(EXIT_NO_FEASIBLE_DESIGN),
         Err(e) => {
             eprintln!("error: {}", e.one_line());
-            ExitCode::from(2)
+            ExitCode::from(EXIT_BAD_INPUT)
         }
     }
 }
 
-fn execute(command: Command) -> Result<(), CliError> {
+/// How a command that ran ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Outcome {
+    /// It did what was asked.
+    Done,
+    /// `run` wrote its report, but the design it reports violates a constraint: the search
+    /// found no feasible design, or (without a search) the nominal design is infeasible.
+    NoFeasibleDesign,
+}
+
+/// Exit code of bad input: a problem file, command line or output place that cannot be used.
+const EXIT_BAD_INPUT: u8 = 2;
+/// Exit code of a run whose reported design is not feasible.
+const EXIT_NO_FEASIBLE_DESIGN: u8 = 3;
+
+fn execute(command: Command) -> Result<Outcome, CliError> {
     let mut stdout = std::io::stdout().lock();
+    let mut outcome = Outcome::Done;
     match command {
         Command::Analyze { file, json } => {
             let study = cli::study(&file, Mode::Analyze)?;
@@ -101,6 +119,8 @@ fn execute(command: Command) -> Result<(), CliError> {
             }
         }
         Command::Run { file, out, quiet } => {
+            let (problem, text) = Problem::load_with_source(&file)?;
+            cli::preflight(&file, &text, &out, &problem.name)?;
             let line = (!quiet).then(cli::ProgressLine::on_terminal).flatten();
             let update = |p: &flapsynth::optimize::Progress| {
                 if let Some(line) = &line {
@@ -109,18 +129,28 @@ fn execute(command: Command) -> Result<(), CliError> {
             };
             let progress: Option<&dyn Fn(&flapsynth::optimize::Progress)> =
                 line.as_ref().map(|_| &update as _);
-            let study = cli::study_with_progress(&file, Mode::Run, progress);
+            let study = cli::study_of(&problem, &file, &text, Mode::Run, progress);
             if let Some(line) = &line {
                 line.finish();
             }
             let study = study?;
-            let folder = cli::write_report(&study, &out)?;
+            let folder =
+                cli::write_report(&study, &out).map_err(|e| cli::output_error(&file, &text, e))?;
             if !quiet {
                 writeln!(stdout, "{}", cli::run_line(&study, &folder))?;
+            }
+            if !study.reported_feasible() {
+                outcome = Outcome::NoFeasibleDesign;
             }
         }
         Command::Compare { file, seeds, out } => {
             let (problem, text) = Problem::load_with_source(&file)?;
+            cli::preflight(
+                &file,
+                &text,
+                &out,
+                &comparison::folder_name_of(&problem.name),
+            )?;
             let comparison = problem
                 .optimize
                 .as_ref()
@@ -133,12 +163,13 @@ fn execute(command: Command) -> Result<(), CliError> {
                     )
                 })
                 .map_err(|e| compare_error(&file, &text, e))?;
-            let folder = comparison::write(&comparison, &out)?;
+            let folder = comparison::write(&comparison, &out)
+                .map_err(|e| cli::output_error(&file, &text, e))?;
             writeln!(stdout, "{}", comparison::summary_line(&comparison, &folder))?;
         }
     }
     stdout.flush()?;
-    Ok(())
+    Ok(outcome)
 }
 
 /// A comparison that cannot be made, as an error of the problem file `path` (text `text`):

@@ -199,6 +199,14 @@ pub enum StudyError {
 }
 
 impl Study {
+    /// Whether the design the study reports satisfies every constraint: the search's best
+    /// when there is a search, else the nominal design.
+    pub fn reported_feasible(&self) -> bool {
+        self.search
+            .as_ref()
+            .map_or_else(|| self.nominal.feasible(), |s| s.feasible)
+    }
+
     /// Analyse the nominal design (first synthesised, when the problem has a `[synthesis]`
     /// section) and, when the problem has an `optimize` section, search from it.
     ///

@@ -7,6 +7,7 @@ use super::tests::{assert_clean, assert_svg, no_partial, read, texts};
 use super::*;
 use crate::problem::Problem;
 use serde_json::Value;
+use std::fs;
 use std::sync::OnceLock;
 
 fn bat_study() -> &'static Study {

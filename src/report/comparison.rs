@@ -8,15 +8,13 @@
 use super::curves::{bounds, padded, Run};
 use super::markdown::{cell, num, plain};
 use super::plot::{self, font, mesh, titled, Chart, LIGHT_GREY, LOOP_COLOURS};
-use super::{io, remove, swap_in, write_all, File, ReportError};
+use super::{File, ReportError};
 use crate::optimize::compare::{Comparison, OptimizerRuns, RunRecord, REACHED, TIE};
 use crate::problem::{Objective, OptimizerSpec};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::fmt::Write as _;
-use std::fs;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Decimal places of objective values in tables and sentences.
 const DECIMALS: usize = 6;
@@ -42,7 +40,12 @@ fn quantity(objective: Objective) -> (&'static str, &'static str, &'static str, 
 
 /// The folder a comparison of the problem `name` is written to: `<name>_optimizers`.
 pub fn folder_name(c: &Comparison) -> String {
-    format!("{}_optimizers", c.problem.name)
+    folder_name_of(&c.problem.name)
+}
+
+/// The comparison folder's name for the problem `name`: `<name>_optimizers`.
+pub fn folder_name_of(name: &str) -> String {
+    format!("{name}_optimizers")
 }
 
 /// Both files of the comparison, rendered: `comparison.svg` and `comparison.md`.
@@ -57,38 +60,11 @@ pub fn render(c: &Comparison) -> Result<Vec<File>, ReportError> {
 /// earlier one whole; returns that folder.
 pub fn write(c: &Comparison, out_root: &Path) -> Result<PathBuf, ReportError> {
     let name = folder_name(c);
-    let target = out_root.join(&name);
-    if c.problem.name.is_empty()
-        || name.starts_with('.')
-        || name.contains(['/', '\\'])
-        || Path::new(&name).components().count() != 1
-    {
-        return Err(ReportError::Io {
-            path: target,
-            source: std::io::Error::new(
-                std::io::ErrorKind::InvalidInput,
-                "the problem name must be a plain folder name",
-            ),
-        });
+    if let Some(why) = super::folder::name_problem(&name) {
+        return Err(ReportError::Name { name, why });
     }
     let files = render(c)?;
-    let existed = out_root.exists();
-    fs::create_dir_all(out_root).map_err(io(out_root))?;
-    // Unique per process and per call, so concurrent writers never share a folder.
-    static CALLS: AtomicUsize = AtomicUsize::new(0);
-    let pid = std::process::id();
-    let call = CALLS.fetch_add(1, Ordering::Relaxed);
-    let partial = out_root.join(format!(".{name}.partial-{pid}-{call}"));
-    remove(&partial).map_err(io(&partial))?;
-    let result = write_all(&partial, &files).and_then(|()| swap_in(&partial, &target, pid, call));
-    if result.is_err() {
-        let _ = remove(&partial);
-        if !existed {
-            // Only succeeds when empty.
-            let _ = fs::remove_dir(out_root);
-        }
-    }
-    result.map(|()| target)
+    super::folder::write_folder(out_root, &name, &files)
 }
 
 /// The lines printed after a comparison: the folder written, each optimiser's median final

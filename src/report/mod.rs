@@ -6,16 +6,16 @@
 //! size and transmission plots over the cycle ([`cycle_plots`]), the traced paths
 //! ([`paths`]), the loads plots and the convergence ([`plot`]), the animation
 //! ([`animation`]), the design review ([`markdown`]) and `design.json` ([`json`]); the
-//! command line's summary is [`summary`]. The files then go into a hidden sibling folder
-//! `out_root/.<name>.partial-<pid>-<n>` that is renamed to `out_root/<name>` only once
-//! complete. An earlier report there is moved aside first and deleted after, so a reader sees
-//! either the old report whole or the new one whole, and a failed run leaves no partial folder.
+//! command line's summary is [`summary`]. [`folder`] writes them to disk, marked as
+//! flapsynth's, so that a kill at any moment loses no report and nothing flapsynth did not
+//! write is ever replaced.
 
 pub mod animation;
 pub mod comparison;
 pub mod curves;
 pub mod cycle_plots;
 pub mod drawing;
+pub mod folder;
 pub mod json;
 pub mod markdown;
 pub mod paths;
@@ -30,9 +30,7 @@ use crate::constraints::Constraint;
 use crate::evaluate::Evaluation;
 use crate::optimize::Study;
 use curves::Curves;
-use std::fs;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Why a report could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -45,6 +43,25 @@ pub enum ReportError {
         path: PathBuf,
         /// Why.
         source: std::io::Error,
+    },
+    /// The problem's name cannot name a report folder.
+    #[error("the name {name:?} {why}")]
+    Name {
+        /// The name.
+        name: String,
+        /// Why not.
+        why: String,
+    },
+    /// Something flapsynth did not write stands where the report would go.
+    #[error(
+        "{path} {why}; flapsynth replaces only its own reports: move it, or choose another \
+         --out or problem name"
+    )]
+    Occupied {
+        /// The report's place.
+        path: PathBuf,
+        /// What stands there.
+        why: String,
     },
     /// A plot could not be drawn.
     #[error("cannot draw {name}: {message}")]
@@ -313,80 +330,18 @@ fn convergence(study: &Study) -> Result<Option<File>, ReportError> {
     Ok(Some(("convergence.svg", svg)))
 }
 
-/// Write the report of `study` to `out_root/<problem name>/`, replacing any earlier one
-/// whole; returns that folder.
+/// Write the report of `study` to `out_root/<problem name>/`, replacing an earlier flapsynth
+/// report there whole ([`folder::write_folder`]); returns that folder.
 pub fn write_report(study: &Study, out_root: &Path) -> Result<PathBuf, ReportError> {
     let name = &study.problem.name;
-    let target = out_root.join(name);
-    if name.is_empty()
-        || name.starts_with('.')
-        || name.contains(['/', '\\'])
-        || Path::new(name).components().count() != 1
-    {
-        return Err(ReportError::Io {
-            path: target,
-            source: std::io::Error::new(
-                std::io::ErrorKind::InvalidInput,
-                "the problem name must be a plain folder name",
-            ),
+    if let Some(why) = folder::name_problem(name) {
+        return Err(ReportError::Name {
+            name: name.clone(),
+            why,
         });
     }
     let files = render(study)?;
-    fs::create_dir_all(out_root).map_err(io(out_root))?;
-    // Unique per process and per call, so concurrent writers never share a folder.
-    static CALLS: AtomicUsize = AtomicUsize::new(0);
-    let pid = std::process::id();
-    let call = CALLS.fetch_add(1, Ordering::Relaxed);
-    let partial = out_root.join(format!(".{name}.partial-{pid}-{call}"));
-    remove(&partial).map_err(io(&partial))?;
-    let result = write_all(&partial, &files).and_then(|()| swap_in(&partial, &target, pid, call));
-    if result.is_err() {
-        let _ = remove(&partial);
-    }
-    result.map(|()| target)
-}
-
-/// Create `folder` and write every file into it.
-fn write_all(folder: &Path, files: &[(&str, String)]) -> Result<(), ReportError> {
-    fs::create_dir(folder).map_err(io(folder))?;
-    for (file, contents) in files {
-        let path = folder.join(file);
-        fs::write(&path, contents).map_err(io(&path))?;
-    }
-    Ok(())
-}
-
-/// Rename the finished `partial` folder to `target`, an existing `target` moved aside first
-/// and deleted after (put back if the new one cannot be renamed in).
-fn swap_in(partial: &Path, target: &Path, pid: u32, call: usize) -> Result<(), ReportError> {
-    let exists = fs::symlink_metadata(target).is_ok();
-    if !exists {
-        return fs::rename(partial, target).map_err(io(target));
-    }
-    let file_name = target
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let aside = target.with_file_name(format!(".{file_name}.old-{pid}-{call}"));
-    remove(&aside).map_err(io(&aside))?;
-    fs::rename(target, &aside).map_err(io(target))?;
-    if let Err(e) = fs::rename(partial, target) {
-        let _ = fs::rename(&aside, target);
-        return Err(io(target)(e));
-    }
-    // The new report is in place; an old one that cannot be deleted is only clutter.
-    let _ = remove(&aside);
-    Ok(())
-}
-
-/// Remove a file or folder if it exists.
-fn remove(path: &Path) -> std::io::Result<()> {
-    match fs::symlink_metadata(path) {
-        Ok(meta) if meta.is_dir() => fs::remove_dir_all(path),
-        Ok(_) => fs::remove_file(path),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
-        Err(e) => Err(e),
-    }
+    folder::write_folder(out_root, name, &files)
 }
 
 #[cfg(test)]

@@ -10,6 +10,7 @@ use crate::linkage::Vec2;
 use crate::problem::Problem;
 use curves::Curves;
 use serde_json::Value;
+use std::fs;
 use std::sync::OnceLock;
 
 const SEARCH: &str = r#"
@@ -501,12 +502,16 @@ fn second_write_replaces_the_first_whole() {
     let study = search_study();
     let dir = tempfile::tempdir().unwrap();
     let folder = write_report(study, dir.path()).unwrap();
-    fs::write(folder.join("planted.txt"), "old").unwrap();
+    fs::write(folder.join("report.md"), "old").unwrap();
     let again = write_report(study, dir.path()).unwrap();
     assert_eq!(folder, again);
-    assert!(!folder.join("planted.txt").exists(), "old folder survived");
-    assert!(folder.join("report.md").is_file());
+    assert_ne!(read(&folder, "report.md"), "old", "old report survived");
     no_partial(dir.path());
+    // A file flapsynth did not write makes the folder not flapsynth's: it is left alone.
+    fs::write(folder.join("planted.txt"), "mine").unwrap();
+    let err = write_report(study, dir.path()).unwrap_err();
+    assert!(matches!(err, ReportError::Occupied { .. }), "{err}");
+    assert_eq!(read(&folder, "planted.txt"), "mine");
 }
 
 #[test]
