@@ -52,7 +52,7 @@ enum Command {
         file: PathBuf,
         /// Runs per optimiser, with seeds counted up from the file's seed.
         #[arg(long, value_name = "N", default_value_t = 5,
-              value_parser = clap::value_parser!(u64).range(1..))]
+              value_parser = clap::value_parser!(u64).range(1..=100))]
         seeds: u64,
         /// Folder under which the comparison folder `<problem name>_optimizers/` is written.
         #[arg(long, value_name = "DIR", default_value = "reports")]

@@ -63,27 +63,38 @@ pub fn syntax_error_key(text: &str, offset: usize) -> String {
     }
 }
 
-/// A syntax error's message when the parser gives none, from what stands at byte `offset`.
-pub fn syntax_error_message(text: &str, offset: usize) -> String {
+/// A syntax error's message in plain words where what stands at byte `offset` says more than
+/// the parser's `message` (which may be empty): a control character, or a key with nothing
+/// after its `=`.
+pub fn syntax_error_message(text: &str, offset: usize, message: &str) -> String {
     let rest = text.get(offset..).unwrap_or("");
     if let Some(c) = rest
         .chars()
         .next()
-        .filter(|c| c.is_control() && *c != '\n' && *c != '\t')
+        .filter(|c| c.is_control() && !matches!(c, '\n' | '\t' | '\r'))
     {
         return format!(
             "the control character U+{:04X} is not allowed in a TOML file, not even in a comment",
             c as u32
         );
     }
-    let line_start = text[..offset.min(text.len())]
-        .rfind('\n')
-        .map_or(0, |i| i + 1);
-    let before = text.get(line_start..offset).unwrap_or("").trim_end();
-    if before.ends_with('=') {
-        return "a value is missing after '='".to_string();
+    let offset = offset.min(text.len());
+    let line_start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = text[offset..].find('\n').map_or(text.len(), |i| offset + i);
+    let line = &text[line_start..line_end];
+    let after_equals = line
+        .split_once('=')
+        .map(|(key, value)| (key.trim(), value.trim()));
+    if let Some((key, "")) = after_equals {
+        if !key.is_empty() && !key.starts_with(['#', '[']) {
+            return "a value is missing after '='".to_string();
+        }
     }
-    "this is not valid TOML".to_string()
+    if message.is_empty() {
+        "this is not valid TOML".to_string()
+    } else {
+        message.to_string()
+    }
 }
 
 /// The first number or list of `text` that a check refuses: its dotted path, its 1-based line

@@ -233,10 +233,7 @@ impl Problem {
         };
         if let Err(e) = toml_edit::ImDocument::parse(text) {
             let offset = e.span().map_or(0, |s| s.start);
-            let message = match one_line(e.message()) {
-                m if m.is_empty() => location::syntax_error_message(text, offset),
-                m => m,
-            };
+            let message = location::syntax_error_message(text, offset, &one_line(e.message()));
             return Err(error(
                 Some(location::line_of(text, offset)),
                 Some(location::column_of(text, offset)),

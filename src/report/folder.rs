@@ -234,9 +234,8 @@ pub fn preflight(out_root: &Path, name: &str) -> Result<Recovery, ReportError> {
         match fs::metadata(existing) {
             Ok(meta) if meta.is_dir() => break,
             Ok(_) => {
-                return Err(ReportError::Occupied {
+                return Err(ReportError::NotAFolder {
                     path: existing.to_path_buf(),
-                    why: "is a file, not a folder to write reports in".into(),
                 })
             }
             Err(_) => match existing.parent() {
@@ -258,9 +257,19 @@ pub fn preflight(out_root: &Path, name: &str) -> Result<Recovery, ReportError> {
     }
     // Prove that the folder can be written: make and remove an empty folder of our own.
     let probe = existing.join(format!(".{name}.probe-{}", std::process::id()));
-    fs::create_dir(&probe).map_err(super::io(existing))?;
+    fs::create_dir(&probe).map_err(|e| ReportError::Unwritable {
+        path: existing.to_path_buf(),
+        reason: plain_reason(&e),
+    })?;
     let _ = fs::remove_dir(&probe);
     Ok(recovery)
+}
+
+/// An I/O error in words, lower case, without the operating system's error number.
+fn plain_reason(e: &std::io::Error) -> String {
+    let text = e.to_string();
+    let reason = text.split(" (os error").next().unwrap_or(&text);
+    reason.to_lowercase()
 }
 
 /// Write `files` as the report folder `out_root/name`, replacing an earlier flapsynth report
@@ -526,11 +535,11 @@ mod tests {
         fs::write(&file, "x").unwrap();
         assert!(matches!(
             preflight(&file, "x"),
-            Err(ReportError::Occupied { .. })
+            Err(ReportError::NotAFolder { .. })
         ));
         assert!(matches!(
             preflight(&file.join("deeper"), "x"),
-            Err(ReportError::Occupied { .. })
+            Err(ReportError::NotAFolder { .. })
         ));
         // A folder that does not exist yet is fine when its parent can be written, and is not
         // created by the check.

@@ -63,6 +63,20 @@ pub enum ReportError {
         /// What stands there.
         why: String,
     },
+    /// The folder to write reports in (or one above it) is a file.
+    #[error("--out: {path} is a file, not a folder to write reports in")]
+    NotAFolder {
+        /// The file.
+        path: PathBuf,
+    },
+    /// The folder to write reports in (or the nearest one above it) cannot be written.
+    #[error("--out: cannot write in {path}: {reason}")]
+    Unwritable {
+        /// The folder.
+        path: PathBuf,
+        /// Why, in words.
+        reason: String,
+    },
     /// A plot could not be drawn.
     #[error("cannot draw {name}: {message}")]
     Plot {
