@@ -172,6 +172,31 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_flat_signal_costs_a_few_refinements() {
+        // Every sample of a constant signal is a local maximum and minimum "near" the global
+        // ones; refining each made a search that met one run for hours.
+        let calls = std::cell::Cell::new(0usize);
+        let f = |_: f64| {
+            calls.set(calls.get() + 1);
+            Some(Signal {
+                value: 0.4,
+                rate: 0.0,
+                curvature: 0.0,
+            })
+        };
+        let angles: Vec<f64> = (0..3600).map(|k| TAU * k as f64 / 3600.0).collect();
+        let samples = vec![0.4; angles.len()];
+        let r = periodic_range(&angles, &samples, f);
+        assert_eq!((r.max.value, r.min.value), (0.4, 0.4));
+        // At most MAX_CANDIDATES per side, each up to MAX_STEPS + 3 evaluations.
+        assert!(
+            calls.get() <= 2 * MAX_CANDIDATES * (MAX_STEPS + 3),
+            "{}",
+            calls.get()
+        );
+    }
+
+    #[test]
     fn refines_between_samples() {
         // sin(x - 0.3) + 0.2 sin 2x has its extremes off the 36-sample grid.
         let f = |x: f64| {
