@@ -21,6 +21,9 @@ pub enum CliError {
     Report(#[from] ReportError),
     #[error("cannot write to standard output: {0}")]
     Output(#[from] std::io::Error),
+    /// A command line that asks for too much.
+    #[error("{0}")]
+    Usage(String),
 }
 
 impl CliError {

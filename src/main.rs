@@ -10,7 +10,7 @@ use clap::error::ErrorKind;
 use clap::{Parser, Subcommand};
 use cli::{CliError, Mode};
 use flapsynth::optimize::compare::{self, CompareError};
-use flapsynth::problem::{Problem, ProblemError};
+use flapsynth::problem::{limits, Problem, ProblemError};
 use flapsynth::report::comparison;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -145,24 +145,35 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
         }
         Command::Compare { file, seeds, out } => {
             let (problem, text) = Problem::load_with_source(&file)?;
+            let spec = problem
+                .optimize
+                .as_ref()
+                .ok_or_else(|| compare_error(&file, &text, CompareError::NoSearch))?;
+            let optimizers = compare::default_optimizers(spec);
+            let budget: f64 = optimizers
+                .iter()
+                .map(|o| o.evaluation_budget(spec.variables.len()))
+                .sum();
+            let work = seeds as f64 * budget * problem.evaluation_cost();
+            if work > limits::MAX_WORK {
+                return Err(CliError::Usage(format!(
+                    "--seeds {seeds}: the comparison may do {work:.2e} sample-evaluations, more \
+                     than the {:.0e} one run may do: give fewer seeds or a smaller search",
+                    limits::MAX_WORK
+                )));
+            }
             cli::preflight(
                 &file,
                 &text,
                 &out,
                 &comparison::folder_name_of(&problem.name),
             )?;
-            let comparison = problem
-                .optimize
-                .as_ref()
-                .ok_or(CompareError::NoSearch)
-                .and_then(|spec| {
-                    compare::compare(
-                        &problem,
-                        &compare::default_optimizers(spec),
-                        &compare::consecutive_seeds(spec.seed, seeds),
-                    )
-                })
-                .map_err(|e| compare_error(&file, &text, e))?;
+            let comparison = compare::compare(
+                &problem,
+                &optimizers,
+                &compare::consecutive_seeds(spec.seed, seeds),
+            )
+            .map_err(|e| compare_error(&file, &text, e))?;
             let folder = comparison::write(&comparison, &out)
                 .map_err(|e| cli::output_error(&file, &text, e))?;
             writeln!(stdout, "{}", comparison::summary_line(&comparison, &folder))?;

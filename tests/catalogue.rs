@@ -202,6 +202,8 @@ fn cases() -> Vec<Case> {
             "error: the following required arguments were not provided: <FILE> (see 'flapsynth --help')"),
         case("an unknown option", Nothing, &["analyze", "problems/target_flap.toml", "--jsn"],
             "error: unexpected argument '--jsn' found (see 'flapsynth --help')"),
+        case("a comparison of days", Nothing, &["compare", "problems/seed003_min_power.toml", "--seeds", "100", "--out", "DIR/out"],
+            "error: --seeds 100: the comparison may do 1.49e11 sample-evaluations, more than the 1e11 one run may do: give fewer seeds or a smaller search"),
         case("zero seeds to compare", Nothing, &["compare", "problems/target_flap.toml", "--seeds", "0"],
             "error: invalid value '0' for '--seeds <N>': 0 is not in 1..=100 (see 'flapsynth --help')"),
     ]
