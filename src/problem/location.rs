@@ -29,37 +29,82 @@ pub fn column_of(text: &str, offset: usize) -> usize {
 /// (`mechanism.crank_mm`).
 pub fn syntax_error_key(text: &str, offset: usize) -> String {
     let line = line_of(text, offset);
-    let mut table = String::new();
-    let mut key = String::new();
-    for (i, raw) in text.split('\n').enumerate().take(line) {
+    let lines: Vec<&str> = text.split('\n').take(line).collect();
+    let bare = |s: &str| {
+        !s.is_empty()
+            && s.split('.').all(|part| {
+                let part = part.trim();
+                !part.is_empty()
+                    && part
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+            })
+    };
+    let tidy = |s: &str| s.split('.').map(str::trim).collect::<Vec<_>>().join(".");
+    let key_of = |raw: &str| {
         let trimmed = raw.trim();
+        trimmed
+            .split_once('=')
+            .map(|(k, _)| k.trim())
+            .filter(|k| bare(k))
+            .map(tidy)
+    };
+    let mut table = String::new();
+    let mut open_string: Option<String> = None;
+    let mut key = None;
+    for (i, raw) in lines.iter().enumerate() {
+        let trimmed = raw.trim();
+        let here = i + 1 == line;
+        if let Some(holder) = &open_string {
+            // Inside a multi-line string: the error belongs to its key.
+            if here {
+                key = Some(holder.clone());
+            }
+            if raw.matches("\"\"\"").count() % 2 == 1 || raw.matches("\'\'\'").count() % 2 == 1 {
+                open_string = None;
+            }
+            continue;
+        }
+        let leading = |s: &str| -> Option<String> {
+            let token: String = s
+                .chars()
+                .take_while(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+                .collect();
+            let token = token.trim_matches('.');
+            let word = token.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_');
+            word.then(|| token.to_string())
+        };
+        if here && trimmed.starts_with('[') && !trimmed.contains(']') {
+            // A header the error cuts short: the words of it that were read.
+            table = leading(trimmed.trim_start_matches('[').trim_start()).unwrap_or_default();
+            continue;
+        }
         if trimmed.starts_with('[') {
-            table = trimmed
+            let header = trimmed
                 .trim_start_matches('[')
                 .split(']')
                 .next()
                 .unwrap_or("")
-                .trim()
-                .to_string();
-            key.clear();
-        } else if i + 1 == line {
-            if let Some((k, _)) = trimmed.split_once('=') {
-                if !k.trim_start().starts_with('#') {
-                    key = k.trim().to_string();
-                }
-            }
+                .trim();
+            table = if bare(header) {
+                tidy(header)
+            } else {
+                leading(header).unwrap_or_default()
+            };
+            continue;
+        }
+        if here {
+            // A line that is not `key = value`: the first word, which the parser read as a key.
+            key = key_of(raw).or_else(|| leading(trimmed));
+        } else if raw.matches("\"\"\"").count() % 2 == 1 || raw.matches("\'\'\'").count() % 2 == 1 {
+            open_string = key_of(raw);
         }
     }
-    let valid = |s: &str| {
-        !s.is_empty()
-            && s.chars()
-                .all(|c| c.is_ascii_alphanumeric() || "_-.\"' ".contains(c))
-    };
-    match (valid(&table), valid(&key)) {
-        (true, true) => format!("{table}.{key}"),
-        (false, true) => key,
-        (true, false) => table,
-        (false, false) => String::new(),
+    match (table.is_empty(), key) {
+        (false, Some(key)) => format!("{table}.{key}"),
+        (true, Some(key)) => key,
+        (false, None) => table,
+        (true, None) => String::new(),
     }
 }
 

@@ -263,6 +263,17 @@ impl Problem {
                     m if m.is_empty() => "this value is not what the key takes".to_string(),
                     m => m,
                 };
+                // A missing key is named by its own path, on the line of the table that lacks it.
+                let (field, message) = match message
+                    .strip_prefix("missing field `")
+                    .and_then(|rest| rest.split_once('`'))
+                {
+                    Some((missing, _)) if field.is_empty() => {
+                        (missing.to_string(), MISSING_KEY.to_string())
+                    }
+                    Some((missing, _)) => (format!("{field}.{missing}"), MISSING_KEY.to_string()),
+                    None => (field, message),
+                };
                 error(line, None, field, &message)
             })?;
         let at = |e: FieldError| ProblemError::at_field(file, text, e.field, e.message);
@@ -441,6 +452,9 @@ impl Problem {
         Ok(())
     }
 }
+
+/// What a key that must be given but is not gets said of it.
+const MISSING_KEY: &str = "is required but missing";
 
 /// The text of the problem file at `path`, or why it cannot be had (with the line, where one
 /// is at fault): not there, a folder, more than [`limits::MAX_FILE_BYTES`], or not UTF-8 (a
