@@ -592,19 +592,14 @@ pub enum InvalidConstraint {
 }
 
 /// How far a closed path is from being a figure-eight whose smaller lobe covers
-/// `min_fraction` of its bounding box. The area enclosed in opposite senses,
-/// (sum |lobe| - |signed area|) / 2, equals the smaller lobe of a figure-eight and vanishes for a
-/// path that winds one way only, so the margin rises continuously as the second lobe opens.
-/// Two or more crossings count against it, one `min_fraction` per extra crossing.
+/// `min_fraction` of its bounding box: [`PathShape::figure_eight_margin`], the one definition
+/// of a figure-eight, which the path's own verdict and the summary's use too. The area enclosed
+/// in opposite senses, (sum |lobe| - |signed area|) / 2, equals the smaller lobe of a
+/// figure-eight and vanishes for a path that winds one way only, so the margin rises
+/// continuously as the second lobe opens; a path with other than one crossing never reaches
+/// zero, and each crossing past the first costs one `min_fraction` more.
 pub fn figure_eight_margin(path: &PathShape, min_fraction: f64) -> f64 {
-    let bbox = path.width * path.height;
-    if bbox <= 0.0 {
-        return -min_fraction;
-    }
-    let total: f64 = path.lobes.iter().map(|l| l.area.abs()).sum();
-    let opposite = 0.5 * (total - path.signed_area.abs()).max(0.0);
-    let extra = path.crossings.len().saturating_sub(1) as f64;
-    opposite / bbox - min_fraction - extra * min_fraction
+    path.figure_eight_margin(min_fraction)
 }
 
 fn class_key(class: GrashofClass) -> String {

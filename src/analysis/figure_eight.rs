@@ -29,6 +29,23 @@
 //!   crosses itself is cut again. A lobe is a sub-path without self-crossings; lobes of a path
 //!   whose crossings interleave (as a trefoil's do) may cross one another. Cutting adds no
 //!   edges, so the lobes' signed areas sum to the path's.
+//! - Resolved lobes: where the path is a sampled curve, the samples bound how far the curve may
+//!   stray from its chords, and two passes of one curve (or of one noisy curve) can enclose
+//!   between them no more than that band times the length of their boundary (see
+//!   `sampling_band`). A lobe enclosing no more than that is a sliver between two strands that
+//!   coincide: it is no lobe, and each crossing on its boundary, where those strands meet, is
+//!   no crossing. Such crossings are dropped and the lobes found again, until every lobe with
+//!   a crossing on it encloses more; the whole path, when it has no crossing left, is a lobe
+//!   only if it does too. So a path that runs back and forth along one curve (a rocker point,
+//!   a wing tip whose fold follows the flap alone) has neither crossings nor lobes, however its
+//!   two passes interleave, however coarsely it is sampled (a tight bend sampled a few times)
+//!   and with noise on its samples; and the reported lobes' signed areas sum to the path's
+//!   less the slivers' (within the same bands). A polygon drawn as such (fewer than half its
+//!   samples on a sampled curve: corners every few samples) is taken as drawn, with no band.
+//! - A figure-eight has exactly one crossing and two lobes of opposite senses, the smaller
+//!   covering at least a given fraction of the bounding box:
+//!   [`PathShape::figure_eight_margin`], the one definition the `figure_eight` constraint and
+//!   the summary use too.
 
 use crate::linkage::{cross, perp, Vec2};
 use std::f64::consts::TAU;
@@ -37,8 +54,8 @@ use std::f64::consts::TAU;
 /// than this are merged, and a sample closer than this to another segment is a contact.
 pub const RELATIVE_TOLERANCE: f64 = 1e-9;
 
-/// A lobe counts toward a figure-eight only if its area exceeds this fraction of the path's
-/// bounding box (`width * height`), so that numerical specks do not.
+/// A lobe counts toward [`PathShape::is_figure_eight`] only if its area is at least this
+/// fraction of the path's bounding box (`width * height`), so that numerical specks do not.
 pub const MIN_LOBE_FRACTION: f64 = 1e-6;
 
 /// Two segments meeting at an angle whose sine is at most this (about 0.6 degrees) graze
@@ -101,7 +118,8 @@ pub struct Lobe {
     pub signed_area: f64,
     /// Counter-clockwise when `signed_area >= 0`.
     pub sense: Sense,
-    /// Centroid of the enclosed region, m (the mean of the lobe's points if it has no area).
+    /// Centroid of the enclosed region, m (within the lobe's bounding box, so within the
+    /// path's).
     pub centroid: Vec2,
     /// The stretches of the path that make up the lobe, in traversal order, the first being
     /// the one that starts earliest. A lobe without crossings is the whole path.
@@ -115,17 +133,20 @@ pub struct Lobe {
 pub struct PathShape {
     /// Self-crossings, by increasing first parameter.
     pub crossings: Vec<Crossing>,
-    /// Lobes, by increasing start parameter. Empty when fewer than three distinct samples
-    /// remain.
+    /// Lobes that enclose more than the sampling accounts for (see the module
+    /// documentation), by increasing start parameter. Empty when fewer than three distinct
+    /// samples remain, and for a path that only runs back and forth along one curve.
     pub lobes: Vec<Lobe>,
-    /// Exactly one crossing and two lobes of opposite senses, each larger than
-    /// [`MIN_LOBE_FRACTION`] of `width * height`.
+    /// Exactly one crossing and two lobes of opposite senses, each at least
+    /// [`MIN_LOBE_FRACTION`] of `width * height`:
+    /// `figure_eight_margin(MIN_LOBE_FRACTION) >= 0`.
     pub is_figure_eight: bool,
     /// Extent in x, m.
     pub width: f64,
     /// Extent in y, m.
     pub height: f64,
-    /// Shoelace area of the whole path, m^2 (the sum of the lobes' signed areas).
+    /// Shoelace area of the whole path, m^2 (the sum of the lobes' signed areas and of the
+    /// slivers left out).
     pub signed_area: f64,
 }
 
@@ -144,117 +165,223 @@ impl PathShape {
 
 /// Analyse the closed path through `path`'s samples (see the module documentation).
 pub fn analyze_path(path: &[Vec2]) -> PathShape {
-    let finite: Vec<(usize, Vec2)> = path
-        .iter()
-        .enumerate()
-        .filter(|(_, p)| p.x.is_finite() && p.y.is_finite())
-        .map(|(k, p)| (k, *p))
-        .collect();
-    let Some(&(_, first)) = finite.first() else {
-        return PathShape::without_loops(0.0, 0.0);
+    let sampled = match Sampled::new(path) {
+        Ok(sampled) => sampled,
+        Err(shape) => return shape,
     };
-    let (mut lo, mut hi) = (first, first);
-    for (_, p) in &finite {
-        lo = lo.inf(p);
-        hi = hi.sup(p);
-    }
-    let (width, height) = (hi.x - lo.x, hi.y - lo.y);
-    let size = width.max(height);
-    if !(size >= f64::MIN_POSITIVE && size.is_finite()) {
-        return PathShape::without_loops(width, height);
-    }
-    // Work in units of the box's larger side from its centre: orientation tests then lose
-    // no digits to an offset, and nothing overflows whatever the path's scale.
-    let frame = Frame {
-        center: lo + (hi - lo) * 0.5,
-        size,
-    };
-    let tol = RELATIVE_TOLERANCE;
-    let mut points: Vec<Vec2> = Vec::with_capacity(finite.len());
-    let mut samples: Vec<usize> = Vec::with_capacity(finite.len());
-    for (k, p) in finite {
-        let q = (p - frame.center) / size;
-        if points
-            .last()
-            .is_some_and(|last| (q - last).norm_squared() <= tol * tol)
-        {
-            continue;
-        }
-        points.push(q);
-        samples.push(k);
-    }
-    while points.len() > 1 && (points[points.len() - 1] - points[0]).norm() <= tol {
-        points.pop();
-        samples.pop();
-    }
-    if points.len() < 3 {
-        return PathShape::without_loops(width, height);
-    }
-
-    let grid = Grid::new(&points, tol);
-    let mut contacts = vec![false; points.len()];
-    let mut shift = vec![0.0; points.len()];
-    let mut found = scan(&points, &grid, tol, &mut contacts);
-    for _ in 0..NUDGE_PASSES {
-        if !contacts.contains(&true) {
-            break;
-        }
-        if !break_contacts(&mut points, &grid, tol, &contacts, &mut shift) {
-            break;
-        }
-        contacts.fill(false);
-        found = scan(&points, &grid, tol, &mut contacts);
-    }
-    found.retain(|f| resolves(&points, f.segments[0], f.segments[1]));
-
+    let Sampled {
+        frame,
+        points,
+        samples,
+        width,
+        height,
+        mut crossings,
+        mut local,
+    } = sampled;
     let params = Params {
         samples: &samples,
         count: path.len() as f64,
     };
-    // Each crossing in the path's coordinates, with its point in working ones.
-    let mut both: Vec<(Crossing, Vec2)> = found
-        .into_iter()
-        .map(|f| {
-            let (pi, pj) = (
-                params.at(f.segments[0], f.at[0]),
-                params.at(f.segments[1], f.at[1]),
-            );
-            let (i, j) = (samples[f.segments[0]], samples[f.segments[1]]);
-            let (segments, params) = if pi <= pj {
-                ([i, j], [pi, pj])
-            } else {
-                ([j, i], [pj, pi])
-            };
-            let crossing = Crossing {
-                point: frame.point(f.point),
-                segments,
-                params,
-            };
-            (crossing, f.point)
-        })
-        .collect();
-    both.sort_by(|p, q| p.0.params[0].total_cmp(&q.0.params[0]));
-    let (crossings, local): (Vec<Crossing>, Vec<Vec2>) = both.into_iter().unzip();
-    let lobes = split_lobes(&points, &crossings, &local, &params, frame);
+    let band = sampling_band(&points, RELATIVE_TOLERANCE);
+    // A crossing on the boundary of a lobe that encloses no more than the sampling accounts
+    // for joins two strands that coincide on that side of it: it is dropped, and the lobes
+    // found again, until every lobe with a crossing on it is resolved. Each pass drops at
+    // least one crossing.
+    let lobes = loop {
+        let found = split_lobes(&points, &crossings, &local, &band, &params, frame);
+        let mut unresolved = vec![false; crossings.len()];
+        for (lobe, resolved) in &found {
+            if !resolved {
+                for &c in &lobe.crossings {
+                    unresolved[c] = true;
+                }
+            }
+        }
+        if !unresolved.contains(&true) {
+            break found
+                .into_iter()
+                .filter_map(|(lobe, resolved)| resolved.then_some(lobe))
+                .collect::<Vec<Lobe>>();
+        }
+        let mut keep = unresolved.iter().map(|u| !u);
+        crossings.retain(|_| keep.next().unwrap_or(true));
+        let mut keep = unresolved.iter().map(|u| !u);
+        local.retain(|_| keep.next().unwrap_or(true));
+    };
     let m = points.len();
     let signed_area = frame.area(
         0.5 * (0..m)
             .map(|k| cross(&points[k], &points[succ(k, m)]))
             .sum::<f64>(),
     );
-    // Compared in working units, where neither side can overflow.
-    let min_area = MIN_LOBE_FRACTION * (width / size) * (height / size);
-    let is_figure_eight = crossings.len() == 1
-        && lobes.len() == 2
-        && lobes[0].sense != lobes[1].sense
-        && lobes.iter().all(|lobe| lobe.area / size / size > min_area);
-    PathShape {
+    let mut shape = PathShape {
         crossings,
         lobes,
-        is_figure_eight,
+        is_figure_eight: false,
         width,
         height,
         signed_area,
+    };
+    shape.is_figure_eight = shape.figure_eight_margin(MIN_LOBE_FRACTION) >= 0.0;
+    shape
+}
+
+/// A path in working coordinates with every crossing its samples resolve pairwise, before
+/// any is dropped for the lobes it bounds.
+struct Sampled {
+    frame: Frame,
+    /// The kept samples, in working coordinates (contacts broken).
+    points: Vec<Vec2>,
+    /// The path's index of each kept sample.
+    samples: Vec<usize>,
+    width: f64,
+    height: f64,
+    /// By increasing first parameter.
+    crossings: Vec<Crossing>,
+    /// Each crossing's point in working coordinates.
+    local: Vec<Vec2>,
+}
+
+impl Sampled {
+    /// The path's samples and crossings, or the shape of a path too small to have any.
+    fn new(path: &[Vec2]) -> Result<Self, PathShape> {
+        let finite: Vec<(usize, Vec2)> = path
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.x.is_finite() && p.y.is_finite())
+            .map(|(k, p)| (k, *p))
+            .collect();
+        let Some(&(_, first)) = finite.first() else {
+            return Err(PathShape::without_loops(0.0, 0.0));
+        };
+        let (mut lo, mut hi) = (first, first);
+        for (_, p) in &finite {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+        let (width, height) = (hi.x - lo.x, hi.y - lo.y);
+        let size = width.max(height);
+        if !(size >= f64::MIN_POSITIVE && size.is_finite()) {
+            return Err(PathShape::without_loops(width, height));
+        }
+        // Work in units of the box's larger side from its centre: orientation tests then lose
+        // no digits to an offset, and nothing overflows whatever the path's scale.
+        let frame = Frame {
+            center: lo + (hi - lo) * 0.5,
+            size,
+        };
+        let tol = RELATIVE_TOLERANCE;
+        let mut points: Vec<Vec2> = Vec::with_capacity(finite.len());
+        let mut samples: Vec<usize> = Vec::with_capacity(finite.len());
+        for (k, p) in finite {
+            let q = (p - frame.center) / size;
+            if points
+                .last()
+                .is_some_and(|last| (q - last).norm_squared() <= tol * tol)
+            {
+                continue;
+            }
+            points.push(q);
+            samples.push(k);
+        }
+        while points.len() > 1 && (points[points.len() - 1] - points[0]).norm() <= tol {
+            points.pop();
+            samples.pop();
+        }
+        if points.len() < 3 {
+            return Err(PathShape::without_loops(width, height));
+        }
+
+        let grid = Grid::new(&points, tol);
+        let mut contacts = vec![false; points.len()];
+        let mut shift = vec![0.0; points.len()];
+        let mut found = scan(&points, &grid, tol, &mut contacts);
+        for _ in 0..NUDGE_PASSES {
+            if !contacts.contains(&true) {
+                break;
+            }
+            if !break_contacts(&mut points, &grid, tol, &contacts, &mut shift) {
+                break;
+            }
+            contacts.fill(false);
+            found = scan(&points, &grid, tol, &mut contacts);
+        }
+        found.retain(|f| resolves(&points, f.segments[0], f.segments[1]));
+
+        let params = Params {
+            samples: &samples,
+            count: path.len() as f64,
+        };
+        // Each crossing in the path's coordinates, with its point in working ones.
+        let mut both: Vec<(Crossing, Vec2)> = found
+            .into_iter()
+            .map(|f| {
+                let (pi, pj) = (
+                    params.at(f.segments[0], f.at[0]),
+                    params.at(f.segments[1], f.at[1]),
+                );
+                let (i, j) = (samples[f.segments[0]], samples[f.segments[1]]);
+                let (segments, params) = if pi <= pj {
+                    ([i, j], [pi, pj])
+                } else {
+                    ([j, i], [pj, pi])
+                };
+                let crossing = Crossing {
+                    point: frame.point(f.point),
+                    segments,
+                    params,
+                };
+                (crossing, f.point)
+            })
+            .collect();
+        both.sort_by(|p, q| p.0.params[0].total_cmp(&q.0.params[0]));
+        let (crossings, local): (Vec<Crossing>, Vec<Vec2>) = both.into_iter().unzip();
+        Ok(Sampled {
+            frame,
+            points,
+            samples,
+            width,
+            height,
+            crossings,
+            local,
+        })
+    }
+}
+
+impl PathShape {
+    /// How far the path is from being a figure-eight whose smaller lobe covers `min_fraction`
+    /// of its bounding box (`width * height`), in fractions of that box: `>= 0` exactly when it
+    /// is one. This is the one definition of a figure-eight: [`PathShape::is_figure_eight`] is
+    /// `figure_eight_margin(MIN_LOBE_FRACTION) >= 0`, and the `figure_eight` constraint's
+    /// margin is this at its own fraction.
+    ///
+    /// The area enclosed in opposite senses, `(sum |lobe| - |signed area|) / 2`, is the smaller
+    /// lobe of a path with one crossing and two lobes of opposite senses, and zero for a path
+    /// that winds one way only, so the margin rises continuously as a second lobe opens. With
+    /// one crossing the margin is that area's fraction of the box less `min_fraction`. With
+    /// none it is `-min_fraction`; with `n >= 2` the fraction counts only while it falls short
+    /// (the margin is at most zero) and each crossing past the first costs `min_fraction` more,
+    /// so that no path with other than one crossing satisfies it. A path without extent gives
+    /// `-min_fraction`.
+    pub fn figure_eight_margin(&self, min_fraction: f64) -> f64 {
+        // In units of the larger side, where nothing overflows or underflows.
+        let size = self.width.max(self.height);
+        let bbox = (self.width / size) * (self.height / size);
+        if !(bbox > 0.0 && bbox.is_finite()) {
+            return -min_fraction;
+        }
+        let share = self.opposite_area() / size / size / bbox - min_fraction;
+        match self.crossings.len() {
+            1 => share,
+            n => share.min(0.0) - n.saturating_sub(1) as f64 * min_fraction,
+        }
+    }
+
+    /// Area enclosed in opposite senses, m^2: `(sum |lobe| - |signed area|) / 2`, at least
+    /// zero. For a figure-eight, the smaller lobe's area.
+    pub fn opposite_area(&self) -> f64 {
+        let total: f64 = self.lobes.iter().map(|l| l.area).sum();
+        0.5 * (total - self.signed_area.abs()).max(0.0)
     }
 }
 
@@ -357,6 +484,95 @@ fn resolves(points: &[Vec2], i: usize, j: usize) -> bool {
     // Two segments one apart meet at exactly the sum of the turns between them when those
     // turn the same way: the margin keeps rounding from deciding that case.
     a.max(b) >= SMOOTH_TURN || angle(segment(i), segment(j)) > (a + b) * (1.0 + 1e-9)
+}
+
+/// How far, in working units, a curve sampled at `points` may stray from each segment (segment
+/// `k` runs from sample `k` to the next), by what the samples show: the band within which two
+/// passes of one curve may wander about each other, so that a region between them encloses
+/// at most its boundary's length times the band (see [`split_lobes`]).
+///
+/// Where the line of the path turns by less than [`SMOOTH_TURN`] at a sample (a swing back
+/// counts as no turn) and its two segments there differ in length by less than a factor of
+/// two, the path is read as a sampled curve there, and the sample's distance `d` from the
+/// chord of its two neighbours tells how far the curve strays from its chords: a chord's
+/// sagitta `s` is at most `d / 2` (a quarter for equal steps), and the sliver between a chord
+/// and its arc averages `2 s / 3` across. Noise on the samples shows as roughness, the second
+/// difference of `d` (signed) from one sample to the next: a few times the noise, where a
+/// smooth curve's is far below its `d`. A sample's own value is the larger of `d / 3` and its
+/// roughness; a sample read as a corner takes the values of the nearest sampled-curve samples
+/// on either side (where a path slows to a stop, noise outgrows its steps and turns them every
+/// way, and it is still that noise). A segment's band is the larger value at its two ends, at
+/// least the median roughness over the path (the noise, wherever it is), plus the most the
+/// contact-breaking moves a sample ([`MAX_SHIFT`] tolerances). A path read as a sampled curve
+/// at fewer than half its samples is a polygon, taken as drawn: its band is that last term.
+fn sampling_band(points: &[Vec2], tol: f64) -> Vec<f64> {
+    let m = points.len();
+    let shift = MAX_SHIFT * tol;
+    let smooth_tan = SMOOTH_TURN.tan();
+    // Each sample's signed distance from its neighbours' chord, NaN where it is no
+    // sampled-curve sample.
+    let deviation: Vec<f64> = (0..m)
+        .map(|k| {
+            let (p, q, r) = (points[pred(k, m)], points[k], points[succ(k, m)]);
+            let (u, v) = (q - p, r - q);
+            let (a, b) = (u.norm_squared(), v.norm_squared());
+            if !(cross(&u, &v).abs() < smooth_tan * u.dot(&v).abs() && a <= 4.0 * b && b <= 4.0 * a)
+            {
+                return f64::NAN;
+            }
+            let chord = r - p;
+            let length = chord.norm();
+            if length > 0.0 {
+                cross(&chord, &u) / length
+            } else {
+                u.norm()
+            }
+        })
+        .collect();
+    let curve = deviation.iter().filter(|d| !d.is_nan()).count();
+    if 2 * curve < m {
+        return vec![shift; m];
+    }
+    let mut rough: Vec<f64> = Vec::with_capacity(curve);
+    let mut own: Vec<f64> = (0..m)
+        .map(|k| {
+            let (a, b, c) = (deviation[pred(k, m)], deviation[k], deviation[succ(k, m)]);
+            let roughness = (a - 2.0 * b + c).abs();
+            if !roughness.is_nan() {
+                rough.push(roughness);
+            }
+            // NaN stays NaN where the sample is a corner; max ignores a NaN roughness.
+            (b.abs() / 3.0).max(roughness)
+        })
+        .collect();
+    // Corners take the nearest sampled-curve values before and after them, round the cycle.
+    let last = (0..m).rev().find(|&k| !own[k].is_nan()).unwrap_or(0);
+    let mut before = vec![own[last]; m];
+    let mut carry = own[last];
+    for k in 0..m {
+        if !own[k].is_nan() {
+            carry = own[k];
+        }
+        before[k] = carry;
+    }
+    let first = (0..m).find(|&k| !own[k].is_nan()).unwrap_or(0);
+    let mut carry = own[first];
+    for k in (0..m).rev() {
+        if own[k].is_nan() {
+            own[k] = carry.max(before[k]);
+        } else {
+            carry = own[k];
+        }
+    }
+    let floor = if rough.is_empty() {
+        0.0
+    } else {
+        let middle = rough.len() / 2;
+        *rough.select_nth_unstable_by(middle, f64::total_cmp).1
+    };
+    (0..m)
+        .map(|k| own[k].max(own[succ(k, m)]).max(floor) + shift)
+        .collect()
 }
 
 /// The index after `k` round a cycle of `m`.
@@ -718,11 +934,22 @@ struct Nodes {
     twice_area: Vec<f64>,
     /// The same for `(at[k] + at[k + 1]) * (at[k] x at[k + 1])`, the centroid moment.
     moment: Vec<Vec2>,
+    /// The same for `|at[k + 1] - at[k]|` times the sampling band of the segment holding
+    /// that edge: how much area the sampling may add to or take from a run.
+    uncertainty: Vec<f64>,
+    /// The sampling band of the segment holding the edge from each node to the next.
+    band: Vec<f64>,
 }
 
 impl Nodes {
     /// `local`: the crossings' points in working coordinates.
-    fn new(points: &[Vec2], crossings: &[Crossing], local: &[Vec2], params: &Params) -> Self {
+    fn new(
+        points: &[Vec2],
+        crossings: &[Crossing],
+        local: &[Vec2],
+        band: &[f64],
+        params: &Params,
+    ) -> Self {
         let mut passages: Vec<(f64, usize)> = crossings
             .iter()
             .enumerate()
@@ -739,12 +966,15 @@ impl Nodes {
             passages: Vec::with_capacity(passages.len()),
             twice_area: Vec::with_capacity(2 * total + 1),
             moment: Vec::with_capacity(2 * total + 1),
+            uncertainty: Vec::with_capacity(2 * total + 1),
+            band: Vec::with_capacity(total),
         };
         let mut next = passages.iter().peekable();
         for (k, p) in points.iter().enumerate() {
             let here = params.samples[k] as f64;
             nodes.at.push(*p);
             nodes.param.push(here);
+            nodes.band.push(band[k]);
             // Passages on segment k: up to the next sample, or round to the first.
             let end = params
                 .samples
@@ -757,24 +987,29 @@ impl Nodes {
                 nodes.passages.push((nodes.at.len(), crossing));
                 nodes.at.push(local[crossing]);
                 nodes.param.push(param);
+                nodes.band.push(band[k]);
                 next.next();
             }
         }
         let n = nodes.at.len();
-        let (mut area, mut moment) = (0.0, Vec2::zeros());
+        let (mut area, mut moment, mut uncertainty) = (0.0, Vec2::zeros(), 0.0);
         nodes.twice_area.push(area);
         nodes.moment.push(moment);
+        nodes.uncertainty.push(uncertainty);
         for i in 0..n {
             let (p, q) = (nodes.at[i], nodes.at[succ(i, n)]);
             let c = cross(&p, &q);
             area += c;
             moment += (p + q) * c;
+            uncertainty += (q - p).norm() * nodes.band[i];
             nodes.twice_area.push(area);
             nodes.moment.push(moment);
+            nodes.uncertainty.push(uncertainty);
         }
         for i in 1..=n {
             nodes.twice_area.push(area + nodes.twice_area[i]);
             nodes.moment.push(moment + nodes.moment[i]);
+            nodes.uncertainty.push(uncertainty + nodes.uncertainty[i]);
         }
         nodes
     }
@@ -895,14 +1130,17 @@ fn cut_at(sub: &SubPath, nodes: &Nodes, cut: &Cut) -> (SubPath, SubPath) {
     )
 }
 
+/// The lobes of the path cut at `crossings`, each with whether it is resolved: whether it
+/// encloses more than the sampling band along its boundary accounts for.
 fn split_lobes(
     points: &[Vec2],
     crossings: &[Crossing],
     local: &[Vec2],
+    band: &[f64],
     params: &Params,
     frame: Frame,
-) -> Vec<Lobe> {
-    let nodes = Nodes::new(points, crossings, local, params);
+) -> Vec<(Lobe, bool)> {
+    let nodes = Nodes::new(points, crossings, local, band, params);
     let mut cut = vec![false; crossings.len()];
     let mut first_seen = vec![None; crossings.len()];
     let mut stack = vec![SubPath {
@@ -924,18 +1162,21 @@ fn split_lobes(
             None => lobes.push(make_lobe(&sub, &nodes, params, frame)),
         }
     }
-    lobes.sort_by(|a, b| a.spans[0].start.total_cmp(&b.spans[0].start));
+    lobes.sort_by(|a, b| a.0.spans[0].start.total_cmp(&b.0.spans[0].start));
     lobes
 }
 
-fn make_lobe(sub: &SubPath, nodes: &Nodes, params: &Params, frame: Frame) -> Lobe {
+/// The lobe of sub-path `sub`, and whether it is resolved (see [`split_lobes`]).
+fn make_lobe(sub: &SubPath, nodes: &Nodes, params: &Params, frame: Frame) -> (Lobe, bool) {
     let runs = &sub.runs;
     let n = nodes.len();
-    let (mut twice_area, mut moment) = (0.0, Vec2::zeros());
+    let (mut twice_area, mut moment, mut uncertainty) = (0.0, Vec2::zeros(), 0.0);
+    let (mut lo, mut hi) = (nodes.at[runs[0].from], nodes.at[runs[0].from]);
     for (r, run) in runs.iter().enumerate() {
         let (first, last) = (run.from, run.from + run.len - 1);
         twice_area += nodes.twice_area[last] - nodes.twice_area[first];
         moment += nodes.moment[last] - nodes.moment[first];
+        uncertainty += nodes.uncertainty[last] - nodes.uncertainty[first];
         // The join to the next run (a cut: zero length) or, for the whole path, its close.
         let (p, q) = (
             nodes.at[last % n],
@@ -944,17 +1185,20 @@ fn make_lobe(sub: &SubPath, nodes: &Nodes, params: &Params, frame: Frame) -> Lob
         let c = cross(&p, &q);
         twice_area += c;
         moment += (p + q) * c;
+        uncertainty += (q - p).norm() * nodes.band[last % n];
+        for i in first..=last {
+            lo = lo.inf(&nodes.at[i % n]);
+            hi = hi.sup(&nodes.at[i % n]);
+        }
     }
     let local_area = 0.5 * twice_area;
-    let centroid = if local_area != 0.0 && local_area.is_finite() {
-        moment / (6.0 * local_area)
+    let resolved = local_area.abs() > uncertainty;
+    // The centroid of a region lies in its bounding box: the clamp only undoes rounding. A
+    // lobe without area (never reported) gets the middle of its box.
+    let centroid = if resolved && local_area.is_finite() {
+        (moment / (6.0 * local_area)).sup(&lo).inf(&hi)
     } else {
-        let count: usize = runs.iter().map(|run| run.len).sum();
-        let sum: Vec2 = runs
-            .iter()
-            .flat_map(|run| (run.from..run.from + run.len).map(|i| nodes.at[i % n]))
-            .sum();
-        sum / count.max(1) as f64
+        lo + (hi - lo) * 0.5
     };
     let mut spans: Vec<PathSpan> = if sub.whole {
         vec![PathSpan {
@@ -989,7 +1233,7 @@ fn make_lobe(sub: &SubPath, nodes: &Nodes, params: &Params, frame: Frame) -> Lob
     };
     crossings.sort_unstable();
     crossings.dedup();
-    Lobe {
+    let lobe = Lobe {
         area: signed_area.abs(),
         signed_area,
         sense: if signed_area >= 0.0 {
@@ -1000,7 +1244,8 @@ fn make_lobe(sub: &SubPath, nodes: &Nodes, params: &Params, frame: Frame) -> Lob
         centroid: frame.point(centroid),
         spans,
         crossings,
-    }
+    };
+    (lobe, resolved)
 }
 
 #[cfg(test)]
@@ -1497,21 +1742,26 @@ mod tests {
                     })
                 })
             };
+            // The grid's crossings, before any is dropped for the lobes it bounds.
+            let found = Sampled::new(&path).map_or(0, |s| s.crossings.len());
+            assert_eq!(found, crossings_by_brute_force(&path), "case {case}");
             let shape = analyze_path(&path);
-            assert_eq!(
-                shape.crossings.len(),
-                crossings_by_brute_force(&path),
-                "case {case}"
-            );
-            let scale = shape.width * shape.height;
-            assert_lobes_add_up(&shape, scale);
             let steps: f64 = shape
                 .lobes
                 .iter()
                 .flat_map(|l| l.spans.iter().map(|s| s.length))
                 .sum();
-            // Together the lobes run over the whole path once.
-            assert!((steps - path.len() as f64).abs() < 1e-6 * path.len() as f64);
+            if shape.crossings.len() == found && !shape.lobes.is_empty() {
+                // No crossing dropped, so every lobe is resolved (only the whole path, with
+                // no crossing on it, could be left out): together they run over the whole
+                // path once, and their areas add up to the path's.
+                assert_lobes_add_up(&shape, shape.width * shape.height);
+                assert!((steps - path.len() as f64).abs() < 1e-6 * path.len() as f64);
+            } else {
+                // Lobes left out (those enclosing no more than the sampling accounts for)
+                // leave their stretches out.
+                assert!(steps < path.len() as f64 * (1.0 + 1e-6), "case {case}");
+            }
         }
     }
 
