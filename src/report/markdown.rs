@@ -400,12 +400,20 @@ pub fn written(write: impl FnOnce(&mut String) -> std::fmt::Result) -> String {
     out
 }
 
-/// A closed path's shape: whether it is a figure-eight, its extent, crossings and lobes.
-pub fn path_shape(out: &mut String, shape: &PathShape) -> std::fmt::Result {
+/// A closed path's shape: whether it is a figure-eight (judged as a `figure_eight` constraint
+/// asking `asked` of its lobes judges it, [`super::summary::path_shape`]), its extent,
+/// crossings and lobes.
+pub fn path_shape(out: &mut String, shape: &PathShape, asked: Option<f64>) -> std::fmt::Result {
+    let fraction = asked.unwrap_or(crate::analysis::figure_eight::MIN_LOBE_FRACTION);
     writeln!(
         out,
-        "- figure-eight: **{}**",
-        if shape.is_figure_eight { "yes" } else { "no" }
+        "- figure-eight: **{}** ({})",
+        if shape.figure_eight_margin(fraction) >= 0.0 {
+            "yes"
+        } else {
+            "no"
+        },
+        super::summary::path_shape(shape, asked)
     )?;
     writeln!(
         out,
@@ -695,9 +703,10 @@ fn paths(out: &mut String, study: &Study) -> std::fmt::Result {
             "nominal"
         }
     )?;
-    for (t, shape) in traced {
+    for (k, (t, shape)) in traced.into_iter().enumerate() {
         writeln!(out, "### Path of {}\n", cell(&t.name))?;
-        path_shape(out, shape)?;
+        let asked = super::summary::asked_fraction(&study.problem.constraints, k);
+        path_shape(out, shape, asked)?;
     }
     writeln!(out, "![Traced paths](tip_path.svg)\n")
 }

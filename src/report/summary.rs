@@ -1,9 +1,12 @@
 //! The command line's summary of a design (`flapsynth analyze`): every figure of the nominal
-//! design's table with its unit and the crank angle where it occurs, the synthesis when the
-//! problem fits one, and every constraint with its margin.
+//! design's table with its unit and the crank angle where it occurs, each traced path's shape
+//! (whether it is a figure-eight, by the same margin as the `figure_eight` constraint), the
+//! synthesis when the problem fits one, and every constraint with its margin.
 
 use super::markdown::num;
+use crate::analysis::figure_eight::{PathShape, Sense, MIN_LOBE_FRACTION};
 use crate::analysis::figures::{Figure, Value};
+use crate::constraints::Constraint;
 use crate::model::Unit;
 use crate::optimize::Study;
 use std::fmt::Write;
@@ -67,6 +70,12 @@ pub fn summary(study: &Study) -> String {
             ),
         );
         at += 1;
+    }
+    for (k, trace) in e.analysis.traces.iter().enumerate() {
+        if let Some(shape) = &trace.shape {
+            let asked = asked_fraction(&p.constraints, k);
+            rows.push((format!("path of {}", trace.name), path_shape(shape, asked)));
+        }
     }
     let width = rows.iter().map(|r| r.0.chars().count()).max().unwrap_or(0);
     for (name, value) in rows {
@@ -142,4 +151,84 @@ fn cell(f: &Figure) -> String {
         Some(at) => format!("{text} at crank angle {:.1} deg", at.to_degrees()),
         None => text,
     }
+}
+
+/// The lobe fraction a `figure_eight` constraint asks of the `k`-th traced path: the first
+/// path is the one the constraint reads, so its verdict takes the constraint's fraction and the
+/// two agree; `None` for other paths or without such a constraint.
+pub fn asked_fraction(constraints: &[Constraint], k: usize) -> Option<f64> {
+    if k != 0 {
+        return None;
+    }
+    constraints.iter().find_map(|c| match c {
+        Constraint::FigureEight { min_lobe_fraction } => Some(*min_lobe_fraction),
+        _ => None,
+    })
+}
+
+/// A traced path's shape in words: whether it is a figure-eight whose smaller lobe covers
+/// `asked` of its bounding box (a `figure_eight` constraint's fraction), or
+/// [`MIN_LOBE_FRACTION`] when `None`, by [`PathShape::figure_eight_margin`], the margin the
+/// constraint reports; why not when not; and its crossings, lobes and extent.
+pub fn path_shape(shape: &PathShape, asked: Option<f64>) -> String {
+    let fraction = asked.unwrap_or(MIN_LOBE_FRACTION);
+    let bbox = shape.width * shape.height;
+    let share = if bbox > 0.0 {
+        shape.opposite_area() / bbox
+    } else {
+        0.0
+    };
+    let crossings = match shape.crossings.len() {
+        0 => "no crossing".to_string(),
+        1 => "1 crossing".to_string(),
+        n => format!("{n} crossings"),
+    };
+    let verdict = if shape.figure_eight_margin(fraction) >= 0.0 {
+        format!(
+            "a figure-eight: {crossings}, its smaller lobe {} of its box",
+            percent(share)
+        )
+    } else if shape.crossings.len() != 1 {
+        format!("not a figure-eight: {crossings}")
+    } else if shape.lobes.len() == 2 && shape.lobes[0].sense == shape.lobes[1].sense {
+        let sense = match shape.lobes[0].sense {
+            Sense::CounterClockwise => "counter-clockwise",
+            Sense::Clockwise => "clockwise",
+        };
+        format!("not a figure-eight: {crossings}, but both lobes run {sense}")
+    } else {
+        let wanted = match asked {
+            Some(_) => "the figure_eight constraint asks",
+            None => "a lobe needs to count",
+        };
+        format!(
+            "not a figure-eight: {crossings}, but its smaller lobe covers {} of its box, under \
+             the {} {wanted}",
+            percent(share),
+            percent(fraction)
+        )
+    };
+    let lobes = match shape.lobes.len() {
+        0 => "no lobe".to_string(),
+        _ => {
+            let areas: Vec<String> = shape.lobes.iter().map(|l| num(l.area * 1e6, 2)).collect();
+            let noun = if areas.len() == 1 { "lobe" } else { "lobes" };
+            format!("{noun} {} mm²", areas.join(", "))
+        }
+    };
+    format!(
+        "{verdict} ({lobes}; {} x {} mm)",
+        num(shape.width * 1e3, 1),
+        num(shape.height * 1e3, 1)
+    )
+}
+
+/// A fraction as a percentage to three significant figures ("0.940 %", "12.3 %").
+fn percent(fraction: f64) -> String {
+    let value = 100.0 * fraction;
+    if !value.is_finite() || value == 0.0 {
+        return format!("{} %", num(value, 0));
+    }
+    let digits = (2 - value.abs().log10().floor() as i32).clamp(0, 12) as usize;
+    format!("{} %", num(value, digits))
 }
