@@ -312,7 +312,10 @@ fn budget(spec: &OptimizerSpec) -> String {
     }
 }
 
-/// Which optimiser did best and by how much, in one or two sentences.
+/// Which optimiser did best and by how much, in one or two sentences. An optimiser compared
+/// alone is not called best; optimisers tied on the median final objective are told apart by
+/// their mean evaluations only where those differ by at least 0.5 % (a percentage that rounds
+/// to a whole one): otherwise they are tied, and the sentence says so.
 pub fn verdict(c: &Comparison) -> String {
     let (noun, unit, more, less) = quantity(c.objective);
     let Some(v) = c.verdict() else {
@@ -320,43 +323,81 @@ pub fn verdict(c: &Comparison) -> String {
     };
     let o = |i: usize| &c.optimizers[i];
     let median = |i: usize| o(i).summary.median.unwrap_or(f64::NAN);
+    let evaluations = |i: usize| o(i).summary.mean_evaluations;
     let winner = o(v.winner);
     let seeds = c.seeds.len();
-    let mut s = if v.tied.len() == 1 {
+    let over = format!("over {seeds} seed{}", if seeds == 1 { "" } else { "s" });
+    let fewest = evaluations(v.winner);
+    // How many per cent fewer evaluations the winner needed than optimiser `i`, as printed.
+    let fewer = |i: usize| num(100.0 * (1.0 - fewest / evaluations(i).max(1.0)), 0);
+    let mut s = if c.optimizers.len() == 1 {
         format!(
-            "`{}` did best on this problem: median final {noun} {} {unit} over {seeds} seed{}, \
-             {} of {} runs feasible.",
+            "`{}` was the only optimiser compared: median final {noun} {} {unit} {over}, {} of \
+             {} runs feasible.",
             winner.label,
             num(median(v.winner), DECIMALS),
-            if seeds == 1 { "" } else { "s" },
+            winner.summary.feasible_runs,
+            winner.summary.runs,
+        )
+    } else if v.tied.len() == 1 {
+        format!(
+            "`{}` did best on this problem: median final {noun} {} {unit} {over}, {} of {} runs \
+             feasible.",
+            winner.label,
+            num(median(v.winner), DECIMALS),
             winner.summary.feasible_runs,
             winner.summary.runs,
         )
     } else {
-        let others: Vec<String> = v.tied[1..]
-            .iter()
-            .map(|&i| {
-                format!(
-                    "{} for `{}`",
-                    num(o(i).summary.mean_evaluations, 0),
-                    o(i).label
-                )
-            })
-            .collect();
-        let fewest = winner.summary.mean_evaluations;
-        let next = o(v.tied[1]).summary.mean_evaluations;
-        format!(
-            "`{}` did best on this problem: it tied with {} on the median final {noun} ({} \
-             {unit} over {seeds} seeds, within {:e} {unit} of each other) and needed {} % \
-             fewer evaluations ({} on average, against {}).",
-            winner.label,
-            names(&v.tied[1..], c),
+        let on_the_median = format!(
+            "the median final {noun} ({} {unit} {over}, within {:e} {unit} of each other)",
             num(median(v.winner), DECIMALS),
-            TIE,
-            num(100.0 * (1.0 - fewest / next.max(1.0)), 0),
-            num(fewest, 0),
-            others.join(", "),
-        )
+            TIE
+        );
+        // The tied optimisers as fast as the winner (to the printed per cent), and the rest.
+        let (level, slower): (Vec<usize>, Vec<usize>) =
+            v.tied.iter().partition(|&&i| fewer(i) == "0");
+        let counts = |group: &[usize]| {
+            let mut counts: Vec<String> = group.iter().map(|&i| num(evaluations(i), 0)).collect();
+            counts.dedup();
+            counts
+        };
+        let same = |group: &[usize]| match counts(group).as_slice() {
+            [one] => format!("the same number of evaluations ({one} on average)"),
+            several => format!(
+                "all but the same number of evaluations ({} on average, within 0.5 %)",
+                several.join(", ")
+            ),
+        };
+        if slower.is_empty() {
+            format!(
+                "{} tied for best on this problem: {on_the_median}, and {}.",
+                names(&v.tied, c),
+                same(&level)
+            )
+        } else {
+            let against: Vec<String> = slower
+                .iter()
+                .map(|&i| format!("{} for `{}`", num(evaluations(i), 0), o(i).label))
+                .collect();
+            let who = if level.len() == 1 {
+                format!("`{}` did best on this problem: it", winner.label)
+            } else {
+                format!(
+                    "{} did best on this problem, with {}: they",
+                    names(&level, c),
+                    same(&level)
+                )
+            };
+            format!(
+                "{who} tied with {} on {on_the_median} and needed {} % fewer evaluations ({} on \
+                 average, against {}).",
+                names(&slower, c),
+                fewer(slower[0]),
+                num(fewest, 0),
+                against.join(", "),
+            )
+        }
     };
     if let Some(r) = v.runner_up {
         let runner = o(r);
@@ -372,6 +413,15 @@ pub fn verdict(c: &Comparison) -> String {
                     num(margin, DECIMALS),
                 )
             }
+            (Some(margin), Some(m)) if margin.abs() <= TIE => write!(
+                s,
+                " The next best, `{}`, had {} of {} runs feasible, and the same median ({} \
+                 {unit}).",
+                runner.label,
+                runner.summary.feasible_runs,
+                runner.summary.runs,
+                num(m, DECIMALS)
+            ),
             (Some(margin), Some(m)) => write!(
                 s,
                 " The next best, `{}`, had {} of {} runs feasible, and a median {} {unit} {} ({} \
