@@ -174,6 +174,21 @@ fn sizes_of_a_billion_are_refused_on_their_line() {
     );
 }
 
+/// Sizes each within their bounds may still multiply into an analysis of hours: 100000 strips
+/// at 360 samples and 13 sweep points. The product is bounded too.
+#[test]
+fn an_analysis_of_hours_is_refused() {
+    let m = refused(
+        "seed000_bat_lift.toml",
+        "strips = 1000",
+        "strips = 100000",
+        "analyze",
+        65,
+        "flight.strips",
+    );
+    assert!(m.contains("more than the 1e9 an analysis may do"), "{m}");
+}
+
 /// Defect 4: `crank_mm = 1e-300` made `run` search for hours (every sample of a flat flap
 /// signal was refined at every evaluation; `analysis::extrema` now refines a few). Such a
 /// number is refused at once, and so is any geometry whose lengths are more than 1e6 apart.

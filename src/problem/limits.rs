@@ -41,6 +41,11 @@ pub const MAX_GRID_POINTS: f64 = 5e7;
 /// so the cap is about an hour of search; the committed problems need at most 0.4 % of it.
 pub const MAX_WORK: f64 = 1e11;
 
+/// The most work the analysis of one design may do, in sample-evaluations, with its loads at
+/// every sweep point: a few seconds where strips dominate, up to half a minute where points
+/// do; the committed problems need at most 4 % of it.
+pub const MAX_ANALYSIS_WORK: f64 = 1e9;
+
 /// The cost of one evaluation, in sample-evaluations: the cycle's samples times its points,
 /// and with loads, the blade-element strips of every wing at every sample.
 pub fn evaluation_cost(steps: usize, points: usize, strips_times_wings: Option<usize>) -> f64 {

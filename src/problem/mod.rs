@@ -389,6 +389,26 @@ impl Problem {
     /// and `[flight]`.
     fn validate_against(&self, model: &Model, figures: &Figures) -> Result<(), FieldError> {
         let kind = self.mechanism.kind();
+        let sweep_points = self.sweep.as_ref().map_or(0, |s| {
+            s.speed_m_s.len() + s.angle_of_attack_deg.len() + s.frequency_hz.len()
+        });
+        let analysis_work = self.evaluation_cost() * (1 + sweep_points) as f64;
+        if analysis_work > limits::MAX_ANALYSIS_WORK {
+            let at = if self.loads.is_some() {
+                "flight.strips"
+            } else {
+                "analysis.steps"
+            };
+            return Err(field(
+                at,
+                format!(
+                    "one analysis of this design (samples x (points + 4 x strips x wings), at \
+                     every sweep point) is {analysis_work:.2e} sample-evaluations, more than \
+                     the {:.0e} an analysis may do: lower analysis.steps or flight.strips",
+                    limits::MAX_ANALYSIS_WORK
+                ),
+            ));
+        }
         for (i, c) in self.constraints.iter().enumerate() {
             c.validate()
                 .map_err(|m| field(format!("constraints[{i}]"), m.to_string()))?;
