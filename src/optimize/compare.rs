@@ -182,20 +182,9 @@ pub fn compare(
 /// Nelder-Mead from [`NELDER_MEAD_STARTS`] starts, with the problem's iteration limit when it
 /// uses Nelder-Mead, else [`NELDER_MEAD_ITERATIONS`].
 pub fn default_optimizers(spec: &OptimizeSpec) -> Vec<OptimizerSpec> {
-    let (particles, iterations, starts, polish) = match spec.optimizer {
-        OptimizerSpec::ParticleSwarm {
-            particles,
-            iterations,
-            starts,
-            polish,
-        }
-        | OptimizerSpec::Gpso {
-            particles,
-            iterations,
-            starts,
-            polish,
-        } => (particles, iterations, starts, polish),
-        _ => (DEFAULT_SWARM.0, DEFAULT_SWARM.1, 1, true),
+    let (particles, iterations, starts, polish) = match spec.optimizer.swarm() {
+        Some(s) => (s.particles, s.iterations, s.starts, s.polish),
+        None => (DEFAULT_SWARM.0, DEFAULT_SWARM.1, 1, true),
     };
     let max_iterations = match spec.optimizer {
         OptimizerSpec::NelderMead { max_iterations, .. } => max_iterations,
@@ -401,18 +390,11 @@ fn check_budget(optimizer: &OptimizerSpec) -> Result<(), CompareError> {
         } if starts == 0 || max_iterations == 0 => {
             refuse("needs at least one start and one iteration")
         }
-        OptimizerSpec::ParticleSwarm {
-            particles,
-            iterations,
-            starts,
-            ..
-        }
-        | OptimizerSpec::Gpso {
-            particles,
-            iterations,
-            starts,
-            ..
-        } if particles < 2 || iterations == 0 || starts == 0 => {
+        OptimizerSpec::ParticleSwarm { .. } | OptimizerSpec::Gpso { .. }
+            if optimizer
+                .swarm()
+                .is_some_and(|s| s.particles < 2 || s.iterations == 0 || s.starts == 0) =>
+        {
             refuse("needs at least 2 particles, one iteration and one start")
         }
         _ => Ok(()),

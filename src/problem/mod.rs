@@ -13,7 +13,7 @@ pub mod synthesis;
 
 pub use flight::{FlightSpec, LoadSpec, SpringSpec, SweepSpec, WingSpec};
 pub use kinds::{Kind, MechanismSpec};
-pub use search::{Objective, OptimizeSpec, OptimizerSpec, Variable, FREQUENCY_VARIABLE};
+pub use search::{Objective, OptimizeSpec, OptimizerSpec, Swarm, Variable, FREQUENCY_VARIABLE};
 pub use synthesis::SynthesisSpec;
 
 use crate::analysis::{analyze_cycle, Figures, Value};

@@ -120,6 +120,19 @@ pub struct Variable {
     pub max: f64,
 }
 
+/// The settings `particle_swarm` and `gpso` share.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Swarm {
+    /// Particles in the swarm.
+    pub particles: usize,
+    /// Iterations of each run.
+    pub iterations: u64,
+    /// Runs.
+    pub starts: usize,
+    /// Whether each run's best particle is polished.
+    pub polish: bool,
+}
+
 /// Evaluations per design variable that a Nelder-Mead polish and the final refinement take, at
 /// most, in the budget of [`OptimizerSpec::evaluation_budget`].
 pub const POLISH_EVALUATIONS_PER_VARIABLE: f64 = 600.0;
@@ -220,18 +233,36 @@ impl OptimizerSpec {
                 starts,
                 max_iterations,
             } => starts as f64 * (2.0 * max_iterations as f64 + n + 1.0) + polish,
+            OptimizerSpec::ParticleSwarm { .. } | OptimizerSpec::Gpso { .. } => {
+                let swarm = self.swarm().unwrap_or_default();
+                swarm.starts as f64
+                    * (swarm.particles as f64 * (swarm.iterations as f64 + 1.0) + polish)
+            }
+        }
+    }
+
+    /// A swarm's settings (`particle_swarm` and `gpso` share them), `None` for another
+    /// optimiser.
+    pub fn swarm(&self) -> Option<Swarm> {
+        match *self {
             OptimizerSpec::ParticleSwarm {
                 particles,
                 iterations,
                 starts,
-                ..
+                polish,
             }
             | OptimizerSpec::Gpso {
                 particles,
                 iterations,
                 starts,
-                ..
-            } => starts as f64 * (particles as f64 * (iterations as f64 + 1.0) + polish),
+                polish,
+            } => Some(Swarm {
+                particles,
+                iterations,
+                starts,
+                polish,
+            }),
+            _ => None,
         }
     }
 
@@ -366,21 +397,16 @@ impl OptimizeSpec {
                     limits::MAX_ITERATIONS,
                 )?;
             }
-            OptimizerSpec::ParticleSwarm {
-                particles,
-                iterations,
-                starts,
-                ..
-            }
-            | OptimizerSpec::Gpso {
-                particles,
-                iterations,
-                starts,
-                ..
-            } => {
-                count(&at("particles"), particles, 2, limits::MAX_PARTICLES)?;
-                count(&at("iterations"), iterations, 1, limits::MAX_ITERATIONS)?;
-                count(&at("starts"), starts, 1, limits::MAX_STARTS)?;
+            OptimizerSpec::ParticleSwarm { .. } | OptimizerSpec::Gpso { .. } => {
+                let swarm = self.optimizer.swarm().unwrap_or_default();
+                count(&at("particles"), swarm.particles, 2, limits::MAX_PARTICLES)?;
+                count(
+                    &at("iterations"),
+                    swarm.iterations,
+                    1,
+                    limits::MAX_ITERATIONS,
+                )?;
+                count(&at("starts"), swarm.starts, 1, limits::MAX_STARTS)?;
             }
         }
         Ok(())
