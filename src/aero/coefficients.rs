@@ -99,6 +99,20 @@ impl CoefficientModel {
         }
     }
 
+    /// (C_L, C_D) for a flow whose components along and across the chord are `along` and
+    /// `across` (any signs): what [`coefficients`](Self::coefficients) gives at the flow's
+    /// angle `atan2(across, along)`, without forming the angle.
+    pub(crate) fn of_components(self, along: f64, across: f64) -> (f64, f64) {
+        let speed = (along * along + across * across).sqrt();
+        let (a, c) = (along.abs(), across.abs());
+        let (lift, drag) = match self.component_evaluator() {
+            ComponentCoefficients::Dickinson(f) => f.first_quadrant::<Separate>(a, c, speed),
+            ComponentCoefficients::ThinPlate(f) => f.first_quadrant::<Separate>(a, c, speed),
+            ComponentCoefficients::RoboFlapper(f) => f.first_quadrant::<Separate>(a, c, speed),
+        };
+        (lift_sign(along, across, speed) * lift, drag)
+    }
+
     /// The evaluator that works from the flow's components along and across the chord
     /// instead of from the angle itself (see [`FromComponents`]).
     pub(crate) fn component_evaluator(self) -> ComponentCoefficients {
@@ -394,6 +408,27 @@ mod tests {
             let (l, d) = CoefficientModel::RoboFlapper.coefficients(a);
             assert!((l - 1.8 * (2.0 * a).sin()).abs() < 1e-13);
             assert!((d - (1.9 - 1.5 * (2.0 * a).cos())).abs() < 1e-13);
+        }
+    }
+
+    /// To the component evaluators' own precision (the Dickinson polynomials: 2e-11).
+    #[test]
+    fn components_give_the_angles_coefficients_all_round() {
+        for model in [
+            CoefficientModel::Dickinson,
+            CoefficientModel::ThinPlate,
+            CoefficientModel::RoboFlapper,
+        ] {
+            for k in 0..3600 {
+                let a = -PI + 0.3 + (2.0 * PI) * k as f64 / 3600.0;
+                let (along, across) = (2.7 * a.cos(), 2.7 * a.sin());
+                let (l, d) = model.of_components(along, across);
+                let (lr, dr) = model.coefficients(across.atan2(along));
+                assert!(
+                    (l - lr).abs() < 5e-11 && (d - dr).abs() < 5e-11,
+                    "{model:?} {a}: {l} {lr} {d} {dr}"
+                );
+            }
         }
     }
 

@@ -33,8 +33,10 @@
 //! over time.
 
 pub mod drive_train;
+mod ode;
 pub mod spring;
 pub mod spring_wing;
+pub mod unfolding;
 
 use crate::analysis::extrema::Signal;
 use std::f64::consts::TAU;

@@ -24,7 +24,7 @@
 //! the stroke's first Fourier coefficients as quadrature states, so cycle means are exact to
 //! the integrator's tolerance rather than to the sampling.
 
-use ode_solvers::{Dopri5, OutputType, SVector, System};
+use ode_solvers::{SVector, System};
 use std::f64::consts::{PI, TAU};
 
 /// Newton iterations of the shooting before a steady state is declared not found.
@@ -651,10 +651,7 @@ impl System<f64, SVector<f64, 9>> for Quadrature<'_> {
     }
 }
 
-/// The state at `end` of the system started at `y` at `start`, by ode_solvers' Dopri5 with
-/// its error control and sparse output (its endpoint is the integrated state itself; the
-/// dense output of ode_solvers 0.6.2 is not used: on a forced oscillator it is off by 1e-3
-/// at a 1e-10 tolerance, and its Dop853 mistakes a time-dependent forcing for stiffness).
+/// The state at `end` of the system started at `y` at `start` ([`super::ode::advance`]).
 fn advance<F, const N: usize>(
     system: F,
     start: f64,
@@ -664,24 +661,8 @@ fn advance<F, const N: usize>(
 where
     F: System<f64, SVector<f64, N>>,
 {
-    let mut solver = Dopri5::new(
-        system,
-        start,
-        end,
-        end - start,
-        y,
-        TOLERANCE,
-        TOLERANCE * 1e-2,
-    );
-    solver.set_output(OutputType::Sparse);
-    solver
-        .integrate()
-        .map_err(|e| SteadyStateError::Integration(e.to_string()))?;
-    solver
-        .y_out()
-        .last()
-        .copied()
-        .ok_or_else(|| SteadyStateError::Integration("no output".into()))
+    super::ode::advance(system, start, end, y, TOLERANCE, TOLERANCE * 1e-2)
+        .map_err(SteadyStateError::Integration)
 }
 
 /// Largest eigenvalue modulus of a 2 x 2 matrix.
