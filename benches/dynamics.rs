@@ -2,7 +2,9 @@
 //! shooting with the variational equations) plus its sampled cycle of 180 samples, at the
 //! seed's parameters and 0.7 Hz, pitch a quarter period ahead; and the whole 25 x 21 map of
 //! `problems/seed004_spring_wing.toml` (525 points and the refinement of each phase's
-//! resonance) on one thread (its target: under 5 s).
+//! resonance) on one thread (its target: under 5 s). The passive hand wing (seed 002): one
+//! unfolding of three wingbeats at the seed's fold ratio 2.5 and 14 Hz (target: under 2 ms),
+//! and the whole `problems/seed002_unfolding.toml` with its eight sweeps (target: under 5 s).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use flapsynth::dynamics::spring_wing::SpringWing;
@@ -38,5 +40,23 @@ fn whole_map(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, steady_state, whole_map);
+fn unfolding(c: &mut Criterion) {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/seed002_unfolding.toml");
+    let problem = Problem::load(&path).unwrap();
+    let model = problem.mechanism.build().unwrap();
+    let hand = model.outputs.passive_hand.as_ref().unwrap();
+    let wing = flapsynth::analysis::unfolding::driven_wing(&model, hand).unwrap();
+    c.bench_function("unfolding_3_wingbeats", |b| {
+        b.iter(|| black_box(&wing).simulate().unwrap())
+    });
+    let mut group = c.benchmark_group("unfolding_sweeps");
+    group.sample_size(10);
+    group.bench_function("seed002_unfolding_file", |b| {
+        b.iter(|| Study::run(black_box(&problem)).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, steady_state, whole_map, unfolding);
 criterion_main!(benches);

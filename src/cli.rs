@@ -94,6 +94,13 @@ pub fn figures_json(study: &Study) -> String {
     if let (Some(map), serde_json::Value::Object(object)) = (&study.map, &mut value) {
         object.insert("map".into(), map.to_json());
     }
+    if let (false, serde_json::Value::Object(object)) = (study.unfold_sweeps.is_empty(), &mut value)
+    {
+        object.insert(
+            "unfold_sweeps".into(),
+            flapsynth::evaluate::unfold_sweep::sweeps_json(&study.unfold_sweeps),
+        );
+    }
     flapsynth::evaluate::json::explain_nulls(&mut value);
     serde_json::to_string_pretty(&value)
         .expect("figures serialise to JSON: plain numbers, strings and lists")

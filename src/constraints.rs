@@ -132,6 +132,12 @@ pub enum Constraint {
         /// The largest allowed peak-to-peak stroke (deg).
         max_deg: f64,
     },
+    /// A passive hand wing unfolds within `max_wingbeats` of release (a design that never
+    /// comes within 1 deg of its stop breaks it).
+    MaxUnfoldWingbeats {
+        /// The most wingbeats from release to unfolded.
+        max_wingbeats: f64,
+    },
     /// The cycle-mean lift at least `min_n` (N): of every wing with `[wing]` and `[flight]`,
     /// or of an integrated wing.
     MinMeanLift {
@@ -267,6 +273,9 @@ impl Constraint {
             Constraint::MaxStrokeAmplitude { max_deg } => {
                 format!("stroke amplitude at most {max_deg} deg")
             }
+            Constraint::MaxUnfoldWingbeats { max_wingbeats } => {
+                format!("hand unfolds within {max_wingbeats} wingbeats")
+            }
             Constraint::MinMeanLift { min_n } => format!("mean lift at least {min_n} N"),
             Constraint::FoldUpstroke { min_deg } => {
                 format!("outer wing folds at least {min_deg} deg on the upstroke")
@@ -314,6 +323,7 @@ impl Constraint {
             Constraint::FlapDown { .. } => vec!["flap_down"],
             Constraint::MinFlapRange { .. } => vec!["flap_range"],
             Constraint::MaxStrokeAmplitude { .. } => vec!["stroke_amplitude"],
+            Constraint::MaxUnfoldWingbeats { .. } => vec!["unfold_wingbeats"],
             Constraint::MinMeanLift { .. } => vec!["mean_lift"],
             Constraint::FoldUpstroke { .. } => vec!["fold_upstroke"],
             Constraint::FoldDownstroke { .. } => vec!["fold_downstroke"],
@@ -465,6 +475,11 @@ impl Constraint {
                 max_deg - deg("stroke_amplitude"),
                 "deg",
             )],
+            Constraint::MaxUnfoldWingbeats { max_wingbeats } => vec![Margin::new(
+                "unfold_wingbeats_max",
+                max_wingbeats - si("unfold_wingbeats"),
+                "wingbeats",
+            )],
             Constraint::MinMeanLift { min_n } => {
                 vec![Margin::new("mean_lift_min", si("mean_lift") - min_n, "N")]
             }
@@ -586,6 +601,16 @@ impl Constraint {
             }
             Constraint::FoldDownstroke { max_deg } => finite("max_deg", max_deg),
             Constraint::MinMeanLift { min_n } => finite("min_n", min_n),
+            Constraint::MaxUnfoldWingbeats { max_wingbeats } => {
+                if max_wingbeats.is_finite() && max_wingbeats > 0.0 {
+                    Ok(())
+                } else {
+                    Err(Negative {
+                        key: "max_wingbeats",
+                        value: max_wingbeats,
+                    })
+                }
+            }
             Constraint::MaxStrokeAmplitude { max_deg } => {
                 if max_deg.is_finite() && max_deg > 0.0 {
                     Ok(())

@@ -35,6 +35,8 @@ pub struct Motion {
     rates: Option<(Vec<Vec2>, Vec<Vec2>)>,
     /// The integrated cycle of a dynamic drive.
     integrated: Option<Arc<SpringCycle>>,
+    /// The angles are phases of a cycle, not crank angles.
+    phases: bool,
 }
 
 impl Motion {
@@ -72,6 +74,17 @@ impl Motion {
                 let cycle = wing.cycle(steps)?;
                 Ok(Self::integrated(model, cycle, wing.omega(), rates)?)
             }
+            &Drive::Rocking { amplitude, offset } => {
+                let cranks = (0..steps).map(|k| {
+                    let (s, c) = (TAU * k as f64 / steps as f64).sin_cos();
+                    CrankState {
+                        angle: offset + amplitude * s,
+                        speed: amplitude * c,
+                        acceleration: -amplitude * s,
+                    }
+                });
+                Ok(Self::placed(model, cranks, steps, frequency_hz, rates)?)
+            }
         }
     }
 
@@ -83,12 +96,32 @@ impl Motion {
         omega: f64,
         rates: bool,
     ) -> Result<Motion, Unassembled> {
+        let steps = cycle.time.len();
+        let cranks = (0..steps).map(|k| CrankState {
+            angle: cycle.stroke[k],
+            speed: cycle.stroke_rate[k] / omega,
+            acceleration: cycle.stroke_acceleration[k] / (omega * omega),
+        });
+        let mut motion = Self::placed(model, cranks, steps, omega / TAU, rates)?;
+        motion.angles = cycle.time.iter().map(|t| omega * t).collect();
+        motion.integrated = Some(Arc::new(cycle));
+        Ok(motion)
+    }
+
+    /// The linkage placed at `steps` crank states that are phases `2 pi k / steps` of a
+    /// cycle at `frequency_hz`, rates per radian of phase.
+    fn placed(
+        model: &Model,
+        cranks: impl Iterator<Item = CrankState>,
+        steps: usize,
+        frequency_hz: f64,
+        rates: bool,
+    ) -> Result<Motion, Unassembled> {
         let mechanism = &model.mechanism;
         let points = mechanism.point_count();
-        let steps = cycle.time.len();
         let mut motion = Motion {
-            angles: cycle.time.iter().map(|t| omega * t).collect(),
-            frequency_hz: omega / TAU,
+            angles: (0..steps).map(|k| TAU * k as f64 / steps as f64).collect(),
+            frequency_hz,
             points,
             position: Vec::with_capacity(steps * points),
             rates: rates.then(|| {
@@ -98,14 +131,10 @@ impl Motion {
                 )
             }),
             integrated: None,
+            phases: true,
         };
         let mut pose = Pose::default();
-        for k in 0..steps {
-            let crank = CrankState {
-                angle: cycle.stroke[k],
-                speed: cycle.stroke_rate[k] / omega,
-                acceleration: cycle.stroke_acceleration[k] / (omega * omega),
-            };
+        for crank in cranks {
             mechanism
                 .solve(crank, &mut pose)
                 .map_err(|e| mechanism.unassembled(&e, crank.angle))?;
@@ -115,8 +144,13 @@ impl Motion {
                 acceleration.extend_from_slice(&pose.acceleration);
             }
         }
-        motion.integrated = Some(Arc::new(cycle));
         Ok(motion)
+    }
+
+    /// Whether the samples' angles are phases of a cycle rather than the crank's own angle
+    /// (an integrated or rocking drive).
+    pub fn angles_are_phases(&self) -> bool {
+        self.phases
     }
 
     /// The integrated cycle of a dynamic drive (`None` for a crank turning steadily).
@@ -154,6 +188,7 @@ impl Motion {
                 position,
                 rates: None,
                 integrated: None,
+                phases: false,
             });
         }
         let mut velocity = Vec::with_capacity(steps * points);
@@ -181,6 +216,7 @@ impl Motion {
             position,
             rates: Some((velocity, acceleration)),
             integrated: None,
+            phases: false,
         })
     }
 

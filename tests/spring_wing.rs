@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{committed, edited, flapsynth, line_containing, refused};
+use common::{committed, edited, flapsynth, refused};
 use flapsynth::optimize::Study;
 use flapsynth::problem::Problem;
 
@@ -133,15 +133,7 @@ fn the_lift_per_power_optimum_beats_an_exhaustive_grid() {
 }
 
 fn refused_at(edits: &[(&str, &str)], needle: &str, field: &str) {
-    let text = edited(&committed("seed004_spring_wing.toml"), edits);
-    let line = line_containing(&text, needle);
-    let refusal = refused(&text);
-    let expected = format!("error: {}:{line}: {field}: ", refusal.path);
-    assert!(
-        refusal.message.starts_with(&expected),
-        "{} does not start with {expected}",
-        refusal.message
-    );
+    common::assert_refused_at("seed004_spring_wing.toml", edits, needle, field);
 }
 
 #[test]

@@ -9,6 +9,7 @@ pub mod figure_eight;
 pub mod figures;
 pub mod grashof;
 mod outputs;
+pub mod unfolding;
 
 pub use crate::linkage::mobility;
 
@@ -50,6 +51,8 @@ pub struct Analysis {
     pub traces: Vec<TracedPath>,
     /// The counts behind the mobility figure.
     pub mobility: Mobility,
+    /// The simulated unfolding of a passive hand wing.
+    pub unfolding: Option<std::sync::Arc<crate::dynamics::unfolding::UnfoldingRun>>,
 }
 
 /// A traced point's path over the cycle and its shape.
@@ -73,6 +76,9 @@ pub enum AnalysisError {
     /// Its cycle could not be sampled (no steady state of an integrated drive).
     #[error(transparent)]
     Motion(#[from] crate::motion::MotionError),
+    /// Its passive hand wing could not be simulated.
+    #[error("the passive hand wing: {0}")]
+    Unfolding(String),
     /// Every sample closed, yet a crank loop is a four-bar whose crank cannot turn fully: it
     /// fails between two samples.
     #[error(
@@ -162,18 +168,26 @@ pub fn analyze_cycle(model: &Model, steps: usize) -> Result<(Motion, Analysis), 
     Ok((motion, analysis))
 }
 
+/// A figure of `value`, missing (without a hint) when the value is not finite.
+pub(crate) fn finite_figure(
+    key: &'static str,
+    label: &'static str,
+    unit: Unit,
+    value: f64,
+) -> Figure {
+    let figure = Figure::number(key, label, unit, value);
+    if value.is_finite() {
+        figure
+    } else {
+        figure.missing(None)
+    }
+}
+
 /// The figures of an integrated (spring-wing) cycle and of how its steady state was found.
 fn integrated_figures(cycle: &crate::dynamics::spring_wing::SpringCycle, figures: &mut Figures) {
     let f = &cycle.figures;
     let steady = &cycle.steady;
-    let number = |key: &'static str, label: &'static str, unit: Unit, value: f64| {
-        let figure = Figure::number(key, label, unit, value);
-        if value.is_finite() {
-            figure
-        } else {
-            figure.missing(None)
-        }
-    };
+    let number = finite_figure;
     figures.extend([
         number(
             "stroke_amplitude",
@@ -299,6 +313,14 @@ pub fn analyze(model: &Model, motion: &Motion, shapes: Shapes) -> Result<Analysi
     if let Some(cycle) = motion.integrated_cycle() {
         integrated_figures(cycle, &mut figures);
     }
+    let unfolding = match &model.outputs.passive_hand {
+        Some(hand) => Some(std::sync::Arc::new(unfolding::unfolding_figures(
+            model,
+            hand,
+            &mut figures,
+        )?)),
+        None => None,
+    };
     let analysed = match shapes {
         Shapes::All => usize::MAX,
         Shapes::First => 1,
@@ -319,6 +341,7 @@ pub fn analyze(model: &Model, motion: &Motion, shapes: Shapes) -> Result<Analysi
         figures,
         traces,
         mobility,
+        unfolding,
     })
 }
 

@@ -6,6 +6,7 @@ pub mod json;
 pub mod loads;
 pub mod map;
 pub mod sweep;
+pub mod unfold_sweep;
 
 use crate::analysis::{analyze, Analysis, AnalysisError, GrashofClass, GrashofTerms, Shapes};
 use crate::constraints::{Constraint, Margin};
@@ -49,6 +50,9 @@ pub enum EvaluationError {
     /// Its loads cannot be found.
     #[error("{0}")]
     Loads(#[from] LoadsError),
+    /// A design of an unfold sweep cannot be simulated.
+    #[error("unfold sweep: {0}")]
+    Sweep(String),
 }
 
 /// Evaluate one mechanism of `problem` (its constraints, sampling and, when it describes a

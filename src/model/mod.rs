@@ -7,7 +7,7 @@ mod outputs;
 
 pub use outputs::{
     crank_loop, Area, Beat, Coordinate, Extent, Flap, MirrorGap, Outputs, Panel, PanelLength,
-    RelativeAngle, Wing,
+    PassiveHand, RelativeAngle, Wing,
 };
 
 use crate::linkage::{Mechanism, Pose, Vec2};
@@ -29,6 +29,15 @@ pub enum Drive {
     /// angle is the stroke, integrated to its periodic steady state at the wing's own torque
     /// frequency.
     SpringWing(std::sync::Arc<crate::dynamics::spring_wing::SpringWing>),
+    /// A crank rocked to and fro, `offset + amplitude sin(omega t)` (rad), at the problem's
+    /// flapping frequency: a servo, or a flap prescribed as a sinusoid. Sample `k` is at
+    /// phase `2 pi k / steps`.
+    Rocking {
+        /// rad.
+        amplitude: f64,
+        /// rad.
+        offset: f64,
+    },
 }
 
 /// The unit a figure is kept in (SI) and the unit it is shown in.
@@ -63,6 +72,12 @@ pub enum Unit {
     Voltage,
     /// Kept in seconds, shown in minutes (`_min`).
     Duration,
+    /// Seconds (`_s`).
+    Seconds,
+    /// Kept in kg, shown in grams (`_g`).
+    Mass,
+    /// Radians per second squared (`_rad_per_s2`).
+    AngularAcceleration,
     /// A name, not a number.
     Name,
 }
@@ -76,6 +91,7 @@ impl Unit {
             Unit::Area => value * 1e6,
             Unit::Speed => value * 60.0 / std::f64::consts::TAU,
             Unit::Duration => value / 60.0,
+            Unit::Mass => value * 1e3,
             _ => value,
         }
     }
@@ -96,6 +112,9 @@ impl Unit {
             Unit::Current => "_A",
             Unit::Voltage => "_V",
             Unit::Duration => "_min",
+            Unit::Seconds => "_s",
+            Unit::Mass => "_g",
+            Unit::AngularAcceleration => "_rad_per_s2",
         }
     }
 
@@ -115,6 +134,9 @@ impl Unit {
             Unit::Current => "A",
             Unit::Voltage => "V",
             Unit::Duration => "min",
+            Unit::Seconds => "s",
+            Unit::Mass => "g",
+            Unit::AngularAcceleration => "rad/s²",
         }
     }
 
@@ -124,7 +146,8 @@ impl Unit {
             Unit::Ratio => 4,
             Unit::Count | Unit::Speed | Unit::Name => 0,
             Unit::Area | Unit::Duration => 1,
-            Unit::Torque | Unit::Stiffness => 4,
+            Unit::Torque | Unit::Stiffness | Unit::Seconds | Unit::Mass => 4,
+            Unit::AngularAcceleration => 1,
             _ => 3,
         }
     }
@@ -242,7 +265,7 @@ impl Drive {
     /// crank turning steadily, whose cost the linkage's points and strips already count).
     pub fn integration_work(&self, steps: usize) -> f64 {
         match self {
-            Drive::SteadyCrank => 0.0,
+            Drive::SteadyCrank | Drive::Rocking { .. } => 0.0,
             Drive::SpringWing(wing) => wing.work(steps),
         }
     }
@@ -255,6 +278,12 @@ impl fmt::Display for Drive {
             Drive::SpringWing(_) => {
                 f.write_str("a sinusoidal torque through a torsion spring, integrated")
             }
+            Drive::Rocking { amplitude, offset } => write!(
+                f,
+                "a crank rocked sinusoidally, {:.3} deg about {:.3} deg",
+                amplitude.to_degrees(),
+                offset.to_degrees()
+            ),
         }
     }
 }

@@ -36,6 +36,21 @@ pub struct Outputs {
     /// What each link is, for colours and legends, in the order of the mechanism's links
     /// (links beyond the list go by their own names).
     pub roles: Vec<String>,
+    /// A passive hand wing on a free wrist, whose unfolding on this model's flap is
+    /// simulated.
+    pub passive_hand: Option<PassiveHand>,
+}
+
+/// A hand wing on a free wrist at the end of the model's arm: its unfolding is integrated
+/// over the flap the model gives it.
+#[derive(Debug, Clone)]
+pub struct PassiveHand {
+    /// The wing in SI. Its flap law is used as it stands unless `flap_from_wing`.
+    pub wing: std::sync::Arc<crate::dynamics::unfolding::UnfoldingWing>,
+    /// The flap is the primary wing's, tabulated over a turn of the crank at analysis.
+    pub flap_from_wing: bool,
+    /// Fold ratio, (arm + hand) / arm.
+    pub fold_ratio: f64,
 }
 
 /// A wing whose flap angle is measured.

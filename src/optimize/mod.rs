@@ -44,6 +44,8 @@ pub struct Study {
     pub sweep: Vec<crate::evaluate::sweep::SweepPoint>,
     /// The reported design's map over two of its keys, when the problem has a `[map]`.
     pub map: Option<crate::evaluate::map::Map>,
+    /// The reported design's unfold sweeps, one per `[[unfold_sweep]]`.
+    pub unfold_sweeps: Vec<crate::evaluate::unfold_sweep::UnfoldSweep>,
     /// The four-bar synthesised from the problem's `[synthesis]` section: it is the nominal
     /// design (and `problem.mechanism` carries its lengths and circuit).
     pub synthesis: Option<SynthesisOutcome>,
@@ -257,12 +259,14 @@ impl Study {
         let shown = search.as_ref().map_or(&nominal, |s| &s.best);
         let sweep = sweep_of(problem, shown)?;
         let map = map_of(problem, shown);
+        let unfold_sweeps = unfold_sweeps_of(problem, shown)?;
         Ok(Study {
             problem: problem.clone(),
             nominal,
             search,
             sweep,
             map,
+            unfold_sweeps,
             synthesis,
         })
     }
@@ -274,15 +278,26 @@ impl Study {
         let nominal = evaluate_in(&problem.mechanism, problem).map_err(StudyError::Nominal)?;
         let sweep = sweep_of(problem, &nominal)?;
         let map = map_of(problem, &nominal);
+        let unfold_sweeps = unfold_sweeps_of(problem, &nominal)?;
         Ok(Study {
             problem: problem.clone(),
             nominal,
             search: None,
             sweep,
             map,
+            unfold_sweeps,
             synthesis,
         })
     }
+}
+
+/// The problem's unfold sweeps of the design `shown`.
+fn unfold_sweeps_of(
+    problem: &Problem,
+    shown: &Evaluation,
+) -> Result<Vec<crate::evaluate::unfold_sweep::UnfoldSweep>, StudyError> {
+    crate::evaluate::unfold_sweep::unfold_sweeps(&shown.spec, &problem.unfold_sweeps)
+        .map_err(StudyError::Nominal)
 }
 
 /// The problem's map of the design `shown` (`None` without a `[map]`).

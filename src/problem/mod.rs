@@ -11,6 +11,7 @@ pub mod location;
 pub mod map;
 pub mod search;
 pub mod synthesis;
+pub mod unfold_sweep;
 
 pub use flight::{FlightSpec, LoadSpec, SpringSpec, StripTheorySpec, SweepSpec, WingSpec};
 pub use kinds::{Kind, MechanismSpec};
@@ -51,6 +52,8 @@ pub struct Problem {
     pub synthesis: Option<SynthesisSpec>,
     /// A map of the reported design over two of its keys.
     pub map: Option<map::MapSpec>,
+    /// Sweeps of a passive hand wing's unfolding over single keys.
+    pub unfold_sweeps: Vec<unfold_sweep::UnfoldSweepSpec>,
 }
 
 /// The file as written.
@@ -75,6 +78,8 @@ struct ProblemFile {
     sweep: Option<SweepSpec>,
     synthesis: Option<synthesis::SynthesisFile>,
     map: Option<map::MapSpec>,
+    #[serde(default, rename = "unfold_sweep")]
+    unfold_sweeps: Vec<unfold_sweep::UnfoldSweepSpec>,
 }
 
 /// How the cycle is sampled.
@@ -322,6 +327,7 @@ impl Problem {
             sweep: raw.sweep,
             synthesis,
             map: raw.map,
+            unfold_sweeps: raw.unfold_sweeps,
         };
         problem.validate_settings()?;
         let model = problem.mechanism.build()?;
@@ -401,9 +407,13 @@ impl Problem {
         let model = self.mechanism.build().ok();
         let points = model.as_ref().map_or(0, |m| m.mechanism.point_count());
         let strips = self.loads.as_ref().map(|l| l.strips * l.wings);
-        let integrated = model
-            .as_ref()
-            .map_or(0.0, |m| m.drive.integration_work(self.analysis.steps));
+        let integrated = model.as_ref().map_or(0.0, |m| {
+            m.drive.integration_work(self.analysis.steps)
+                + m.outputs
+                    .passive_hand
+                    .as_ref()
+                    .map_or(0.0, |h| h.wing.work())
+        });
         limits::evaluation_cost(self.analysis.steps, points, strips) + integrated
     }
 
@@ -527,6 +537,19 @@ impl Problem {
                 ));
             }
         }
+        unfold_sweep::validate(&self.unfold_sweeps, &self.mechanism)?;
+        let work = unfold_sweep::points(&self.unfold_sweeps) as f64 * self.evaluation_cost();
+        if work > limits::MAX_ANALYSIS_WORK {
+            return Err(field(
+                "unfold_sweep",
+                format!(
+                    "these sweeps make {} evaluations of {:.3e} sample-evaluations each,                      {work:.2e} in all, more than the {:.0e} an analysis may do",
+                    unfold_sweep::points(&self.unfold_sweeps),
+                    self.evaluation_cost(),
+                    limits::MAX_ANALYSIS_WORK
+                ),
+            ));
+        }
         if let Some(sweep) = &self.sweep {
             if self.loads.is_none() {
                 return Err(field(
@@ -625,6 +648,11 @@ pub(crate) fn provision(model: &Model, figures: &Figures, quantity: &str) -> Pro
             (true, Some(hint)) => Provision::Missing(hint),
             (true, None) => Provision::No,
         };
+    }
+    // A passive hand gives its unfolding figures, though a design that does not unfold lacks
+    // them (and breaks what reads them).
+    if model.outputs.passive_hand.is_some() && quantity.starts_with("unfold") {
+        return Provision::Yes;
     }
     match figures.get(quantity).map(|f| &f.value) {
         None | Some(Value::Missing(None)) => Provision::No,

@@ -45,6 +45,10 @@ pub enum Objective {
     /// Cycle-mean lift over the power both drives of an integrated wing put in, N/W (maximised;
     /// a `spring_wing`).
     MaximizeLiftPerPower,
+    /// Flap amplitude, deg (minimised; a passive hand wing's flap).
+    MinimizeFlapAmplitude,
+    /// Wrist spring toward the unfolded stop, N m/rad (minimised; a passive hand wing).
+    MinimizeWristSpring,
 }
 
 impl Objective {
@@ -92,6 +96,8 @@ impl Objective {
             Objective::MinimizeElectricalPower => Some("mean_electrical_power"),
             Objective::MaximizeEndurance => Some("endurance"),
             Objective::MaximizeLiftPerPower => Some("lift_per_power"),
+            Objective::MinimizeFlapAmplitude => Some("flap_amplitude"),
+            Objective::MinimizeWristSpring => Some("wrist_spring"),
         }
     }
 
@@ -117,6 +123,8 @@ impl Objective {
             Objective::MinimizeElectricalPower => "W",
             Objective::MaximizeEndurance => "min",
             Objective::MaximizeLiftPerPower => "N/W",
+            Objective::MinimizeFlapAmplitude => "deg",
+            Objective::MinimizeWristSpring => "N m/rad",
         }
     }
 
@@ -140,6 +148,10 @@ impl Objective {
             }
             Objective::MaximizeLiftPerPower => {
                 "maximise the cycle-mean lift per watt both drives put in (N/W)"
+            }
+            Objective::MinimizeFlapAmplitude => "minimise the flap amplitude (deg)",
+            Objective::MinimizeWristSpring => {
+                "minimise the wrist spring toward the unfolded stop (N m/rad)"
             }
         }
     }

@@ -32,6 +32,8 @@ fn quantity(objective: Objective) -> (&'static str, &'static str, &'static str, 
         Objective::MinimizeElectricalPower => "cycle-mean electrical power",
         Objective::MaximizeEndurance => "endurance",
         Objective::MaximizeLiftPerPower => "lift per input power",
+        Objective::MinimizeFlapAmplitude => "flap amplitude",
+        Objective::MinimizeWristSpring => "wrist spring",
     };
     let (more, less) = if objective.maximizes() {
         ("larger", "smaller")

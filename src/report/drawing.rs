@@ -236,7 +236,7 @@ pub fn mechanism(
     });
     let height = main_height + detail_height + key_height;
     // An integrated drive's sample angles are phases of its cycle, not crank angles.
-    let input = if motion.integrated_cycle().is_some() {
+    let input = if motion.angles_are_phases() {
         "cycle phase"
     } else {
         "crank"

@@ -89,6 +89,12 @@ pub fn design_json(study: &Study) -> Value {
     if let Some(map) = &study.map {
         object.insert("map".into(), map.to_json());
     }
+    if !study.unfold_sweeps.is_empty() {
+        object.insert(
+            "unfold_sweeps".into(),
+            crate::evaluate::unfold_sweep::sweeps_json(&study.unfold_sweeps),
+        );
+    }
     for (key, value) in extra {
         if value.is_null() && search.is_none() {
             crate::evaluate::json::null_reason(&mut object, key, "no design search");

@@ -52,8 +52,10 @@ pub fn cell(text: &str) -> String {
 }
 
 /// The units of mechanism keys by suffix, the longer of two suffixes that end alike first.
-pub const KEY_UNITS: [(&str, &str); 9] = [
+pub const KEY_UNITS: [(&str, &str); 11] = [
     ("_mm2_per_s", "mm²/s"),
+    ("_g_per_m2", "g/m²"),
+    ("_g_per_m", "g/m"),
     ("_mm", "mm"),
     ("_deg", "deg"),
     ("_hz", "Hz"),
@@ -119,6 +121,10 @@ pub fn problem(out: &mut String, study: &Study, mechanism: &str) -> std::fmt::Re
             "its stroke integrated and sampled at {} phases of the torque's cycle at {} Hz",
             problem.analysis.steps,
             plain(wing.frequency_hz)
+        ),
+        crate::model::Drive::Rocking { .. } => format!(
+            "its flap sampled at {} phases of a cycle",
+            problem.analysis.steps
         ),
         _ => format!(
             "sampled at {} crank angles per turn at {} Hz",
@@ -506,6 +512,7 @@ fn write_report(out: &mut String, study: &Study, plots_shown: &[(&str, &str)]) -
     paths(out, study)?;
     loads(out, study)?;
     super::map_section::section(out, study)?;
+    super::unfolding_section::section(out, study)?;
     constraints(out, study)?;
     search(out, study)?;
     plots(out, plots_shown)

@@ -26,6 +26,8 @@ pub mod paths;
 pub mod plot;
 pub mod summary;
 pub mod synthesis;
+pub mod unfolding_plots;
+pub mod unfolding_section;
 
 pub use cycle_plots::Shown;
 pub use json::design_json;
@@ -262,6 +264,7 @@ pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
         files.extend(map_files(study, front.eval, map)?);
     }
     files.extend(synthesis::files(study)?);
+    files.extend(unfolding_section::files(study)?);
     let json =
         serde_json::to_string_pretty(&design_json(study)).map_err(|e| ReportError::Plot {
             name: "design.json".into(),

@@ -106,3 +106,17 @@ pub fn margin(design: &flapsynth::evaluate::Evaluation, name: &str) -> f64 {
         .unwrap_or_else(|| panic!("no constraint {name}"))
         .margin
 }
+
+/// The committed problem `file` with `edits` is refused with an error that names the line of
+/// the first line containing `needle` and the field `field`.
+pub fn assert_refused_at(file: &str, edits: &[(&str, &str)], needle: &str, field: &str) {
+    let text = edited(&committed(file), edits);
+    let line = line_containing(&text, needle);
+    let refusal = refused(&text);
+    let expected = format!("error: {}:{line}: {field}: ", refusal.path);
+    assert!(
+        refusal.message.starts_with(&expected),
+        "{} does not start with {expected}",
+        refusal.message
+    );
+}

@@ -10,12 +10,14 @@ pub mod fold_wing;
 pub mod four_bar;
 pub mod linkage;
 pub mod spring_wing;
+pub mod unfolding_wing;
 
 pub use bat_wing::{BatWing, BatWingSpec};
 pub use fold_wing::{FoldAnchor, FoldWing, FoldWingSpec};
 pub use four_bar::{FourBarSpec, PointSpec};
 pub use linkage::LinkageSpec;
 pub use spring_wing::SpringWingSpec;
+pub use unfolding_wing::UnfoldingWingSpec;
 
 use super::{field, FieldError};
 use crate::model::Model;
@@ -81,6 +83,8 @@ kinds! {
     Linkage(LinkageSpec),
     /// The resonant spring wing, its stroke integrated (seed 004).
     SpringWing(SpringWingSpec),
+    /// A flapped arm with a passive hand wing on a free wrist (seed 002).
+    UnfoldingWing(UnfoldingWingSpec),
 }
 
 impl MechanismSpec {
@@ -97,6 +101,11 @@ impl MechanismSpec {
     /// A key's value in file units.
     pub fn parameter(&self, key: &str) -> Option<f64> {
         self.as_kind().parameter(key)
+    }
+
+    /// A key's value to change, file units.
+    pub(crate) fn parameter_mut(&mut self, key: &str) -> Option<&mut f64> {
+        self.as_kind_mut().parameter_mut(key)
     }
 
     /// The same mechanism with one key changed.
@@ -129,29 +138,49 @@ impl MechanismSpec {
 /// with the check each must pass (`positive` for a length, `finite` for any other number):
 /// its [`DesignParameters`], `PARAMETERS` and `check_parameters`.
 macro_rules! design_parameters {
-    ($spec:ty { $($name:ident: $check:ident),* $(,)? }) => {
+    ($spec:ty { $($name:ident: $check:ident),* $(,)? } $(nested $nested:ident)?) => {
         impl super::DesignParameters for $spec {
             fn parameter_keys(&self) -> Vec<String> {
-                Self::PARAMETERS.iter().map(|k| k.to_string()).collect()
+                #[allow(unused_mut)]
+                let mut keys: Vec<String> = Self::PARAMETERS.iter().map(|k| k.to_string()).collect();
+                $(if let Some(inner) = &self.$nested {
+                    keys.extend(
+                        inner
+                            .parameter_keys()
+                            .into_iter()
+                            .map(|k| format!(concat!(stringify!($nested), ".{}"), k)),
+                    );
+                })?
+                keys
             }
 
             fn parameter(&self, name: &str) -> Option<f64> {
                 match name {
                     $(stringify!($name) => Some(self.$name),)*
-                    _ => None,
+                    _ => {
+                        $(if let Some(rest) = name.strip_prefix(concat!(stringify!($nested), ".")) {
+                            return self.$nested.as_ref()?.parameter(rest);
+                        })?
+                        None
+                    }
                 }
             }
 
             fn parameter_mut(&mut self, name: &str) -> Option<&mut f64> {
                 match name {
                     $(stringify!($name) => Some(&mut self.$name),)*
-                    _ => None,
+                    _ => {
+                        $(if let Some(rest) = name.strip_prefix(concat!(stringify!($nested), ".")) {
+                            return self.$nested.as_mut()?.parameter_mut(rest);
+                        })?
+                        None
+                    }
                 }
             }
         }
 
         impl $spec {
-            /// The keys a design variable may set.
+            /// The keys of the section itself a design variable may set.
             pub const PARAMETERS: &'static [&'static str] = &[$(stringify!($name)),*];
 
             /// Each parameter passes its declared check.
@@ -184,6 +213,27 @@ fn finite(name: &str, value: f64) -> Result<f64, FieldError> {
         Err(field(
             format!("mechanism.{name}"),
             format!("must be a finite number, got {value}"),
+        ))
+    }
+}
+
+/// `value` of `key` lies within `[low, high]` (or `(low, high]` when `open_low`).
+pub(super) fn within(
+    key: &str,
+    value: f64,
+    low: f64,
+    high: f64,
+    open_low: bool,
+    what: &str,
+) -> Result<(), FieldError> {
+    let above = if open_low { value > low } else { value >= low };
+    if above && value <= high {
+        Ok(())
+    } else {
+        let bracket = if open_low { "(" } else { "[" };
+        Err(field(
+            format!("mechanism.{key}"),
+            format!("must be {what} in {bracket}{low}, {high}], got {value}"),
         ))
     }
 }

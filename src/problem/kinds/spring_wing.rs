@@ -5,7 +5,7 @@
 //! wing tip, in the stroke plane seen from above), integrated to its periodic steady state by
 //! [`crate::dynamics::spring_wing`].
 
-use super::{definition, design_parameters, field, FieldError, Kind};
+use super::{definition, design_parameters, field, within, FieldError, Kind};
 use crate::dynamics::spring_wing::{Pitch, SpringWing, MAX_ELEMENTS};
 use crate::linkage::{MechanismBuilder, Vec2};
 use crate::model::{Constant, Drive, Model, Outputs, Unit};
@@ -124,27 +124,6 @@ design_parameters!(SpringWingSpec {
     drag_scale: finite,
     linear_damping_nm_s_per_rad: finite,
 });
-
-/// `value` of `key` lies within `[low, high]` (or `(low, high]` when `open_low`).
-fn within(
-    key: &str,
-    value: f64,
-    low: f64,
-    high: f64,
-    open_low: bool,
-    what: &str,
-) -> Result<(), FieldError> {
-    let above = if open_low { value > low } else { value >= low };
-    if above && value <= high {
-        Ok(())
-    } else {
-        let bracket = if open_low { "(" } else { "[" };
-        Err(field(
-            format!("mechanism.{key}"),
-            format!("must be {what} in {bracket}{low}, {high}], got {value}"),
-        ))
-    }
-}
 
 impl SpringWingSpec {
     /// The wing in SI.

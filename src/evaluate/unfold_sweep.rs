@@ -1,0 +1,163 @@
+//! The `[[unfold_sweep]]`s of one design: every listed value of each swept key built and
+//! its hand's unfolding simulated, in parallel (rayon, collected in the sweeps' order, so the
+//! result is the same for any number of threads).
+
+use super::EvaluationError;
+use crate::analysis::unfolding::driven_wing;
+use crate::dynamics::unfolding::{seed_groups, UnfoldingRun, UnfoldingWing};
+use crate::problem::unfold_sweep::UnfoldSweepSpec;
+use crate::problem::MechanismSpec;
+use rayon::prelude::*;
+use std::sync::Arc;
+
+/// One sweep's results.
+#[derive(Debug, Clone)]
+pub struct UnfoldSweep {
+    /// The sweep as written.
+    pub spec: UnfoldSweepSpec,
+    /// One point per value, in the file's order.
+    pub points: Vec<UnfoldSweepPoint>,
+}
+
+/// One design of a sweep.
+#[derive(Debug, Clone)]
+pub struct UnfoldSweepPoint {
+    /// The key's value, file units.
+    pub value: f64,
+    /// The hand's wing as simulated.
+    pub wing: Arc<UnfoldingWing>,
+    /// The run.
+    pub run: Arc<UnfoldingRun>,
+    /// The first-principles estimate of the unfold time, wingbeats.
+    pub averaged_wingbeats: Option<f64>,
+    /// Seed 002's pi_1 and pi_2 at f_fold = f_flap.
+    pub groups: (f64, f64),
+}
+
+impl UnfoldSweep {
+    /// The sweep as JSON: its key, label and, per value, the unfold time (s), the unfold
+    /// wingbeats, the estimate, the fold range over the last wingbeat (deg) and pi_1; a
+    /// design that did not unfold has nulls, with their reason.
+    pub fn to_json(&self) -> serde_json::Value {
+        use super::json::{null_reason, number};
+        let points: Vec<serde_json::Value> = self
+            .points
+            .iter()
+            .map(|p| {
+                let (low, high) = p.run.last_beat_fold_range();
+                let mut object = serde_json::Map::new();
+                object.insert("value".into(), number(p.value));
+                object.insert(
+                    "unfold_time_s".into(),
+                    p.run.unfold_time.map_or(serde_json::Value::Null, number),
+                );
+                object.insert(
+                    "unfold_wingbeats".into(),
+                    p.run
+                        .unfold_wingbeats()
+                        .map_or(serde_json::Value::Null, number),
+                );
+                object.insert(
+                    "averaged_unfold_wingbeats".into(),
+                    p.averaged_wingbeats.map_or(serde_json::Value::Null, number),
+                );
+                object.insert("steady_fold_min_deg".into(), number(low.to_degrees()));
+                object.insert("steady_fold_max_deg".into(), number(high.to_degrees()));
+                object.insert("pi1".into(), number(p.groups.0));
+                object.insert("pi2".into(), number(p.groups.1));
+                for key in [
+                    "unfold_time_s",
+                    "unfold_wingbeats",
+                    "averaged_unfold_wingbeats",
+                ] {
+                    if object[key].is_null() {
+                        null_reason(
+                            &mut object,
+                            key,
+                            "the hand did not come within 1 deg of its stop in the wingbeats \
+                             simulated",
+                        );
+                    }
+                }
+                serde_json::Value::Object(object)
+            })
+            .collect();
+        serde_json::json!({
+            "key": self.spec.key,
+            "label": self.spec.title(),
+            "points": points,
+        })
+    }
+}
+
+/// The sweeps as a JSON list.
+pub fn sweeps_json(sweeps: &[UnfoldSweep]) -> serde_json::Value {
+    serde_json::Value::Array(sweeps.iter().map(UnfoldSweep::to_json).collect())
+}
+
+/// Simulate every value of every sweep on the design `spec`.
+pub fn unfold_sweeps(
+    spec: &MechanismSpec,
+    sweeps: &[UnfoldSweepSpec],
+) -> Result<Vec<UnfoldSweep>, EvaluationError> {
+    let jobs: Vec<(usize, f64)> = sweeps
+        .iter()
+        .enumerate()
+        .flat_map(|(i, s)| s.values.iter().map(move |&v| (i, v)))
+        .collect();
+    let results: Vec<Result<UnfoldSweepPoint, EvaluationError>> = jobs
+        .par_iter()
+        .map(|&(i, value)| point(spec, &sweeps[i].key, value))
+        .collect();
+    let mut results = results.into_iter();
+    sweeps
+        .iter()
+        .map(|s| {
+            let points = (0..s.values.len())
+                .map(|_| results.next().expect("one result per value"))
+                .collect::<Result<Vec<_>, _>>()?;
+            Ok(UnfoldSweep {
+                spec: s.clone(),
+                points,
+            })
+        })
+        .collect()
+}
+
+fn point(spec: &MechanismSpec, key: &str, value: f64) -> Result<UnfoldSweepPoint, EvaluationError> {
+    let design = spec
+        .with_parameter(key, value)
+        .ok_or_else(|| EvaluationError::Sweep(format!("'{key}' is not a key of the design")))?;
+    let model = design
+        .build()
+        .map_err(|e| EvaluationError::Sweep(format!("{key} = {value}: {e}")))?;
+    let hand = model
+        .outputs
+        .passive_hand
+        .as_ref()
+        .ok_or_else(|| EvaluationError::Sweep("the design has no passive hand wing".into()))?;
+    let wing = driven_wing(&model, hand)
+        .map_err(|e| EvaluationError::Sweep(format!("{key} = {value}: {e}")))?;
+    let run = wing
+        .simulate()
+        .map_err(|e| EvaluationError::Sweep(format!("{key} = {value}: {e}")))?;
+    let amplitude = match &wing.flap {
+        crate::dynamics::unfolding::FlapLaw::Sinusoid { amplitude, .. } => *amplitude,
+        _ => crate::analysis::unfolding::flap_amplitude(&wing),
+    };
+    let groups = seed_groups(
+        hand.fold_ratio,
+        wing.chord / wing.hand_length,
+        wing.hand_length,
+        amplitude,
+        wing.frequency_hz,
+        wing.frequency_hz,
+    );
+    Ok(UnfoldSweepPoint {
+        value,
+        averaged_wingbeats: wing.averaged_unfold_time().map(|t| t * wing.frequency_hz),
+        groups,
+        wing: Arc::new(wing),
+        run: Arc::new(run),
+    })
+}
