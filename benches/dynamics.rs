@@ -46,7 +46,8 @@ fn unfolding(c: &mut Criterion) {
     let problem = Problem::load(&path).unwrap();
     let model = problem.mechanism.build().unwrap();
     let hand = model.outputs.passive_hand.as_ref().unwrap();
-    let wing = flapsynth::analysis::unfolding::driven_wing(&model, hand).unwrap();
+    let mut wing = flapsynth::analysis::unfolding::driven_wing(&model, hand).unwrap();
+    wing.wingbeats = 3.0;
     c.bench_function("unfolding_3_wingbeats", |b| {
         b.iter(|| black_box(&wing).simulate().unwrap())
     });

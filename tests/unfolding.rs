@@ -159,7 +159,7 @@ fn bad_input_is_refused_at_its_line() {
         "mechanism.leading_edge_g_per_m",
     );
     refused_at(
-        &[("wingbeats = 3.0", "wingbeats = 3.0\nrelease_phase = 1.5")],
+        &[("wingbeats = 4.0", "wingbeats = 4.0\nrelease_phase = 1.5")],
         "release_phase",
         "mechanism.release_phase",
     );
@@ -173,4 +173,65 @@ fn bad_input_is_refused_at_its_line() {
         "key = \"gravity\"",
         "unfold_sweep[5].key",
     );
+}
+
+/// The seed-002 design (without its sweeps) with `edits`, evaluated: (unfold wingbeats,
+/// impacts, penetration deg).
+fn seed_design(edits: &[(&str, &str)]) -> (Option<f64>, f64, f64) {
+    let text = committed("seed002_unfolding.toml");
+    let cut = text.find("[[unfold_sweep]]").expect("the file has sweeps");
+    let text = common::edited(&text[..cut], edits);
+    let problem = Problem::parse(&text, "edited.toml").unwrap();
+    let e = flapsynth::evaluate::evaluate_in(&problem.mechanism, &problem).unwrap();
+    let f = e.figures();
+    (
+        f.get("unfold_wingbeats").and_then(|f| f.si()),
+        f.get("stop_impacts").and_then(|f| f.si()).unwrap(),
+        f.get("stop_penetration")
+            .and_then(|f| f.si())
+            .unwrap()
+            .to_degrees(),
+    )
+}
+
+/// Released at a top of stroke a thousandth of a degree above level (gravity then barely
+/// presses the hand into its folded stop), the hand unfolds as it does a hundredth of a
+/// degree lower, where gravity pulls it out.
+#[test]
+fn a_hand_pressed_on_its_folded_stop_still_leaves_it() {
+    let (pressed, ..) = seed_design(&[("flap_offset_deg = 6.3", "flap_offset_deg = -20.399")]);
+    let (free, ..) = seed_design(&[("flap_offset_deg = 6.3", "flap_offset_deg = -20.39")]);
+    let (pressed, free) = (pressed.unwrap(), free.unwrap());
+    assert!((pressed - free).abs() < 0.01, "{pressed} vs {free}");
+}
+
+/// The unfold time is continuous in the release phase: at -0.0412 wingbeats (where the hand
+/// swings back onto its folded stop) it lies within 1e-3 of the mean of its neighbours
+/// 0.0004 either side.
+#[test]
+fn unfold_time_is_continuous_in_the_release_phase() {
+    let at = |phase: &str| {
+        seed_design(&[(
+            "wingbeats = 4.0",
+            &format!("wingbeats = 4.0\nrelease_phase = {phase}"),
+        )])
+        .0
+        .unwrap()
+    };
+    let (before, mid, after) = (at("-0.0416"), at("-0.0412"), at("-0.0408"));
+    assert!(
+        (mid - 0.5 * (before + after)).abs() < 1e-3,
+        "{before} {mid} {after}"
+    );
+}
+
+/// At 700 Hz the hand meets its unfolded stop (it is driven far past the soft stop, but the
+/// contact is seen and counted).
+#[test]
+fn a_fast_flap_meets_its_stop() {
+    let (beats, impacts, depth) =
+        seed_design(&[("flap_frequency_hz = 14.0", "flap_frequency_hz = 700.0")]);
+    assert!(beats.is_some());
+    assert!(impacts >= 1.0, "{impacts}");
+    assert!(depth > 0.0, "{depth}");
 }

@@ -70,12 +70,22 @@ pub(crate) fn unfolding_figures(
         .map_err(|e| AnalysisError::Unfolding(e.to_string()))?;
     let number = super::finite_figure;
     const NOT_UNFOLDED: &str =
-        "the hand did not come within 1 deg of its stop in the wingbeats simulated";
+        "a hand that comes within 1 deg of its stop in the wingbeats simulated";
     let unfolded = |key: &'static str, label: &'static str, unit: Unit, value: Option<f64>| {
         let figure = Figure::number(key, label, unit, value.unwrap_or(f64::NAN));
         match value {
             Some(v) if v.is_finite() => figure,
             _ => figure.missing(Some(NOT_UNFOLDED)),
+        }
+    };
+    let steady_figure = |key: &'static str, label: &'static str, value: Option<f64>| {
+        let figure = Figure::number(key, label, Unit::Angle, value.unwrap_or(f64::NAN));
+        match value {
+            Some(v) if v.is_finite() => figure,
+            _ => figure.missing(Some(
+                "a hand unfolded at least two wingbeats before the run ends: simulate more \
+                 wingbeats",
+            )),
         }
     };
     let frequency = wing.frequency_hz;
@@ -89,7 +99,7 @@ pub(crate) fn unfolding_figures(
         frequency,
         frequency,
     );
-    let (fold_low, fold_high) = run.last_beat_fold_range();
+    let steady = run.steady_fold_range();
     let terms = run.mean_terms_while_unfolding();
     figures.extend([
         unfolded(
@@ -129,17 +139,15 @@ pub(crate) fn unfolding_figures(
             Unit::Ratio,
             pi1 / pi2,
         ),
-        number(
+        steady_figure(
             "steady_fold_min",
-            "smallest fold angle over the last simulated wingbeat",
-            Unit::Angle,
-            fold_low,
+            "smallest fold angle over the last wingbeat, the hand unfolded a wingbeat before it",
+            steady.map(|r| r.0),
         ),
-        number(
+        steady_figure(
             "steady_fold_max",
-            "largest fold angle over the last simulated wingbeat",
-            Unit::Angle,
-            fold_high,
+            "largest fold angle over the last wingbeat, the hand unfolded a wingbeat before it",
+            steady.map(|r| r.1),
         ),
         number(
             "stop_penetration",

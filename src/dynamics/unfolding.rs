@@ -54,7 +54,12 @@
 //! degrees, and the untwisted hand's flow crosses 90 degrees with every change of sign of the
 //! fold rate: the jump would push the hand along its own chordwise motion, a negative damper.
 //! So the lift is tapered linearly to zero over the last [`LIFT_TAPER`] (5 degrees) before
-//! the flow is across the chord; the chordwise force then damps the fold, as drag should.
+//! the flow is across the chord: the force is continuous there, and within about 3 degrees
+//! of it the chordwise force damps the fold. Further off the normal the fits themselves lean
+//! the resultant ahead of the chord's normal (Dickinson's `C_D cos a - C_L sin a` is negative
+//! from about 35 to 87 degrees off the chord, by about 0.1 against a `C_D` of 3), so while
+//! the hand sweeps fast the air pushes it along its own chordwise motion: a residual of the
+//! fits, which the report states with the air's share.
 //!
 //! **Contact.** The stop at `theta_stop` (and the folded stop at the release angle) is a
 //! spring and damper acting only while the hand is past it (Kelvin-Voigt, as in Gilardi and
@@ -87,7 +92,7 @@ pub const MAX_STRIPS: usize = 200;
 
 /// Most regime changes (contact entries and exits) one run may take before it is called
 /// chattering.
-pub const MAX_EVENTS: usize = 20_000;
+pub const MAX_EVENTS: usize = 2_000;
 
 /// The fold angle counts as unfolded within this of the stop, rad (one degree).
 pub const UNFOLDED_WITHIN: f64 = std::f64::consts::PI / 180.0;
@@ -518,6 +523,14 @@ impl UnfoldingRun {
         self.unfold_time.map(|t| t * self.frequency_hz)
     }
 
+    /// Smallest and largest fold angle over the last simulated wingbeat once the hand has
+    /// been unfolded for at least a wingbeat before it, rad (`None` when it has not).
+    pub fn steady_fold_range(&self) -> Option<(f64, f64)> {
+        let end = self.samples.last().map_or(0.0, |s| s.time);
+        let unfolded = self.unfold_time?;
+        (unfolded + 2.0 / self.frequency_hz <= end + 1e-12).then(|| self.last_beat_fold_range())
+    }
+
     /// Smallest and largest fold angle over the last simulated wingbeat, rad.
     pub fn last_beat_fold_range(&self) -> (f64, f64) {
         let end = self.samples.last().map_or(0.0, |s| s.time);
@@ -585,7 +598,11 @@ fn trapezoid_mean(samples: &[&UnfoldingSample], value: impl Fn(&UnfoldingSample)
 #[non_exhaustive]
 pub enum UnfoldingError {
     /// The integrator gave up.
-    #[error("the fold could not be integrated: {0}")]
+    #[error(
+        "the fold could not be integrated ({0}): the stops, dampers or air are too stiff for \
+         so light a hand; lower contact_stiffness_nm_per_rad, the dampers or \
+         air_density_kg_m3, or make the hand heavier"
+    )]
     Integration(String),
     /// The hand kept crossing a stop.
     #[error("the hand crossed a stop more than {MAX_EVENTS} times (chattering)")]
@@ -680,8 +697,14 @@ impl FoldSystem<'_> {
         };
         let contact = match self.regime {
             Regime::Free => 0.0,
-            Regime::AtStop => w.contact_stiffness * (w.stop - theta) - w.contact_damping * rate,
-            Regime::AtFold => w.contact_stiffness * (w.folded - theta) - w.contact_damping * rate,
+            // A stop pushes only while the hand is past it.
+            Regime::AtStop if theta < w.stop => {
+                w.contact_stiffness * (w.stop - theta) - w.contact_damping * rate
+            }
+            Regime::AtFold if theta > w.folded => {
+                w.contact_stiffness * (w.folded - theta) - w.contact_damping * rate
+            }
+            _ => 0.0,
         };
         let wrist = -w.wrist_stiffness * (theta - w.stop) - w.wrist_damping * rate;
         let aero = if w.aero_scale > 0.0 && w.air_density > 0.0 {
@@ -739,9 +762,11 @@ impl UnfoldingWing {
     }
 
     /// The work of one run in sample-evaluations, for the problem's bounds: a few hundred
-    /// integrator steps per wingbeat, each six evaluations of every strip.
+    /// integrator steps per wingbeat and some fifty evaluations per ring of a stop, each an
+    /// evaluation of every strip.
     pub fn work(&self) -> f64 {
-        self.wingbeats * 2000.0 * (self.hand_strips + self.arm_strips) as f64
+        let rings = (self.contact_stiffness / self.hand.polar()).sqrt() / self.omega();
+        self.wingbeats * (2000.0 + 50.0 * TAU * rings) * (self.hand_strips + self.arm_strips) as f64
     }
 
     /// Flap angular frequency, rad/s.
@@ -884,13 +909,11 @@ impl UnfoldingWing {
         let mut trail: Vec<TrailPoint> = Vec::new();
         let mut now = release;
         let mut y = SVector::<f64, 2>::new(self.folded, 0.0);
-        // Released on the folded stop: pressed against it while the hand's acceleration
-        // points further into the fold.
-        if system.terms(now, y[0], y[1]).total() > 0.0 {
-            system.regime = Regime::AtFold;
-        }
         let mut restarts = 0;
         loop {
+            // Each piece starts in the regime its state is in (released on the folded stop,
+            // the hand is pressed against it while its acceleration points into the fold).
+            system.regime = self.regime_of(&system, now, y);
             let start = trail.len();
             trail.push(self.trail_point(&system, now, y));
             let steps = self.piece(&system, now, finish, y)?;
@@ -985,6 +1008,31 @@ impl UnfoldingWing {
             .map(|p| (p.time - release, p.state[0], p.state[1]))
             .collect();
         Ok(run)
+    }
+
+    /// The regime of the state `y` at `t`: past a stop, or on it and moving or pressed into
+    /// it, that stop's; else free.
+    fn regime_of(&self, system: &FoldSystem, t: f64, y: SVector<f64, 2>) -> Regime {
+        const ON: f64 = 1e-12;
+        let (theta, rate) = (y[0], y[1]);
+        if theta < self.stop - ON {
+            return Regime::AtStop;
+        }
+        if theta > self.folded + ON {
+            return Regime::AtFold;
+        }
+        let free = || {
+            let mut free = system.clone_regime();
+            free.regime = Regime::Free;
+            free.terms(t, theta, rate).total()
+        };
+        if theta - self.stop <= ON && (rate < 0.0 || (rate == 0.0 && free() < 0.0)) {
+            return Regime::AtStop;
+        }
+        if self.folded - theta <= ON && (rate > 0.0 || (rate == 0.0 && free() > 0.0)) {
+            return Regime::AtFold;
+        }
+        Regime::Free
     }
 
     /// One regime's piece from `start` towards `end`: every accepted step (time, state,

@@ -15,8 +15,11 @@ use std::sync::Arc;
 pub struct UnfoldSweep {
     /// The sweep as written.
     pub spec: UnfoldSweepSpec,
-    /// One point per value, in the file's order.
+    /// One point per value that makes a valid design, in the file's order.
     pub points: Vec<UnfoldSweepPoint>,
+    /// The values that do not make a valid design of the design swept (a search's optimum
+    /// with a value checked against the nominal design), with why.
+    pub skipped: Vec<(f64, String)>,
 }
 
 /// One design of a sweep.
@@ -44,7 +47,7 @@ impl UnfoldSweep {
             .points
             .iter()
             .map(|p| {
-                let (low, high) = p.run.last_beat_fold_range();
+                let steady = p.run.steady_fold_range();
                 let mut object = serde_json::Map::new();
                 object.insert("value".into(), number(p.value));
                 object.insert(
@@ -61,8 +64,22 @@ impl UnfoldSweep {
                     "averaged_unfold_wingbeats".into(),
                     p.averaged_wingbeats.map_or(serde_json::Value::Null, number),
                 );
-                object.insert("steady_fold_min_deg".into(), number(low.to_degrees()));
-                object.insert("steady_fold_max_deg".into(), number(high.to_degrees()));
+                for (key, value) in [
+                    ("steady_fold_min_deg", steady.map(|r| r.0)),
+                    ("steady_fold_max_deg", steady.map(|r| r.1)),
+                ] {
+                    object.insert(
+                        key.into(),
+                        value.map_or(serde_json::Value::Null, |v| number(v.to_degrees())),
+                    );
+                    if value.is_none() {
+                        null_reason(
+                            &mut object,
+                            key,
+                            "the hand had not been unfolded a wingbeat before the last one",
+                        );
+                    }
+                }
                 object.insert("pi1".into(), number(p.groups.0));
                 object.insert("pi2".into(), number(p.groups.1));
                 for key in [
@@ -82,10 +99,16 @@ impl UnfoldSweep {
                 serde_json::Value::Object(object)
             })
             .collect();
+        let skipped: Vec<serde_json::Value> = self
+            .skipped
+            .iter()
+            .map(|(value, why)| serde_json::json!({ "value": number(*value), "reason": why }))
+            .collect();
         serde_json::json!({
             "key": self.spec.key,
             "label": self.spec.title(),
             "points": points,
+            "skipped": skipped,
         })
     }
 }
@@ -105,7 +128,8 @@ pub fn unfold_sweeps(
         .enumerate()
         .flat_map(|(i, s)| s.values.iter().map(move |&v| (i, v)))
         .collect();
-    let results: Vec<Result<UnfoldSweepPoint, EvaluationError>> = jobs
+    type Outcome = Result<Result<UnfoldSweepPoint, String>, EvaluationError>;
+    let results: Vec<Outcome> = jobs
         .par_iter()
         .map(|&(i, value)| point(spec, &sweeps[i].key, value))
         .collect();
@@ -113,21 +137,34 @@ pub fn unfold_sweeps(
     sweeps
         .iter()
         .map(|s| {
-            let points = (0..s.values.len())
-                .map(|_| results.next().expect("one result per value"))
-                .collect::<Result<Vec<_>, _>>()?;
+            let (mut points, mut skipped) = (Vec::new(), Vec::new());
+            for &value in &s.values {
+                match results.next().expect("one result per value")? {
+                    Ok(p) => points.push(p),
+                    Err(why) => skipped.push((value, why)),
+                }
+            }
             Ok(UnfoldSweep {
                 spec: s.clone(),
                 points,
+                skipped,
             })
         })
         .collect()
 }
 
-fn point(spec: &MechanismSpec, key: &str, value: f64) -> Result<UnfoldSweepPoint, EvaluationError> {
+/// One value's design simulated, or why it is not a valid design.
+fn point(
+    spec: &MechanismSpec,
+    key: &str,
+    value: f64,
+) -> Result<Result<UnfoldSweepPoint, String>, EvaluationError> {
     let design = spec
         .with_parameter(key, value)
         .ok_or_else(|| EvaluationError::Sweep(format!("'{key}' is not a key of the design")))?;
+    if let Err(e) = design.validate() {
+        return Ok(Err(e.to_string()));
+    }
     let model = design
         .build()
         .map_err(|e| EvaluationError::Sweep(format!("{key} = {value}: {e}")))?;
@@ -153,11 +190,11 @@ fn point(spec: &MechanismSpec, key: &str, value: f64) -> Result<UnfoldSweepPoint
         wing.frequency_hz,
         wing.frequency_hz,
     );
-    Ok(UnfoldSweepPoint {
+    Ok(Ok(UnfoldSweepPoint {
         value,
         averaged_wingbeats: wing.averaged_unfold_time().map(|t| t * wing.frequency_hz),
         groups,
         wing: Arc::new(wing),
         run: Arc::new(run),
-    })
+    }))
 }

@@ -537,15 +537,15 @@ impl Problem {
                 ));
             }
         }
-        unfold_sweep::validate(&self.unfold_sweeps, &self.mechanism)?;
-        let work = unfold_sweep::points(&self.unfold_sweeps) as f64 * self.evaluation_cost();
+        let work =
+            unfold_sweep::validate(&self.unfold_sweeps, &self.mechanism, self.analysis.steps)?;
         if work > limits::MAX_ANALYSIS_WORK {
             return Err(field(
                 "unfold_sweep",
                 format!(
-                    "these sweeps make {} evaluations of {:.3e} sample-evaluations each,                      {work:.2e} in all, more than the {:.0e} an analysis may do",
+                    "these sweeps make {} evaluations, {work:.2e} sample-evaluations in all, \
+                     more than the {:.0e} an analysis may do: fewer values, wingbeats or strips",
                     unfold_sweep::points(&self.unfold_sweeps),
-                    self.evaluation_cost(),
                     limits::MAX_ANALYSIS_WORK
                 ),
             ));

@@ -3,6 +3,7 @@
 //! the paper says of that key (seed 002's frequency, fold-ratio, amplitude, release-phase,
 //! aerodynamics and gravity studies).
 
+use super::kinds::unfolding_wing::FlapSource;
 use super::{field, FieldError, MechanismSpec};
 use serde::{Deserialize, Serialize};
 
@@ -36,13 +37,16 @@ impl UnfoldSweepSpec {
 }
 
 /// Check every sweep against the mechanism: a passive hand to sweep, known keys, bounded
-/// lists, and every value a valid mechanism.
+/// lists, and every value a valid design whose flap can be read (a linkage's assembles over
+/// its turn); the sweeps' work in sample-evaluations, each design at its own cost, sampled
+/// at `steps`.
 pub(super) fn validate(
     sweeps: &[UnfoldSweepSpec],
     mechanism: &MechanismSpec,
-) -> Result<(), FieldError> {
+    steps: usize,
+) -> Result<f64, FieldError> {
     if sweeps.is_empty() {
-        return Ok(());
+        return Ok(0.0);
     }
     if !matches!(mechanism, MechanismSpec::UnfoldingWing(_)) {
         return Err(field(
@@ -64,7 +68,24 @@ pub(super) fn validate(
         ));
     }
     let keys = mechanism.parameter_keys();
+    let flap_from_linkage = match mechanism {
+        MechanismSpec::UnfoldingWing(spec) => spec.flap == FlapSource::Linkage,
+        _ => false,
+    };
+    let mut work = 0.0;
     for (i, sweep) in sweeps.iter().enumerate() {
+        if flap_from_linkage
+            && ["flap_amplitude_deg", "flap_offset_deg"].contains(&sweep.key.as_str())
+        {
+            return Err(field(
+                format!("unfold_sweep[{i}].key"),
+                format!(
+                    "'{}' sets the sinusoid, which a flap from the linkage does not use: sweep \
+                     a key of the linkage (linkage.<key>) instead",
+                    sweep.key
+                ),
+            ));
+        }
         if !keys.contains(&sweep.key) {
             return Err(field(
                 format!("unfold_sweep[{i}].key"),
@@ -92,15 +113,23 @@ pub(super) fn validate(
             let design = mechanism
                 .with_parameter(&sweep.key, value)
                 .ok_or_else(|| field(format!("unfold_sweep[{i}].key"), "not a numeric key"))?;
-            design.validate().map_err(|e| {
+            let invalid = |e: String| {
                 field(
                     &at,
                     format!(
-                        "{} = {value} does not make a valid mechanism: {}",
-                        sweep.key, e.message
+                        "{} = {value} does not make a valid mechanism: {e}",
+                        sweep.key
                     ),
                 )
-            })?;
+            };
+            design.validate().map_err(|e| invalid(e.message))?;
+            let model = design.build().map_err(|e| invalid(e.message))?;
+            if let Some(hand) = &model.outputs.passive_hand {
+                crate::analysis::unfolding::driven_wing(&model, hand)
+                    .map_err(|e| invalid(e.to_string()))?;
+                work += super::limits::evaluation_cost(steps, model.mechanism.point_count(), None)
+                    + hand.wing.work();
+            }
         }
         for (key, text, most) in [("label", &sweep.label, 100), ("paper", &sweep.paper, 600)] {
             if text.as_ref().is_some_and(|t| t.len() > most) {
@@ -111,7 +140,7 @@ pub(super) fn validate(
             }
         }
     }
-    Ok(())
+    Ok(work)
 }
 
 /// Designs the sweeps evaluate.

@@ -48,9 +48,28 @@ fn hand_of(eval: &Evaluation) -> Option<(UnfoldingWing, &UnfoldingRun)> {
     Some((wing, run))
 }
 
-/// Wingbeats with three decimals, or a dash.
+/// Wingbeats with three decimals, or that there are none.
 fn beats(value: Option<f64>) -> String {
     value.map_or("did not unfold".into(), |v| num(v, 3))
+}
+
+/// The steady fold range in degrees, or why there is none.
+fn fold_range(run: &UnfoldingRun) -> String {
+    match run.steady_fold_range() {
+        Some((low, high)) => format!(
+            "{} to {}",
+            num(low.to_degrees(), 2),
+            num(high.to_degrees(), 2)
+        ),
+        None => "not yet steady".into(),
+    }
+}
+
+/// "in N wingbeats", or that it did not unfold.
+fn in_beats(value: Option<f64>) -> String {
+    value.map_or("does not unfold in the simulated wingbeats".into(), |v| {
+        format!("unfolds in {} wingbeats", num(v, 3))
+    })
 }
 
 /// The section (nothing without a passive hand).
@@ -92,12 +111,10 @@ pub fn section(out: &mut String, study: &Study) -> std::fmt::Result {
         "| first-principles estimate (wingbeats) | {} |",
         beats(estimate)
     )?;
-    let (low, high) = run.last_beat_fold_range();
     writeln!(
         out,
-        "| fold over the last wingbeat (deg) | {} to {} |",
-        num(low.to_degrees(), 2),
-        num(high.to_degrees(), 2)
+        "| steady fold: over the last wingbeat, unfolded a wingbeat before it (deg) | {} |",
+        fold_range(run)
     )?;
     writeln!(
         out,
@@ -122,7 +139,7 @@ pub fn section(out: &mut String, study: &Study) -> std::fmt::Result {
     }
     equation(out, &wing)?;
     terms(out, run)?;
-    air_note(out, &wing)?;
+    air_note(out, &wing, run)?;
     groups(out, &wing, eval)?;
     sweeps(out, study)?;
     writeln!(
@@ -165,30 +182,39 @@ fn equation(out: &mut String, wing: &UnfoldingWing) -> std::fmt::Result {
     match (derived.simulate(), as_seed.simulate()) {
         (Ok(a), Ok(b)) => writeln!(
             out,
-            " Simulated with the derived moments the hand unfolds in {} wingbeats, with \
-             eq. (3)'s in {}.\n",
-            beats(a.unfold_wingbeats()),
-            beats(b.unfold_wingbeats())
+            " Simulated with the derived moments the hand {}; with eq. (3)'s it {}.\n",
+            in_beats(a.unfold_wingbeats()),
+            in_beats(b.unfold_wingbeats())
         ),
         _ => writeln!(out, "\n"),
     }
 }
 
 /// What the air does, in this model, and why it can differ from the seed's.
-fn air_note(out: &mut String, wing: &UnfoldingWing) -> std::fmt::Result {
+fn air_note(out: &mut String, wing: &UnfoldingWing, run: &UnfoldingRun) -> std::fmt::Result {
+    let air = run.mean_terms_while_unfolding().aero;
+    let effect = if air < 0.0 {
+        "helps the hand unfold"
+    } else {
+        "holds the hand back"
+    };
     writeln!(
         out,
         "**The air.** Only the air's force along the hand's chord has a moment about the \
-         wrist. The hand's twist here is {} deg at the fastest flap (the seed drives one out of \
-         phase with the flap and does not print it). Untwisted, the flap's flow is across the \
-         chord, and the chordwise force comes from the fold's own motion: Dickinson's fits put \
-         a plate's resultant a little ahead of its normal at 70-85 deg, so the air helps the \
-         fold slightly instead of hindering it as the seed finds. Twisted, the hand's lift \
-         points along the chord in both half-strokes and sweeps it forward; its moment is \
-         then of the order of the centrifugal one (see the twist sweep), because the hand \
-         weighs only {} g against the air it moves. Within 5 deg of the flow straight across \
-         the chord the lift is tapered to zero (Dickinson's fit leaves 0.10 there, and its \
-         jump would act as a negative damper on the fold).\n",
+         wrist. Here the air {effect} (mean {} rad/s² while unfolding). The hand's twist is {} \
+         deg at the fastest flap (the seed drives one out of phase with the flap and does not \
+         print it). Untwisted, the flap's flow is across the chord and the chordwise force \
+         comes from the fold's own motion; Dickinson's fits lean a plate's resultant a little \
+         ahead of its normal from about 35 to 87 deg off the chord (C_D cos a - C_L sin a \
+         about -0.1 against a C_D of 3), so the drag that should hold a sweeping hand back is \
+         outweighed by the fit's lift: the sign of this small term rests on a residual of the \
+         fits, which is why it can differ from the seed's (which finds the air hinders \
+         slightly). Twisted, the hand's lift points along the chord in both half-strokes and \
+         sweeps it forward; its moment is then of the order of the centrifugal one (see a \
+         twist sweep), because the hand weighs only {} g against the air it moves. Within 5 \
+         deg of the flow straight across the chord the lift is tapered to zero (Dickinson's \
+         fit leaves 0.10 there, and its jump would act as a negative damper).\n",
+        num(air, 1),
         num(wing.twist_amplitude.to_degrees(), 1),
         num(wing.hand.mass * 1e3, 3),
     )
@@ -262,25 +288,31 @@ fn sweeps(out: &mut String, study: &Study) -> std::fmt::Result {
         }
         writeln!(
             out,
-            "| `{}` | unfold time (s) | unfold (wingbeats) | estimate (wingbeats) | fold over \
-             the last wingbeat (deg) | pi_1 |\n| ---: | ---: | ---: | ---: | ---: | ---: |",
+            "| `{}` | unfold time (s) | unfold (wingbeats) | estimate (wingbeats) | steady fold \
+             (deg) | pi_1 |\n| ---: | ---: | ---: | ---: | ---: | ---: |",
             spec.key
         )?;
         for p in &sweep.points {
-            let (low, high) = p.run.last_beat_fold_range();
             writeln!(
                 out,
-                "| {} | {} | {} | {} | {} to {} | {} |",
+                "| {} | {} | {} | {} | {} | {} |",
                 num(p.value, 3),
                 p.run.unfold_time.map_or("-".into(), |t| num(t, 4)),
                 beats(p.run.unfold_wingbeats()),
                 beats(p.averaged_wingbeats),
-                num(low.to_degrees(), 2),
-                num(high.to_degrees(), 2),
+                fold_range(&p.run),
                 num(p.groups.0, 3),
             )?;
         }
         writeln!(out)?;
+        for (value, why) in &sweep.skipped {
+            writeln!(
+                out,
+                "`{}` = {} is left out: on this design it is not valid ({why}).\n",
+                spec.key,
+                num(*value, 3)
+            )?;
+        }
         finding(out, sweep)?;
         let (plot, folds) = SWEEP_FILES[k];
         writeln!(
@@ -298,7 +330,7 @@ fn sweeps(out: &mut String, study: &Study) -> std::fmt::Result {
              period and f_fold/f_flap grows as sqrt(|pi_1|) (eq. 9 with the fold's \
              acceleration of order one), the wingbeats to unfold go as C / sqrt(|pi_1|). Over \
              the {} sweep points that unfolded, the least-squares C is {} and the worst point \
-             is {} % from it.\n\n![Unfold wingbeats against pi_1](unfold_dimensionless.svg)\n",
+             departs from it by {} % of its own simulated value.\n\n![Unfold wingbeats against pi_1](unfold_dimensionless.svg)\n",
             points.len(),
             num(c, 3),
             num(100.0 * worst, 1)

@@ -381,9 +381,10 @@ fn eq11_coefficient() {
     assert!((pi1 - -3.9).abs() < 0.005, "{pi1}");
 }
 
-/// An untwisted strip whose flow is nearly across its chord feels a chordwise force along
-/// that flow (it damps the fold), for every coefficient model, and the force is continuous
-/// through the flow straight across the chord.
+/// An untwisted strip whose flow is within 3 degrees of across its chord feels a chordwise
+/// force along that flow (it damps the fold), for every coefficient model, and the force is
+/// continuous through the flow straight across the chord. (Further off the normal the fits
+/// lean the resultant ahead of the normal; the module documentation says so.)
 #[test]
 fn chordwise_force_near_normal_flow_damps() {
     for model in [

@@ -22,6 +22,10 @@ use std::sync::Arc;
 /// Most spars a hand wing may have.
 pub const MAX_SPARS: usize = 16;
 
+/// Largest ratio of a stop's ringing rate, or a damper's decay rate, to the flap's angular
+/// frequency.
+pub const MAX_STIFFNESS_RATIO: f64 = 1000.0;
+
 /// Where the arm's flap comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -343,17 +347,17 @@ impl Kind for UnfoldingWingSpec {
         within(
             "flap_frequency_hz",
             self.flap_frequency_hz,
-            0.0,
+            0.01,
             1000.0,
-            true,
+            false,
             "a flapping frequency (Hz)",
         )?;
         within(
             "wing_length_mm",
             self.wing_length_mm,
-            0.0,
+            1.0,
             1e5,
-            true,
+            false,
             "a wing length (mm)",
         )?;
         if !(self.fold_ratio > 1.0 && self.fold_ratio <= 100.0) {
@@ -403,12 +407,12 @@ impl Kind for UnfoldingWingSpec {
                 ),
             ));
         }
-        if !(self.folded_deg > self.stop_deg + 1.0 && self.folded_deg <= 180.0) {
+        if !(self.folded_deg > self.stop_deg + 1.0 && self.folded_deg <= 150.0) {
             return Err(field(
                 "mechanism.folded_deg",
                 format!(
                     "must be a folded angle more than 1 deg past the stop ({} deg) and at most \
-                     180 deg, got {}",
+                     150 deg, got {}",
                     self.stop_deg, self.folded_deg
                 ),
             ));
@@ -442,6 +446,44 @@ impl Kind for UnfoldingWingSpec {
                 "mechanism.contact_stiffness_nm_per_rad",
                 "must be above 0: a stop without stiffness does not stop the hand",
             ));
+        }
+        // The stops and dampers against the hand's own inertia: a stop that rings thousands
+        // of times a wingbeat (or a damper that stops the hand within a thousandth of one)
+        // is too stiff to integrate in the time a run may take.
+        let inertia = self.hand_mass().polar();
+        let omega = std::f64::consts::TAU * self.flap_frequency_hz;
+        let rings = (self.contact_stiffness_nm_per_rad / inertia).sqrt() / omega;
+        if rings > MAX_STIFFNESS_RATIO {
+            return Err(field(
+                "mechanism.contact_stiffness_nm_per_rad",
+                format!(
+                    "on a hand of {inertia:.3e} kg m² the stop's natural frequency would be \
+                     {rings:.0} times the flap's, more than {MAX_STIFFNESS_RATIO:.0}: lower the \
+                     stiffness or make the hand heavier"
+                ),
+            ));
+        }
+        for (key, damping) in [
+            (
+                "contact_damping_nm_s_per_rad",
+                self.contact_damping_nm_s_per_rad,
+            ),
+            (
+                "wrist_damping_nm_s_per_rad",
+                self.wrist_damping_nm_s_per_rad,
+            ),
+        ] {
+            let rate = damping / inertia / omega;
+            if rate > MAX_STIFFNESS_RATIO {
+                return Err(field(
+                    format!("mechanism.{key}"),
+                    format!(
+                        "on a hand of {inertia:.3e} kg m² this damper's rate (damping over \
+                         inertia) would be {rate:.0} times the flap's angular frequency, more \
+                         than {MAX_STIFFNESS_RATIO:.0}: lower it or make the hand heavier"
+                    ),
+                ));
+            }
         }
         if !(-0.5..=0.5).contains(&self.release_phase) {
             return Err(field(
@@ -482,9 +524,9 @@ impl Kind for UnfoldingWingSpec {
             "air_density_kg_m3",
             self.air_density_kg_m3,
             0.0,
-            1e4,
+            2000.0,
             false,
-            "a density (kg/m³)",
+            "a fluid density (kg/m³)",
         )?;
         within(
             "twist_amplitude_deg",
