@@ -683,6 +683,11 @@ impl FoldSystem<'_> {
 
     /// The fold acceleration by cause at time `t` (since the flap's phase 0).
     fn terms(&self, t: f64, theta: f64, rate: f64) -> FoldTerms {
+        self.terms_and_air(t, theta, rate).0
+    }
+
+    /// The same, with the air's force on the hand along the body axis X (N).
+    fn terms_and_air(&self, t: f64, theta: f64, rate: f64) -> (FoldTerms, f64) {
         let w = self.wing;
         let [phi, phi_rate, _] = w.flap.at(self.omega, t);
         let m = &self.moments;
@@ -707,19 +712,20 @@ impl FoldSystem<'_> {
             _ => 0.0,
         };
         let wrist = -w.wrist_stiffness * (theta - w.stop) - w.wrist_damping * rate;
-        let aero = if w.aero_scale > 0.0 && w.air_density > 0.0 {
-            w.hand_air(theta, rate, phi_rate, self.peak_rate).0
+        let (aero, axial) = if w.aero_scale > 0.0 && w.air_density > 0.0 {
+            w.hand_air(theta, rate, phi_rate, self.peak_rate)
         } else {
-            0.0
+            (0.0, 0.0)
         };
         let j = self.polar;
-        FoldTerms {
+        let terms = FoldTerms {
             flapping: 0.5 * phi_rate * phi_rate * slope / j,
             gravity: gravity / j,
             aero: aero / j,
             contact: contact / j,
             wrist: wrist / j,
-        }
+        };
+        (terms, axial)
     }
 }
 
@@ -1227,9 +1233,9 @@ impl UnfoldingWing {
         y: SVector<f64, 2>,
     ) -> UnfoldingSample {
         let [phi, phi_rate, _] = self.flap.at(system.omega, t);
-        let terms = system.terms(t, y[0], y[1]);
+        let (terms, hand_axial) = system.terms_and_air(t, y[0], y[1]);
         let axial_force = if self.aero_scale > 0.0 && self.air_density > 0.0 {
-            self.hand_air(y[0], y[1], phi_rate, system.peak_rate).1 + self.arm_air(phi_rate)
+            hand_axial + self.arm_air(phi_rate)
         } else {
             0.0
         };
