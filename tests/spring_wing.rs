@@ -59,23 +59,11 @@ fn a_whole_turn_of_pitch_phase_repeats_the_map() {
 /// The map is the same for one thread and for two.
 #[test]
 fn the_map_does_not_depend_on_the_thread_count() {
-    let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("small.toml");
-    std::fs::write(&file, small_map_problem()).unwrap();
-    let json = |threads: &str| {
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_flapsynth"))
-            .args(["analyze", file.to_str().unwrap(), "--json"])
-            .env("RAYON_NUM_THREADS", threads)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        out.stdout
-    };
-    assert_eq!(json("1"), json("2"));
+    let text = small_map_problem();
+    assert_eq!(
+        common::analyze_json_on_threads(&text, "1"),
+        common::analyze_json_on_threads(&text, "2")
+    );
 }
 
 /// The search's optimum is at least as good as the best feasible point of a dense grid over

@@ -110,23 +110,11 @@ fn a_four_bar_flaps_the_hand() {
 /// The sweeps are the same for one thread and for two.
 #[test]
 fn the_sweeps_do_not_depend_on_the_thread_count() {
-    let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("fold_ratios.toml");
-    std::fs::write(&file, committed("seed002_fold_ratios.toml")).unwrap();
-    let json = |threads: &str| {
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_flapsynth"))
-            .args(["analyze", file.to_str().unwrap(), "--json"])
-            .env("RAYON_NUM_THREADS", threads)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        out.stdout
-    };
-    assert_eq!(json("1"), json("2"));
+    let text = committed("seed002_fold_ratios.toml");
+    assert_eq!(
+        common::analyze_json_on_threads(&text, "1"),
+        common::analyze_json_on_threads(&text, "2")
+    );
 }
 
 fn refused_at(edits: &[(&str, &str)], needle: &str, field: &str) {

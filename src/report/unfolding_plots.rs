@@ -151,6 +151,32 @@ where
 }
 
 /// The upper `height` px of `area` and the rest.
+/// A linear chart on `area` over `x` by `y`, its axes described by `labels` and ticked to
+/// their spans, with `x_label_area` px under it for the x axis.
+fn linear_chart<'a, 'b>(
+    area: &'a Area<'b>,
+    (x, y): ((f64, f64), (f64, f64)),
+    labels: (&str, &str),
+    x_label_area: u32,
+) -> Result<
+    ChartContext<
+        'a,
+        SVGBackend<'b>,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    Box<dyn std::error::Error>,
+> {
+    let mut chart = ChartBuilder::on(area)
+        .x_label_area_size(x_label_area)
+        .y_label_area_size(Y_LABEL_AREA)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
+    let (x_span, y_span) = (x.1 - x.0, y.1 - y.0);
+    axes(&mut chart, labels, &|v| tick(*v, x_span), &|v| {
+        tick(*v, y_span)
+    })?;
+    Ok(chart)
+}
+
 fn split_at<'a>(area: &Area<'a>, height: u32) -> (Area<'a>, Area<'a>) {
     area.split_vertically(height.min(area.dim_in_pixel().1) as i32)
 }
@@ -355,22 +381,16 @@ pub fn fold_curves(
             1
         )
     );
-    let x_span = x.1 - x.0;
     render(file, (WIDTH, height), |root| {
         let area = titled(root, title, &subtitle)?;
         let (upper, rest) = split_at(&area, FOLD_PANEL);
         let (lower, band) = split_at(&rest, FLAP_PANEL);
 
-        let mut chart = ChartBuilder::on(&upper)
-            .x_label_area_size(X_LABEL_AREA - 15)
-            .y_label_area_size(Y_LABEL_AREA)
-            .build_cartesian_2d(x.0..x.1, fold_y.0..fold_y.1)?;
-        let span = fold_y.1 - fold_y.0;
-        axes(
-            &mut chart,
+        let mut chart = linear_chart(
+            &upper,
+            (x, fold_y),
             ("", "fold angle (deg)"),
-            &|v| tick(*v, x_span),
-            &|v| tick(*v, span),
+            X_LABEL_AREA - 15,
         )?;
         for stop in &stops {
             let stop = stop.to_degrees();
@@ -393,16 +413,11 @@ pub fn fold_curves(
             }
         }
 
-        let mut chart = ChartBuilder::on(&lower)
-            .x_label_area_size(X_LABEL_AREA)
-            .y_label_area_size(Y_LABEL_AREA)
-            .build_cartesian_2d(x.0..x.1, flap_y.0..flap_y.1)?;
-        let span = flap_y.1 - flap_y.0;
-        axes(
-            &mut chart,
+        let mut chart = linear_chart(
+            &lower,
+            (x, flap_y),
             ("wingbeats since release", "flap angle (deg)"),
-            &|v| tick(*v, x_span),
-            &|v| tick(*v, span),
+            X_LABEL_AREA,
         )?;
         if flap_y.0 < 0.0 && flap_y.1 > 0.0 {
             chart.draw_series([PathElement::new(
@@ -505,16 +520,11 @@ pub fn fold_terms(file: &str, title: &str, run: &UnfoldingRun) -> Result<String,
     render(file, (WIDTH, HEADER + PANEL + key_h + 10), |root| {
         let area = titled(root, title, &subtitle)?;
         let (plot, band) = split_at(&area, PANEL);
-        let mut chart = ChartBuilder::on(&plot)
-            .x_label_area_size(X_LABEL_AREA)
-            .y_label_area_size(Y_LABEL_AREA)
-            .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
-        let (x_span, y_span) = (x.1 - x.0, y.1 - y.0);
-        axes(
-            &mut chart,
+        let mut chart = linear_chart(
+            &plot,
+            (x, y),
             ("wingbeats since release", "fold acceleration (rad/s²)"),
-            &|v| tick(*v, x_span),
-            &|v| tick(*v, y_span),
+            X_LABEL_AREA,
         )?;
         chart.draw_series([PathElement::new(
             vec![(x.0, 0.0), (x.1, 0.0)],
@@ -1129,16 +1139,11 @@ pub fn sweep_plot(
     render(file, (WIDTH, HEADER + PANEL + key_h + 10), |root| {
         let area = titled(root, title, &subtitle)?;
         let (plot, band) = split_at(&area, PANEL);
-        let mut chart = ChartBuilder::on(&plot)
-            .x_label_area_size(X_LABEL_AREA)
-            .y_label_area_size(Y_LABEL_AREA)
-            .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
-        let (x_span, y_span) = (x.1 - x.0, y.1 - y.0);
-        axes(
-            &mut chart,
+        let mut chart = linear_chart(
+            &plot,
+            (x, y),
             (x_label, "unfold time (wingbeats)"),
-            &|v| tick(*v, x_span),
-            &|v| tick(*v, y_span),
+            X_LABEL_AREA,
         )?;
         for run in &estimate {
             chart.draw_series([DashedPathElement::new(

@@ -120,3 +120,21 @@ pub fn assert_refused_at(file: &str, edits: &[(&str, &str)], needle: &str, field
         refusal.message
     );
 }
+
+/// `analyze FILE --json` of `text` on `threads` rayon threads: its standard output.
+pub fn analyze_json_on_threads(text: &str, threads: &str) -> Vec<u8> {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("p.toml");
+    std::fs::write(&file, text).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_flapsynth"))
+        .args(["analyze", file.to_str().unwrap(), "--json"])
+        .env("RAYON_NUM_THREADS", threads)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out.stdout
+}
