@@ -5,6 +5,10 @@
 //! resonance) on one thread (its target: under 5 s). The passive hand wing (seed 002): one
 //! unfolding of three wingbeats at the seed's fold ratio 2.5 and 14 Hz (target: under 2 ms),
 //! and the whole `problems/seed002_unfolding.toml` with its eight sweeps (target: under 5 s).
+//! The whole ornithopter in free flight (seed 003 chapter 7): one 10 s flight of
+//! `problems/seed003_flight_example.toml` on one core (target: under 0.5 s), its trim, and
+//! the 70-cell safe-zone chart of `problems/seed003_safe_zone.toml` on every core (target:
+//! under 10 s).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use flapsynth::dynamics::spring_wing::SpringWing;
@@ -59,5 +63,31 @@ fn unfolding(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, steady_state, whole_map, unfolding);
+fn free_flight(c: &mut Criterion) {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let problem = Problem::load(&root.join("problems/seed003_flight_example.toml")).unwrap();
+    let spec = problem.simulation.as_ref().unwrap();
+    let bird = spec.ornithopter(None).unwrap();
+    let (speed, bounds) = spec.trim_bounds().unwrap();
+    let mut group = c.benchmark_group("free_flight");
+    group.sample_size(10);
+    group.bench_function("flight_10s", |b| {
+        b.iter(|| {
+            black_box(&bird)
+                .fly(spec.start(), spec.duration_s, spec.tolerance)
+                .unwrap()
+        })
+    });
+    group.bench_function("trim", |b| {
+        b.iter(|| black_box(&bird).trim(speed, &bounds).unwrap())
+    });
+    let chart = Problem::load(&root.join("problems/seed003_safe_zone.toml")).unwrap();
+    group.measurement_time(Duration::from_secs(60));
+    group.bench_function("seed003_safe_zone_70_cells", |b| {
+        b.iter(|| Study::run(black_box(&chart)).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, steady_state, whole_map, unfolding, free_flight);
 criterion_main!(benches);

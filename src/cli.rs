@@ -101,6 +101,9 @@ pub fn figures_json(study: &Study) -> String {
             flapsynth::evaluate::unfold_sweep::sweeps_json(&study.unfold_sweeps),
         );
     }
+    if let serde_json::Value::Object(object) = &mut value {
+        flapsynth::evaluate::free_flight::insert_json(object, study.flight.as_ref());
+    }
     flapsynth::evaluate::json::explain_nulls(&mut value);
     serde_json::to_string_pretty(&value)
         .expect("figures serialise to JSON: plain numbers, strings and lists")

@@ -19,31 +19,41 @@ pub const FLAP_TABLE_SAMPLES: usize = 360;
 pub fn driven_wing(model: &Model, hand: &PassiveHand) -> Result<UnfoldingWing, AnalysisError> {
     let mut wing = (*hand.wing).clone();
     if hand.flap_from_wing {
-        let flap = model
-            .outputs
-            .primary_wing()
-            .map(|w| w.flap)
-            .ok_or_else(|| AnalysisError::Unfolding("the linkage has no wing to flap".into()))?;
-        let mut samples = Vec::with_capacity(FLAP_TABLE_SAMPLES);
-        for k in 0..FLAP_TABLE_SAMPLES {
-            let angle = TAU * k as f64 / FLAP_TABLE_SAMPLES as f64;
-            let signal = model
-                .pose_at(angle)
-                .and_then(|pose| flap.signal(&pose, angle))
-                .ok_or_else(|| {
-                    AnalysisError::Unfolding(format!(
-                        "the linkage cannot be placed at crank angle {:.2} deg",
-                        angle.to_degrees()
-                    ))
-                })?;
-            samples.push([signal.value, signal.rate, signal.curvature]);
-        }
-        let table = FlapTable::new(&samples).ok_or_else(|| {
-            AnalysisError::Unfolding("the linkage's flap is not finite over the turn".into())
-        })?;
-        wing.flap = FlapLaw::Table(Arc::new(table));
+        wing.flap = FlapLaw::Table(Arc::new(flap_table(model)?));
     }
     Ok(wing)
+}
+
+/// The model's primary wing's flap (rad, positive up) with its first and second derivatives
+/// per radian of crank angle, tabulated at [`FLAP_TABLE_SAMPLES`] crank angles over a turn.
+pub fn flap_table(model: &Model) -> Result<FlapTable, AnalysisError> {
+    flap_table_from(model, 0.0)
+}
+
+/// [`flap_table`] with the turn starting at crank angle `start` (rad).
+pub fn flap_table_from(model: &Model, start: f64) -> Result<FlapTable, AnalysisError> {
+    let flap = model
+        .outputs
+        .primary_wing()
+        .map(|w| w.flap)
+        .ok_or_else(|| AnalysisError::Unfolding("the linkage has no wing to flap".into()))?;
+    let mut samples = Vec::with_capacity(FLAP_TABLE_SAMPLES);
+    for k in 0..FLAP_TABLE_SAMPLES {
+        let angle = start + TAU * k as f64 / FLAP_TABLE_SAMPLES as f64;
+        let signal = model
+            .pose_at(angle)
+            .and_then(|pose| flap.signal(&pose, angle))
+            .ok_or_else(|| {
+                AnalysisError::Unfolding(format!(
+                    "the linkage cannot be placed at crank angle {:.2} deg",
+                    angle.to_degrees()
+                ))
+            })?;
+        samples.push([signal.value, signal.rate, signal.curvature]);
+    }
+    FlapTable::new(&samples).ok_or_else(|| {
+        AnalysisError::Unfolding("the linkage's flap is not finite over the turn".into())
+    })
 }
 
 /// Half the flap's range, rad.

@@ -33,6 +33,7 @@
 //! over time.
 
 pub mod drive_train;
+pub mod free_flight;
 mod ode;
 pub mod spring;
 pub mod spring_wing;

@@ -326,7 +326,7 @@ pub enum FlapLaw {
 
 impl FlapLaw {
     /// (phi, phi', phi'') at time `t` for flapping at `omega` rad/s.
-    fn at(&self, omega: f64, t: f64) -> [f64; 3] {
+    pub(crate) fn at(&self, omega: f64, t: f64) -> [f64; 3] {
         match self {
             FlapLaw::Sinusoid { amplitude, offset } => {
                 let (s, c) = (omega * t).sin_cos();

@@ -2,6 +2,7 @@
 //! table (with the loads' figures when the problem describes a wing), every constraint margin
 //! and the objective. [`json`] is the stable JSON of one design, read off the figure table.
 
+pub mod free_flight;
 pub mod json;
 pub mod loads;
 pub mod map;
@@ -53,6 +54,9 @@ pub enum EvaluationError {
     /// A design of an unfold sweep cannot be simulated.
     #[error("unfold sweep: {0}")]
     Sweep(String),
+    /// The free flight cannot be simulated.
+    #[error("simulation: {0}")]
+    Flight(String),
 }
 
 /// Evaluate one mechanism of `problem` (its constraints, sampling and, when it describes a

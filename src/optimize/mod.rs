@@ -46,6 +46,8 @@ pub struct Study {
     pub map: Option<crate::evaluate::map::Map>,
     /// The reported design's unfold sweeps, one per `[[unfold_sweep]]`.
     pub unfold_sweeps: Vec<crate::evaluate::unfold_sweep::UnfoldSweep>,
+    /// The reported design flown freely, when the problem has a `[simulation]`.
+    pub flight: Option<crate::evaluate::free_flight::FreeFlight>,
     /// The four-bar synthesised from the problem's `[synthesis]` section: it is the nominal
     /// design (and `problem.mechanism` carries its lengths and circuit).
     pub synthesis: Option<SynthesisOutcome>,
@@ -260,6 +262,7 @@ impl Study {
         let sweep = sweep_of(problem, shown)?;
         let map = map_of(problem, shown);
         let unfold_sweeps = unfold_sweeps_of(problem, shown)?;
+        let flight = flight_of(problem, shown)?;
         Ok(Study {
             problem: problem.clone(),
             nominal,
@@ -267,6 +270,7 @@ impl Study {
             sweep,
             map,
             unfold_sweeps,
+            flight,
             synthesis,
         })
     }
@@ -279,6 +283,7 @@ impl Study {
         let sweep = sweep_of(problem, &nominal)?;
         let map = map_of(problem, &nominal);
         let unfold_sweeps = unfold_sweeps_of(problem, &nominal)?;
+        let flight = flight_of(problem, &nominal)?;
         Ok(Study {
             problem: problem.clone(),
             nominal,
@@ -286,9 +291,23 @@ impl Study {
             sweep,
             map,
             unfold_sweeps,
+            flight,
             synthesis,
         })
     }
+}
+
+/// The problem's free flight of the design `shown`.
+fn flight_of(
+    problem: &Problem,
+    shown: &Evaluation,
+) -> Result<Option<crate::evaluate::free_flight::FreeFlight>, StudyError> {
+    problem
+        .simulation
+        .as_ref()
+        .map(|spec| crate::evaluate::free_flight::free_flight(spec, &shown.model))
+        .transpose()
+        .map_err(StudyError::Nominal)
 }
 
 /// The problem's unfold sweeps of the design `shown`.

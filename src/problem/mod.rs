@@ -10,6 +10,7 @@ pub mod limits;
 pub mod location;
 pub mod map;
 pub mod search;
+pub mod simulation;
 pub mod synthesis;
 pub mod unfold_sweep;
 
@@ -54,6 +55,8 @@ pub struct Problem {
     pub map: Option<map::MapSpec>,
     /// Sweeps of a passive hand wing's unfolding over single keys.
     pub unfold_sweeps: Vec<unfold_sweep::UnfoldSweepSpec>,
+    /// The whole ornithopter flown freely, with its trim and safe-zone chart.
+    pub simulation: Option<simulation::SimulationSpec>,
 }
 
 /// The file as written.
@@ -80,6 +83,7 @@ struct ProblemFile {
     map: Option<map::MapSpec>,
     #[serde(default, rename = "unfold_sweep")]
     unfold_sweeps: Vec<unfold_sweep::UnfoldSweepSpec>,
+    simulation: Option<simulation::SimulationSpec>,
 }
 
 /// How the cycle is sampled.
@@ -328,9 +332,13 @@ impl Problem {
             synthesis,
             map: raw.map,
             unfold_sweeps: raw.unfold_sweeps,
+            simulation: raw.simulation,
         };
         problem.validate_settings()?;
         let model = problem.mechanism.build()?;
+        if let Some(simulation) = &problem.simulation {
+            simulation.ornithopter(simulation::linkage_flap(simulation, &model)?)?;
+        }
         problem.loads = match (&raw.wing, &raw.flight) {
             (Some(wing), Some(flight)) => Some(flight::load_spec(
                 flight::LoadSections {
@@ -383,6 +391,9 @@ impl Problem {
             return Err(field("name", why));
         }
         self.mechanism.validate()?;
+        if let Some(simulation) = &self.simulation {
+            simulation.validate()?;
+        }
         if !(3..=MAX_STEPS).contains(&self.analysis.steps) {
             return Err(field(
                 "analysis.steps",

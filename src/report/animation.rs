@@ -13,7 +13,7 @@
 //! their times through `keyTimes`. A cycle shorter than [`MIN_PLAYED_PERIOD_S`] plays slowed
 //! down to that length, as the caption and `<title>` say.
 
-use super::plot::outline;
+use super::plot::{animate_element, escape, key_times, outline, progress_bar, svg_head};
 use crate::linkage::{Mechanism, Placement, PointId, Vec2};
 use std::fmt::Write;
 
@@ -96,13 +96,6 @@ fn short(value: f64) -> String {
 /// A coordinate in mm.
 fn mm(value: f64) -> String {
     f(value * 1e3, 3)
-}
-
-fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }
 
 /// The caption: the cycle's real length and how it plays.
@@ -196,35 +189,12 @@ fn write_svg(out: &mut String, a: &Animation) -> std::fmt::Result {
     let px = |p: f64| f(p / s_mm, 3); // a length of p px, in mm
     let page = |p: &Vec2| (ox + scale * p.x, oy - scale * p.y);
 
-    writeln!(
+    svg_head(
         out,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">"#,
-        w = f(WIDTH, 0),
-        h = f(height, 0)
-    )?;
-    writeln!(
-        out,
-        "<title>{}: {}</title>",
-        escape(a.title),
-        escape(&caption)
-    )?;
-    writeln!(
-        out,
-        r##"<rect x="0" y="0" width="{}" height="{}" fill="#FFFFFF"/>"##,
-        f(WIDTH, 0),
-        f(height, 0)
-    )?;
-    writeln!(
-        out,
-        r##"<text x="{}" y="26" font-family="sans-serif" font-size="19" text-anchor="middle" fill="#1E1E1E">{}</text>"##,
-        f(WIDTH / 2.0, 1),
-        escape(a.title)
-    )?;
-    writeln!(
-        out,
-        r##"<text x="{}" y="48" font-family="sans-serif" font-size="13" text-anchor="middle" fill="#808080">{}</text>"##,
-        f(WIDTH / 2.0, 1),
-        escape(&caption)
+        (WIDTH, height),
+        a.title,
+        &format!("{}: {caption}", a.title),
+        &[(&caption, 48)],
     )?;
     if kept.is_empty() {
         writeln!(
@@ -254,25 +224,9 @@ fn write_svg(out: &mut String, a: &Animation) -> std::fmt::Result {
         .chain(std::iter::once(closing))
         .collect();
     times.push(1.0);
-    let key_times = times
-        .iter()
-        .enumerate()
-        .map(|(i, &t)| {
-            if i == 0 {
-                "0".to_string()
-            } else if i + 1 == times.len() {
-                "1".to_string()
-            } else {
-                f(t, 6)
-            }
-        })
-        .collect::<Vec<_>>()
-        .join(";");
-    let animate = |attribute: &str, values: String| {
-        format!(
-            r#"<animate attributeName="{attribute}" dur="{dur}" repeatCount="indefinite" calcMode="linear" keyTimes="{key_times}" values="{values}"/>"#
-        )
-    };
+    let key_times = key_times(&times, 6);
+    let animate =
+        |attribute: &str, values: String| animate_element(attribute, &dur, &key_times, &values);
     let points_of = |frame: &[Vec2], ids: &[PointId]| {
         ids.iter()
             .map(|id| format!("{},{}", mm(frame[id.0].x), mm(frame[id.0].y)))
@@ -483,25 +437,7 @@ fn write_svg(out: &mut String, a: &Animation) -> std::fmt::Result {
     // The cycle's progress, filling over one period.
     let bar_y = HEADER + plot_h + 12.0;
     let bar_w = WIDTH - 2.0 * SIDE;
-    writeln!(
-        out,
-        r##"<rect x="{}" y="{}" width="{}" height="5" fill="#EBEBEB"/>"##,
-        f(SIDE, 1),
-        f(bar_y, 1),
-        f(bar_w, 1)
-    )?;
-    writeln!(
-        out,
-        r##"<rect id="progress" x="{}" y="{}" width="0" height="5" fill="#1F64BE">"##,
-        f(SIDE, 1),
-        f(bar_y, 1)
-    )?;
-    writeln!(
-        out,
-        r#"<animate attributeName="width" dur="{dur}" repeatCount="indefinite" values="0;{}"/>"#,
-        f(bar_w, 1)
-    )?;
-    writeln!(out, "</rect>")?;
+    progress_bar(out, (SIDE, bar_y), bar_w, &dur, "#1F64BE")?;
     writeln!(
         out,
         r##"<text x="{}" y="{}" font-family="sans-serif" font-size="12" fill="#808080">crank angle 0° to 360° over one cycle</text>"##,

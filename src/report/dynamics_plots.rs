@@ -7,8 +7,8 @@
 use super::curves::{bounds, padded, Run};
 use super::markdown::num;
 use super::plot::{
-    draw_key, font, key_rows, render, titled, Area, DrawResult, Swatch, BEST, CRANK, GREY, INK,
-    KEY_ROW, PATH_COLOURS, ROLE_COLOURS, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
+    font, key_below, key_height, render, titled, Area, DrawResult, Swatch, BEST, CRANK, GREY, INK,
+    PATH_COLOURS, ROLE_COLOURS, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
 };
 use super::ReportError;
 use crate::dynamics::spring_wing::SpringCycle;
@@ -40,8 +40,6 @@ const LOWER: u32 = 330;
 const PORTRAIT_HEIGHT: u32 = 560;
 /// Height taken by the title and subtitle, px.
 const HEADER: u32 = 62;
-/// Space above and below a key's rows, px.
-const KEY_PAD: u32 = 10;
 /// Arrowheads along the phase portrait.
 const ARROWS: usize = 4;
 
@@ -106,7 +104,7 @@ fn finite_runs(points: impl IntoIterator<Item = (f64, f64)>) -> Vec<Run> {
 
 /// An axis tick: enough decimals for an axis spanning `span`, trailing zeros dropped, zero
 /// unsigned.
-fn tick(v: f64, span: f64) -> String {
+pub(super) fn tick(v: f64, span: f64) -> String {
     let decimals = if span.is_finite() && span > 0.0 {
         (3 - span.log10().floor() as i32).clamp(0, 9) as usize
     } else {
@@ -157,24 +155,6 @@ fn zero_aligned(left: (f64, f64), right: (f64, f64), pad: f64) -> ((f64, f64), (
 /// The upper and lower bands of `area`: the top `height` px and the rest.
 fn split_at<'a>(area: &Area<'a>, height: u32) -> (Area<'a>, Area<'a>) {
     area.split_vertically(height.min(area.dim_in_pixel().1) as i32)
-}
-
-/// The height of a key of `entries` across the figure, with its padding.
-fn key_height(entries: &[(String, Swatch)]) -> u32 {
-    key_rows(entries, key_width()) as u32 * KEY_ROW + KEY_PAD
-}
-
-/// The width a key's rows flow across: the plot's, from its left axis.
-fn key_width() -> u32 {
-    WIDTH - 2 * super::plot::MARGIN - Y_LABEL_AREA
-}
-
-/// A key below a plot, starting under its left axis.
-fn key_below(band: &Area, entries: &[(String, Swatch)]) -> DrawResult {
-    let (w, _) = band.dim_in_pixel();
-    let left = Y_LABEL_AREA.min(w);
-    let (_, band) = band.split_horizontally(left as i32);
-    draw_key(&band, entries)
 }
 
 /// θ, φ, torque and lift of a spring wing's steady cycle over one period: two panels stacked,
@@ -274,7 +254,7 @@ pub fn cycle(file: &str, title: &str, cycle: &SpringCycle) -> Result<String, Rep
                     .map(|r| PathElement::new(r.clone(), colour.stroke_width(2))),
             )?;
         }
-        key_below(&upper_band, &upper_key)?;
+        key_below(&upper_band, &upper_key, &[])?;
 
         let mut chart = ChartBuilder::on(&lower)
             .x_label_area_size(X_LABEL_AREA)
@@ -313,7 +293,7 @@ pub fn cycle(file: &str, title: &str, cycle: &SpringCycle) -> Result<String, Rep
             lift.iter()
                 .map(|r| PathElement::new(r.clone(), LIFT.stroke_width(2))),
         )?;
-        key_below(&lower_band, &lower_key)
+        key_below(&lower_band, &lower_key, &[])
     })
 }
 
@@ -436,7 +416,7 @@ pub fn phase_portrait(file: &str, title: &str, cycle: &SpringCycle) -> Result<St
                     + Rectangle::new([(-6, -6), (6, 6)], WHITE.filled())
                     + Rectangle::new([(-4, -4), (4, 4)], START.filled())])?;
             }
-            key_below(&band, &key)
+            key_below(&band, &key, &[])
         },
     )
 }

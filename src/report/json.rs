@@ -95,6 +95,7 @@ pub fn design_json(study: &Study) -> Value {
             crate::evaluate::unfold_sweep::sweeps_json(&study.unfold_sweeps),
         );
     }
+    crate::evaluate::free_flight::insert_json(&mut object, study.flight.as_ref());
     for (key, value) in extra {
         if value.is_null() && search.is_none() {
             crate::evaluate::json::null_reason(&mut object, key, "no design search");

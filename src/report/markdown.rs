@@ -513,6 +513,7 @@ fn write_report(out: &mut String, study: &Study, plots_shown: &[(&str, &str)]) -
     loads(out, study)?;
     super::map_section::section(out, study)?;
     super::unfolding_section::section(out, study)?;
+    super::flight_section::section(out, study)?;
     constraints(out, study)?;
     search(out, study)?;
     plots(out, plots_shown)

@@ -17,6 +17,8 @@ pub mod curves;
 pub mod cycle_plots;
 pub mod drawing;
 pub mod dynamics_plots;
+pub mod flight_plots;
+pub mod flight_section;
 pub mod folder;
 pub mod heatmap;
 pub mod json;
@@ -265,6 +267,7 @@ pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
     }
     files.extend(synthesis::files(study)?);
     files.extend(unfolding_section::files(study)?);
+    files.extend(flight_section::files(study)?);
     let json =
         serde_json::to_string_pretty(&design_json(study)).map_err(|e| ReportError::Plot {
             name: "design.json".into(),

@@ -5,6 +5,7 @@
 //! convergence of a search, the crank torque and the lift and thrust over a cycle.
 
 use super::curves::{bounds, padded, Run};
+use super::markdown::num;
 use super::ReportError;
 use crate::linkage::mechanism::Link;
 use crate::linkage::{Mechanism, Placement};
@@ -164,6 +165,45 @@ pub(super) fn draw_key(area: &Area, entries: &[(String, Swatch)]) -> DrawResult 
     Ok(())
 }
 
+/// Space above and below a key's rows, px.
+pub(super) const KEY_PAD: u32 = 10;
+
+/// The width a key's rows flow across: the plot's, from its left axis.
+pub(super) fn key_width() -> u32 {
+    WIDTH - 2 * MARGIN - Y_LABEL_AREA
+}
+
+/// The height of a key of `entries` below a plot, with its padding.
+pub(super) fn key_height(entries: &[(String, Swatch)]) -> u32 {
+    key_rows(entries, key_width()) as u32 * KEY_ROW + KEY_PAD
+}
+
+/// A key below a plot, starting under its left axis; the entries listed in `dotted` get a
+/// dotted line of their colour over a blank swatch.
+pub(super) fn key_below(
+    band: &Area,
+    entries: &[(String, Swatch)],
+    dotted: &[(usize, RGBColor)],
+) -> DrawResult {
+    let (w, _) = band.dim_in_pixel();
+    let (_, band) = band.split_horizontally(Y_LABEL_AREA.min(w) as i32);
+    draw_key(&band, entries)?;
+    let (w, _) = band.dim_in_pixel();
+    let layout = key_layout(entries, w);
+    for &(index, colour) in dotted {
+        if let Some(&(x, row)) = layout.get(index) {
+            let y = 13 + (row as u32 * KEY_ROW) as i32;
+            band.draw(&DashedPathElement::new(
+                vec![(x + 4, y), (x + 28, y)],
+                2,
+                3,
+                colour.stroke_width(2),
+            ))?;
+        }
+    }
+    Ok(())
+}
+
 /// Render into an SVG string; plot errors name the file.
 pub(super) fn render(
     file: &str,
@@ -229,6 +269,110 @@ pub(super) fn titled<'a>(
         area = area.titled(subtitle, font(13.0).color(&GREY))?;
     }
     Ok(area.margin(0, MARGIN, MARGIN, MARGIN))
+}
+
+// ----------------------------------------------------------------------------------------
+// Hand-written SVG (the SMIL animations)
+
+/// `text` with the characters XML reserves escaped.
+pub(super) fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// A hex SVG colour.
+pub(super) fn hex(c: RGBColor) -> String {
+    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
+}
+
+/// The start of a hand-written SVG page `width` by `height` px: the `<svg>` element, its
+/// `<title>` (`tooltip`, escaped), a white background, `title` centred at the top and each
+/// of `lines` (text, baseline px) centred below it in grey.
+pub(super) fn svg_head(
+    out: &mut String,
+    (width, height): (f64, f64),
+    title: &str,
+    tooltip: &str,
+    lines: &[(&str, u32)],
+) -> std::fmt::Result {
+    use std::fmt::Write;
+    let (w, h) = (num(width, 0), num(height, 0));
+    writeln!(
+        out,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">"#
+    )?;
+    writeln!(out, "<title>{}</title>", escape(tooltip))?;
+    writeln!(
+        out,
+        r##"<rect x="0" y="0" width="{w}" height="{h}" fill="#FFFFFF"/>"##
+    )?;
+    let centre = num(width / 2.0, 1);
+    writeln!(
+        out,
+        r#"<text x="{centre}" y="26" font-family="sans-serif" font-size="19" text-anchor="middle" fill="{}">{}</text>"#,
+        hex(INK),
+        escape(title)
+    )?;
+    for (line, y) in lines {
+        writeln!(
+            out,
+            r#"<text x="{centre}" y="{y}" font-family="sans-serif" font-size="13" text-anchor="middle" fill="{}">{}</text>"#,
+            hex(GREY),
+            escape(line)
+        )?;
+    }
+    Ok(())
+}
+
+/// The `keyTimes` of frames at `times` (fractions of the loop, the first 0 and the last 1),
+/// to `decimals`.
+pub(super) fn key_times(times: &[f64], decimals: usize) -> String {
+    times
+        .iter()
+        .enumerate()
+        .map(|(i, &t)| match i {
+            0 => "0".to_string(),
+            _ if i + 1 == times.len() => "1".to_string(),
+            _ => num(t, decimals),
+        })
+        .collect::<Vec<_>>()
+        .join(";")
+}
+
+/// An `<animate>` of `attribute` through `values` at `key_times`, linear between them and
+/// looping every `dur`.
+pub(super) fn animate_element(attribute: &str, dur: &str, key_times: &str, values: &str) -> String {
+    format!(
+        r#"<animate attributeName="{attribute}" dur="{dur}" repeatCount="indefinite" calcMode="linear" keyTimes="{key_times}" values="{values}"/>"#
+    )
+}
+
+/// A progress bar `width` px wide at (`x`, `y`): a light track and a bar of `fill` growing
+/// across it every `dur`.
+pub(super) fn progress_bar(
+    out: &mut String,
+    (x, y): (f64, f64),
+    width: f64,
+    dur: &str,
+    fill: &str,
+) -> std::fmt::Result {
+    use std::fmt::Write;
+    let (x, y, width) = (num(x, 1), num(y, 1), num(width, 1));
+    writeln!(
+        out,
+        r##"<rect x="{x}" y="{y}" width="{width}" height="5" fill="#EBEBEB"/>"##
+    )?;
+    writeln!(
+        out,
+        r#"<rect id="progress" x="{x}" y="{y}" width="0" height="5" fill="{fill}">"#
+    )?;
+    writeln!(
+        out,
+        r#"<animate attributeName="width" dur="{dur}" repeatCount="indefinite" values="0;{width}"/>"#
+    )?;
+    writeln!(out, "</rect>")
 }
 
 /// Cut a polyline to the rectangle `x` by `y`, keeping the pieces inside.

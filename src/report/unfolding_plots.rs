@@ -10,15 +10,16 @@
 use super::curves::{bounds, padded, Run};
 use super::markdown::{num, plain};
 use super::plot::{
-    clip, draw_key, font, key_layout, key_rows, render, titled, Area, Chart, DrawResult, Swatch,
-    BEST, CRANK, GREY, INK, KEY_ROW, LIGHT_GREY, MARGIN, PATH_COLOURS, ROLE_COLOURS, WIDTH,
-    X_LABEL_AREA, Y_LABEL_AREA,
+    animate_element, clip, escape, font, hex, key_below, key_height, key_times, progress_bar,
+    render, svg_head, titled, Area, Chart, DrawResult, Swatch, BEST, CRANK, GREY, INK, LIGHT_GREY,
+    PATH_COLOURS, ROLE_COLOURS, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
 };
 use super::ReportError;
 use crate::dynamics::unfolding::{
     UnfoldingRun, UnfoldingSample, UnfoldingWing, SAMPLES_PER_BEAT, UNFOLDED_WITHIN,
 };
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, ValueFormatter};
+use plotters::coord::types::RangedCoordf64;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -58,8 +59,6 @@ const ESTIMATE: RGBColor = CRANK;
 
 /// Height taken by the title and subtitle, px.
 const HEADER: u32 = 62;
-/// Space above and below a key's rows, px.
-const KEY_PAD: u32 = 10;
 /// Height of the fold panel, px.
 const FOLD_PANEL: u32 = 330;
 /// Height of the flap panel, px.
@@ -78,7 +77,8 @@ const MAX_VIEW_HEIGHT: f64 = 520.0;
 /// Seconds on screen per wingbeat of the run.
 const SECONDS_PER_WINGBEAT: f64 = 1.5;
 
-fn plot_error(file: &str, message: &str) -> ReportError {
+/// A plot error naming `file`.
+pub(super) fn plot_error(file: &str, message: &str) -> ReportError {
     ReportError::Plot {
         name: file.to_string(),
         message: message.to_string(),
@@ -150,22 +150,15 @@ where
     Ok(())
 }
 
-/// The upper `height` px of `area` and the rest.
 /// A linear chart on `area` over `x` by `y`, its axes described by `labels` and ticked to
-/// their spans, with `x_label_area` px under it for the x axis.
-fn linear_chart<'a, 'b>(
+/// their spans by `tick` (value, span), with `x_label_area` px under it for the x axis.
+pub(super) fn linear_chart<'a, 'b>(
     area: &'a Area<'b>,
     (x, y): ((f64, f64), (f64, f64)),
     labels: (&str, &str),
     x_label_area: u32,
-) -> Result<
-    ChartContext<
-        'a,
-        SVGBackend<'b>,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
-    Box<dyn std::error::Error>,
-> {
+    tick: fn(f64, f64) -> String,
+) -> Result<Chart<'a, 'b, RangedCoordf64>, Box<dyn std::error::Error>> {
     let mut chart = ChartBuilder::on(area)
         .x_label_area_size(x_label_area)
         .y_label_area_size(Y_LABEL_AREA)
@@ -177,44 +170,9 @@ fn linear_chart<'a, 'b>(
     Ok(chart)
 }
 
+/// The upper `height` px of `area` and the rest.
 fn split_at<'a>(area: &Area<'a>, height: u32) -> (Area<'a>, Area<'a>) {
     area.split_vertically(height.min(area.dim_in_pixel().1) as i32)
-}
-
-/// The width a key's rows flow across: the plot's, from its left axis.
-fn key_width() -> u32 {
-    WIDTH - 2 * MARGIN - Y_LABEL_AREA
-}
-
-/// The height of a key of `entries` below a plot, with its padding.
-fn key_height(entries: &[(String, Swatch)]) -> u32 {
-    key_rows(entries, key_width()) as u32 * KEY_ROW + KEY_PAD
-}
-
-/// A key below a plot, starting under its left axis; the entries listed in `dotted` get a
-/// dotted line of their colour over a blank swatch.
-fn key_below(
-    band: &Area,
-    entries: &[(String, Swatch)],
-    dotted: &[(usize, RGBColor)],
-) -> DrawResult {
-    let (w, _) = band.dim_in_pixel();
-    let (_, band) = band.split_horizontally(Y_LABEL_AREA.min(w) as i32);
-    draw_key(&band, entries)?;
-    let (w, _) = band.dim_in_pixel();
-    let layout = key_layout(entries, w);
-    for &(index, colour) in dotted {
-        if let Some(&(x, row)) = layout.get(index) {
-            let y = 13 + (row as u32 * KEY_ROW) as i32;
-            band.draw(&DashedPathElement::new(
-                vec![(x + 4, y), (x + 28, y)],
-                2,
-                3,
-                colour.stroke_width(2),
-            ))?;
-        }
-    }
-    Ok(())
 }
 
 /// A blank swatch, drawn over afterwards.
@@ -266,7 +224,12 @@ where
 
 /// A marked point: a square of `colour`, `half` px from its centre to a side, ringed in
 /// white.
-fn square_mark<X>(chart: &mut Chart<X>, at: (f64, f64), colour: RGBColor, half: i32) -> DrawResult
+pub(super) fn square_mark<X>(
+    chart: &mut Chart<X>,
+    at: (f64, f64),
+    colour: RGBColor,
+    half: i32,
+) -> DrawResult
 where
     X: Ranged<ValueType = f64>,
 {
@@ -391,6 +354,7 @@ pub fn fold_curves(
             (x, fold_y),
             ("", "fold angle (deg)"),
             X_LABEL_AREA - 15,
+            tick,
         )?;
         for stop in &stops {
             let stop = stop.to_degrees();
@@ -418,6 +382,7 @@ pub fn fold_curves(
             (x, flap_y),
             ("wingbeats since release", "flap angle (deg)"),
             X_LABEL_AREA,
+            tick,
         )?;
         if flap_y.0 < 0.0 && flap_y.1 > 0.0 {
             chart.draw_series([PathElement::new(
@@ -525,6 +490,7 @@ pub fn fold_terms(file: &str, title: &str, run: &UnfoldingRun) -> Result<String,
             (x, y),
             ("wingbeats since release", "fold acceleration (rad/s²)"),
             X_LABEL_AREA,
+            tick,
         )?;
         chart.draw_series([PathElement::new(
             vec![(x.0, 0.0), (x.1, 0.0)],
@@ -649,22 +615,11 @@ impl View {
     }
 }
 
-fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-/// A hex SVG colour.
-fn hex(c: RGBColor) -> String {
-    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
-}
-
-/// The longest of 1, 2, 5 times a power of ten mm not longer than `most` mm.
-fn scale_bar_mm(most: f64) -> f64 {
-    let mut best = 1.0;
-    for power in -1..4 {
+/// The length of a scale bar: the longest of 1, 2 and 5 times a power of ten, from ten to
+/// the `lowest` up to 5000, not longer than `most`; `fallback` when none is.
+pub(super) fn scale_bar_length(most: f64, lowest: i32, fallback: f64) -> f64 {
+    let mut best = fallback;
+    for power in lowest..4 {
         for step in [1.0, 2.0, 5.0] {
             let length = step * 10f64.powi(power);
             if length <= most {
@@ -673,6 +628,68 @@ fn scale_bar_mm(most: f64) -> f64 {
         }
     }
     best
+}
+
+/// A scale bar `bar_px` long ending at `right`, its ends raised, 5 px above the baseline
+/// `text_y` of its `label`, which is written to its left; page positions to `decimals`.
+pub(super) fn write_scale_bar(
+    out: &mut String,
+    (right, text_y): (f64, f64),
+    bar_px: f64,
+    decimals: usize,
+    label: &str,
+) -> std::fmt::Result {
+    let ink = hex(INK);
+    let bar_y = text_y - 5.0;
+    writeln!(
+        out,
+        r#"<polyline class="scale-bar" points="{a},{} {a},{y} {b},{y} {b},{}" fill="none" stroke="{ink}" stroke-width="2"/>"#,
+        num(bar_y - 5.0, decimals),
+        num(bar_y - 5.0, decimals),
+        a = num(right - bar_px, decimals),
+        b = num(right, decimals),
+        y = num(bar_y, decimals)
+    )?;
+    writeln!(
+        out,
+        r#"<text x="{}" y="{}" font-family="sans-serif" font-size="13" text-anchor="end" fill="{ink}">{label}</text>"#,
+        num(right - bar_px - 8.0, decimals),
+        num(text_y, 1),
+    )
+}
+
+/// A reading of an animation, `text` with class `class` at (`x`, `y`), shown while its frame
+/// at `at` (a fraction of the loop of `dur`) is the nearest: from halfway after the reading
+/// `before` (from the start without one) to halfway before the one `after` (to the end).
+pub(super) fn write_reading(
+    out: &mut String,
+    (class, text): (&str, &str),
+    (x, y): (f64, f64),
+    dur: &str,
+    (before, at, after): (Option<f64>, f64, Option<f64>),
+) -> std::fmt::Result {
+    let from = before.map_or(0.0, |b| 0.5 * (b + at));
+    let to = after.map_or(1.0, |a| 0.5 * (at + a));
+    let (values, keys) = match (before.is_none(), after.is_none()) {
+        (true, _) => ("visible;hidden".to_string(), format!("0;{}", num(to, 5))),
+        (false, true) => ("hidden;visible".to_string(), format!("0;{}", num(from, 5))),
+        _ => (
+            "hidden;visible;hidden".to_string(),
+            format!("0;{};{}", num(from, 5), num(to, 5)),
+        ),
+    };
+    writeln!(
+        out,
+        r#"<text class="{class}" x="{}" y="{}" font-family="sans-serif" font-size="14" fill="{}" visibility="{}">{text}<animate attributeName="visibility" dur="{dur}" repeatCount="indefinite" calcMode="discrete" keyTimes="{keys}" values="{values}"/></text>"#,
+        num(x, 1),
+        num(y, 1),
+        hex(INK),
+        if before.is_none() {
+            "visible"
+        } else {
+            "hidden"
+        },
+    )
 }
 
 /// An animated (SMIL, looping) top view and front view of arm and hand over the run, side by
@@ -763,21 +780,9 @@ fn write_animation(
         .iter()
         .map(|(s, _)| ((beats(s) - t0) / (t1 - t0)).clamp(0.0, 1.0))
         .collect();
-    let key_times = times
-        .iter()
-        .enumerate()
-        .map(|(i, &t)| match i {
-            0 => "0".to_string(),
-            _ if i + 1 == times.len() => "1".to_string(),
-            _ => num(t, 5),
-        })
-        .collect::<Vec<_>>()
-        .join(";");
-    let animate = |attribute: &str, values: String| {
-        format!(
-            r#"<animate attributeName="{attribute}" dur="{dur}" repeatCount="indefinite" calcMode="linear" keyTimes="{key_times}" values="{values}"/>"#
-        )
-    };
+    let key_times = key_times(&times, 5);
+    let animate =
+        |attribute: &str, values: String| animate_element(attribute, &dur, &key_times, &values);
     let unfold = match run.unfold_wingbeats() {
         Some(w) => format!("unfolded after {} wingbeats", num(w, 2)),
         None => "did not unfold".to_string(),
@@ -789,35 +794,12 @@ fn write_animation(
         num(SECONDS_PER_WINGBEAT, 1)
     );
     let (ink, grey, light) = (hex(INK), hex(GREY), hex(LIGHT_GREY));
-    writeln!(
+    svg_head(
         out,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">"#,
-        w = num(PAGE_WIDTH, 0),
-        h = num(height, 0)
-    )?;
-    writeln!(
-        out,
-        "<title>{}: {}</title>",
-        escape(title),
-        escape(&caption)
-    )?;
-    writeln!(
-        out,
-        r##"<rect x="0" y="0" width="{}" height="{}" fill="#FFFFFF"/>"##,
-        num(PAGE_WIDTH, 0),
-        num(height, 0)
-    )?;
-    writeln!(
-        out,
-        r#"<text x="{}" y="26" font-family="sans-serif" font-size="19" text-anchor="middle" fill="{ink}">{}</text>"#,
-        num(PAGE_WIDTH / 2.0, 1),
-        escape(title)
-    )?;
-    writeln!(
-        out,
-        r#"<text x="{}" y="48" font-family="sans-serif" font-size="13" text-anchor="middle" fill="{grey}">{}</text>"#,
-        num(PAGE_WIDTH / 2.0, 1),
-        escape(&caption)
+        (PAGE_WIDTH, height),
+        title,
+        &format!("{title}: {caption}"),
+        &[(&caption, 48)],
     )?;
     let names = [
         "top view, from above: X forward up, Y outboard to the left",
@@ -946,79 +928,33 @@ fn write_animation(
 
     // The run's progress.
     let bar_w = PAGE_WIDTH - 2.0 * PAGE_SIDE;
-    writeln!(
-        out,
-        r##"<rect x="{}" y="{}" width="{}" height="5" fill="#EBEBEB"/>"##,
-        num(PAGE_SIDE, 1),
-        num(footer_top, 1),
-        num(bar_w, 1)
-    )?;
-    writeln!(
-        out,
-        r#"<rect id="progress" x="{}" y="{}" width="0" height="5" fill="{grey}">"#,
-        num(PAGE_SIDE, 1),
-        num(footer_top, 1)
-    )?;
-    writeln!(
-        out,
-        r#"<animate attributeName="width" dur="{dur}" repeatCount="indefinite" values="0;{}"/>"#,
-        num(bar_w, 1)
-    )?;
-    writeln!(out, "</rect>")?;
+    progress_bar(out, (PAGE_SIDE, footer_top), bar_w, &dur, &grey)?;
     // The frame's wingbeats and fold angle: one text per frame, shown from halfway after the
     // frame before to halfway before the next.
     let text_y = footer_top + 27.0;
-    let last = frames.len() - 1;
     for (i, (s, _)) in frames.iter().enumerate() {
-        let from = if i == 0 {
-            0.0
-        } else {
-            0.5 * (times[i - 1] + times[i])
-        };
-        let to = if i == last {
-            1.0
-        } else {
-            0.5 * (times[i] + times[i + 1])
-        };
-        let (values, keys) = match (i == 0, i == last) {
-            (true, _) => ("visible;hidden".to_string(), format!("0;{}", num(to, 5))),
-            (false, true) => ("hidden;visible".to_string(), format!("0;{}", num(from, 5))),
-            _ => (
-                "hidden;visible;hidden".to_string(),
-                format!("0;{};{}", num(from, 5), num(to, 5)),
-            ),
-        };
-        writeln!(
-            out,
-            r#"<text class="status" x="{}" y="{}" font-family="sans-serif" font-size="14" fill="{ink}" visibility="{}">wingbeats since release {}, fold {}°<animate attributeName="visibility" dur="{dur}" repeatCount="indefinite" calcMode="discrete" keyTimes="{keys}" values="{values}"/></text>"#,
-            num(PAGE_SIDE, 1),
-            num(text_y, 1),
-            if i == 0 { "visible" } else { "hidden" },
+        let text = format!(
+            "wingbeats since release {}, fold {}°",
             num(beats(s) - t0, 2),
-            num(s.fold.to_degrees(), 1),
+            num(s.fold.to_degrees(), 1)
+        );
+        write_reading(
+            out,
+            ("status", &text),
+            (PAGE_SIDE, text_y),
+            &dur,
+            (
+                i.checked_sub(1).map(|j| times[j]),
+                times[i],
+                times.get(i + 1).copied(),
+            ),
         )?;
     }
     // The scale bar, at the right.
-    let bar_mm = scale_bar_mm(0.25 * view_w / (scale * 1e-3));
+    let bar_mm = scale_bar_length(0.25 * view_w / (scale * 1e-3), -1, 1.0);
     let bar_px = bar_mm * 1e-3 * scale;
-    let right = PAGE_WIDTH - PAGE_SIDE;
-    let bar_y = text_y - 5.0;
-    writeln!(
-        out,
-        r#"<polyline class="scale-bar" points="{a},{} {a},{y} {b},{y} {b},{}" fill="none" stroke="{ink}" stroke-width="2"/>"#,
-        num(bar_y - 5.0, 1),
-        num(bar_y - 5.0, 1),
-        a = num(right - bar_px, 1),
-        b = num(right, 1),
-        y = num(bar_y, 1)
-    )?;
-    writeln!(
-        out,
-        r#"<text x="{}" y="{}" font-family="sans-serif" font-size="13" text-anchor="end" fill="{ink}">{} mm</text>"#,
-        num(right - bar_px - 8.0, 1),
-        num(text_y, 1),
-        num(bar_mm, if bar_mm < 1.0 { 1 } else { 0 })
-    )?;
+    let label = format!("{} mm", num(bar_mm, if bar_mm < 1.0 { 1 } else { 0 }));
+    write_scale_bar(out, (PAGE_WIDTH - PAGE_SIDE, text_y), bar_px, 1, &label)?;
     // The key.
     let key_y = footer_top + 52.0;
     let mut at = PAGE_SIDE;
@@ -1144,6 +1080,7 @@ pub fn sweep_plot(
             (x, y),
             (x_label, "unfold time (wingbeats)"),
             X_LABEL_AREA,
+            tick,
         )?;
         for run in &estimate {
             chart.draw_series([DashedPathElement::new(

@@ -26,13 +26,16 @@ pub const MAX_SPARS: usize = 16;
 /// frequency.
 pub const MAX_STIFFNESS_RATIO: f64 = 1000.0;
 
-/// Where the arm's flap comes from.
+/// Where a flap comes from: the passive hand's arm, or a free-flying ornithopter's wings.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FlapSource {
-    /// `flap_offset_deg + flap_amplitude_deg sin(2 pi f t)` (seed 002 eq. 4).
+    /// The section's own sinusoid (here `flap_offset_deg + flap_amplitude_deg sin(2 pi f t)`,
+    /// seed 002 eq. 4; in `[simulation]`, seed 003's between `flap_up_deg` and
+    /// `flap_down_deg`).
     Sinusoid,
-    /// The primary wing of `[mechanism.linkage]`, its crank turning at `flap_frequency_hz`.
+    /// A linkage's primary wing (here `[mechanism.linkage]`; in `[simulation]`, the
+    /// mechanism's), its crank turning at the section's frequency.
     Linkage,
 }
 
