@@ -26,6 +26,7 @@
 
 use super::Ornithopter;
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// Samples of a beat in the averaged loads.
@@ -115,25 +116,31 @@ impl Ornithopter {
         let (e0, e1) = bounds.tail_elevation;
         let lower = Vector3::new(f0, e0, bounds.pitch.0);
         let upper = Vector3::new(f1, e1, bounds.pitch.1);
+        // Starts spread over the box: 4 frequencies, 3 tail settings, 2 pitches, each run
+        // on its own core and collected in order (the same trim for any thread count).
+        let starts: Vec<Vector3<f64>> = (0..24)
+            .map(|n| {
+                let (i, j, k) = (n / 6, (n / 2) % 3, n % 2);
+                Vector3::new(
+                    f0 + (f1 - f0) * (i as f64 + 0.5) / 4.0,
+                    e0 + (e1 - e0) * (j as f64 + 0.5) / 3.0,
+                    bounds.pitch.0 + (bounds.pitch.1 - bounds.pitch.0) * (k as f64 + 1.0) / 3.0,
+                )
+            })
+            .collect();
+        let runs: Vec<Result<Vector3<f64>, f64>> = starts
+            .par_iter()
+            .map(|start| self.levenberg_marquardt(speed, *start, &lower, &upper))
+            .collect();
         let mut closest = f64::INFINITY;
-        // Starts spread over the box: 4 frequencies, 3 tail settings, 2 pitches.
-        for i in 0..4 {
-            for j in 0..3 {
-                for k in 0..2 {
-                    let start = Vector3::new(
-                        f0 + (f1 - f0) * (i as f64 + 0.5) / 4.0,
-                        e0 + (e1 - e0) * (j as f64 + 0.5) / 3.0,
-                        bounds.pitch.0 + (bounds.pitch.1 - bounds.pitch.0) * (k as f64 + 1.0) / 3.0,
-                    );
-                    match self.levenberg_marquardt(speed, start, &lower, &upper) {
-                        Ok(x) => {
-                            if best.is_none_or(|b| x[0] < b[0]) {
-                                best = Some(x);
-                            }
-                        }
-                        Err(r) => closest = closest.min(r),
+        for run in runs {
+            match run {
+                Ok(x) => {
+                    if best.is_none_or(|b| x[0] < b[0]) {
+                        best = Some(x);
                     }
                 }
+                Err(r) => closest = closest.min(r),
             }
         }
         let x = best.ok_or_else(|| {
