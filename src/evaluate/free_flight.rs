@@ -202,6 +202,9 @@ fn free_flight_json(flight: &FreeFlight) -> (Value, Option<Value>) {
         None => Value::Null,
     };
     if let Value::Object(o) = &mut case {
+        if trim.is_null() {
+            super::json::null_reason(o, "trim", "no [simulation.trim] section");
+        }
         o.insert("trim".into(), trim);
         o.insert(
             "flap_range_deg".into(),
