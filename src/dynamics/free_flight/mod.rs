@@ -679,7 +679,7 @@ impl Ornithopter {
             let landed = sample.altitude <= 0.0;
             samples.push(sample);
             if landed {
-                ground_contact = Some(self.contact(&samples, from, to, &y, rtol)?);
+                ground_contact = Some(self.contact(&samples, from, to, rtol)?);
                 break;
             }
         }
@@ -697,7 +697,6 @@ impl Ornithopter {
         samples: &[FlightSample],
         from: f64,
         to: f64,
-        _end: &SVector<f64, 13>,
         rtol: f64,
     ) -> Result<f64, FlightError> {
         let before = &samples[samples.len() - 2];
