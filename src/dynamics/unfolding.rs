@@ -344,6 +344,18 @@ impl FlapLaw {
         }
     }
 
+    /// The lowest and highest flap angle (rad); none for a flap that turns on and on.
+    pub fn range(&self) -> Option<(f64, f64)> {
+        match self {
+            FlapLaw::Sinusoid { amplitude, offset } => {
+                let a = amplitude.abs();
+                Some((offset - a, offset + a))
+            }
+            FlapLaw::ConstantRate(_) => None,
+            FlapLaw::Table(table) => Some(table.range()),
+        }
+    }
+
     /// The phase (rad) of the top of the stroke, where the downstroke starts.
     fn top_phase(&self) -> f64 {
         match self {

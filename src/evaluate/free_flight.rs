@@ -147,18 +147,11 @@ pub fn free_flight(spec: &SimulationSpec, model: &Model) -> Result<FreeFlight, E
         })
         .collect::<Result<Vec<_>, _>>()
         .map_err(fail)?;
-    let mut low = f64::INFINITY;
-    let mut high = f64::NEG_INFINITY;
-    for k in 0..720 {
-        let [g, _, _, _] = {
-            let mut b = bird.beat.clone();
-            b.mask_rate = 0.0;
-            b.frequency = 1.0;
-            b.angles(k as f64 / 720.0)
-        };
-        low = low.min(g);
-        high = high.max(g);
-    }
+    let (low, high) = bird
+        .beat
+        .flap
+        .range()
+        .ok_or_else(|| fail("the beat's flap has no range".into()))?;
     Ok(FreeFlight {
         case,
         trim,
