@@ -1,4 +1,4 @@
-//! The command line's work behind `flapsynth analyze`, `run` and `compare`: loading a problem
+//! The command line's work behind `flapsynth analyze`, `run`, `compare` and `init`: loading a problem
 //! file into a study, the JSON of `analyze --json`, the line printed after a run, writing a
 //! report without leaving anything behind when that fails, and failures as one-line messages
 //! (the file, the line where known, the field, what is wrong). The summary itself is the
@@ -171,6 +171,53 @@ pub fn write_report(study: &Study, out_root: &Path) -> Result<PathBuf, ReportErr
             let _ = std::fs::remove_dir(out_root);
         }
     })
+}
+
+/// Write the starter problem of `kind` named `name` ([`flapsynth::problem::templates`]) as
+/// `<name>.toml` in the folder `out`, and return its path. The folder must exist, and a file
+/// already there is never replaced: either is a usage error, and nothing is written.
+pub fn write_starter(kind: &str, name: Option<&str>, out: &Path) -> Result<PathBuf, CliError> {
+    use flapsynth::problem::templates::starter;
+    use std::io::Write as _;
+    let (name, text) = starter(kind, name).map_err(|e| CliError::Usage(format!("init: {e}")))?;
+    if !out.is_dir() {
+        return Err(CliError::Usage(format!(
+            "--out: {} is not an existing folder to write the starter in",
+            out.display()
+        )));
+    }
+    let file_name = format!("{name}.toml");
+    let path = if out == Path::new(".") {
+        PathBuf::from(file_name)
+    } else {
+        out.join(file_name)
+    };
+    let mut file = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&path)
+        .map_err(|e| {
+            let why = if e.kind() == std::io::ErrorKind::AlreadyExists {
+                "exists already, and init never replaces a file".to_string()
+            } else {
+                one_line(&e.to_string())
+            };
+            CliError::Usage(format!("init: {}: {why}", path.display()))
+        })?;
+    if let Err(e) = file
+        .write_all(text.as_bytes())
+        .and_then(|()| file.sync_all())
+    {
+        // The file was created here: take it away again rather than leave half of it.
+        drop(file);
+        let _ = std::fs::remove_file(&path);
+        return Err(CliError::Usage(format!(
+            "init: {}: {}",
+            path.display(),
+            one_line(&e.to_string())
+        )));
+    }
+    Ok(path)
 }
 
 /// A command-line usage error rendered by the argument parser (several lines: the error,

@@ -69,6 +69,17 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "reports")]
         out: PathBuf,
     },
+    /// Write a commented starter problem file for a mechanism kind: four_bar, fold_wing,
+    /// bat_wing, linkage, spring_wing or unfolding_wing.
+    Init {
+        /// The mechanism kind.
+        kind: String,
+        /// The problem's name; the file is `<NAME>.toml` (default: my_<KIND>).
+        name: Option<String>,
+        /// Folder the file is written in; it must exist. An existing file is never replaced.
+        #[arg(long, value_name = "DIR", default_value = ".")]
+        out: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -84,7 +95,7 @@ fn main() -> ExitCode {
             eprintln!(
                 "error: {}",
                 cli::usage_error_line(
-                    "error: no command given: use analyze, run, compare or beside"
+                    "error: no command given: use analyze, run, compare, beside or init"
                 )
             );
             return ExitCode::from(EXIT_BAD_INPUT);
@@ -216,6 +227,14 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
             let folder = flapsynth::report::folder::write_folder(&out, &name, &files)
                 .map_err(|e| cli::output_error(&file, &texts[0], e))?;
             writeln!(stdout, "wrote {}", folder.join("beside.md").display())?;
+        }
+        Command::Init { kind, name, out } => {
+            let path = cli::write_starter(&kind, name.as_deref(), &out)?;
+            writeln!(
+                stdout,
+                "wrote {0}: edit it, then `flapsynth analyze {0}` and `flapsynth run {0}`",
+                path.display()
+            )?;
         }
     }
     stdout.flush()?;

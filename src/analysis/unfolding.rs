@@ -133,13 +133,13 @@ pub(crate) fn unfolding_figures(
         ),
         number(
             "pi1",
-            "seed 002 pi_1 (eq. 10) at f_fold = f_flap",
+            "Stowers & Lentink 2015 pi_1 (eq. 10) at f_fold = f_flap",
             Unit::Ratio,
             pi1,
         ),
         number(
             "pi2",
-            "seed 002 pi_2 (eq. 10) at f_fold = f_flap",
+            "Stowers & Lentink 2015 pi_2 (eq. 10) at f_fold = f_flap",
             Unit::Ratio,
             pi2,
         ),

@@ -12,6 +12,7 @@ pub mod map;
 pub mod search;
 pub mod simulation;
 pub mod synthesis;
+pub mod templates;
 pub mod unfold_sweep;
 
 pub use flight::{FlightSpec, LoadSpec, SpringSpec, StripTheorySpec, SweepSpec, WingSpec};

@@ -17,7 +17,7 @@ pub fn folder_name_of(a: &str, b: &str) -> String {
 
 /// The one file of the comparison, `beside.md`.
 pub fn render(a: &Study, b: &Study) -> Vec<File> {
-    vec![("beside.md", markdown(a, b))]
+    vec![("beside.md", super::sources::with_sources(markdown(a, b)))]
 }
 
 /// The headline figures, in order, by key.

@@ -57,7 +57,7 @@ pub fn folder_name_of(name: &str) -> String {
 pub fn render(c: &Comparison) -> Result<Vec<File>, ReportError> {
     Ok(vec![
         ("comparison.svg", svg(c)?),
-        ("comparison.md", markdown(c)),
+        ("comparison.md", super::sources::with_sources(markdown(c))),
     ])
 }
 

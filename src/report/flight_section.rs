@@ -96,7 +96,7 @@ pub fn section(out: &mut String, study: &Study) -> std::fmt::Result {
         num(-a.tail_centre_mm[0], 0),
         match spec.flap {
             crate::problem::simulation::FlapSource::Sinusoid =>
-                "the sinusoid of seed 003 section 7.3.1",
+                "the sinusoid of Sarda 2022 section 7.3.1",
             crate::problem::simulation::FlapSource::Linkage =>
                 "the mechanism's own flap, its crank turned at the beat frequency",
         },

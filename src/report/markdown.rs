@@ -493,7 +493,7 @@ pub fn path_shape(out: &mut String, shape: &PathShape, asked: Option<f64>) -> st
 
 /// The whole report of a study.
 pub fn render(study: &Study, plots: &[(&str, &str)]) -> String {
-    written(|out| write_report(out, study, plots))
+    super::sources::with_sources(written(|out| write_report(out, study, plots)))
 }
 
 fn write_report(out: &mut String, study: &Study, plots_shown: &[(&str, &str)]) -> std::fmt::Result {

@@ -26,6 +26,7 @@ pub mod map_section;
 pub mod markdown;
 pub mod paths;
 pub mod plot;
+pub mod sources;
 pub mod summary;
 pub mod synthesis;
 pub mod unfolding_plots;

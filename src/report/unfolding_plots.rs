@@ -1205,7 +1205,7 @@ where
     axes(
         chart,
         (
-            "|π₁| (seed 002 eq. 10, f_fold = f_flap)",
+            "|π₁| (Stowers & Lentink 2015 eq. 10, f_fold = f_flap)",
             "unfold time (wingbeats)",
         ),
         ticks.0,

@@ -159,7 +159,7 @@ fn equation(out: &mut String, wing: &UnfoldingWing) -> std::fmt::Result {
     };
     write!(
         out,
-        "**The fold equation against seed 002's eq. (3).** The kinetic energy of the hand is \
+        "**The fold equation against Stowers & Lentink 2015's eq. (3).** The kinetic energy of the hand is \
          T = 1/2 phi'^2 F(theta) + 1/2 J theta'^2 with F the integral of the squared distance \
          from the flap axis (derivation in `src/dynamics/unfolding.rs`); there is no phi' \
          theta' term, so the flap's angular acceleration does not drive the fold. Lagrange's \
@@ -202,13 +202,13 @@ fn air_note(out: &mut String, wing: &UnfoldingWing, run: &UnfoldingRun) -> std::
         out,
         "**The air.** Only the air's force along the hand's chord has a moment about the \
          wrist. Here the air {effect} (mean {} rad/s² while unfolding). The hand's twist is {} \
-         deg at the fastest flap (the seed drives one out of phase with the flap and does not \
+         deg at the fastest flap (the source drives one out of phase with the flap and does not \
          print it). Untwisted, the flap's flow is across the chord and the chordwise force \
          comes from the fold's own motion; Dickinson's fits lean a plate's resultant a little \
          ahead of its normal from about 35 to 87 deg off the chord (C_D cos a - C_L sin a \
          about -0.1 against a C_D of 3), so the drag that should hold a sweeping hand back is \
          outweighed by the fit's lift: the sign of this small term rests on a residual of the \
-         fits, which is why it can differ from the seed's (which finds the air hinders \
+         fits, which is why it can differ from the source's (which finds the air hinders \
          slightly). Twisted, the hand's lift points along the chord in both half-strokes and \
          sweeps it forward; its moment is then of the order of the centrifugal one (see a \
          twist sweep), because the hand weighs only {} g against the air it moves. Within 5 \
@@ -256,7 +256,7 @@ fn groups(out: &mut String, wing: &UnfoldingWing, eval: &Evaluation) -> std::fmt
     let (r1, r2) = seed_groups(2.5, 2.0 / 3.0, 0.12, PI / 9.0, 14.0, 14.0);
     writeln!(
         out,
-        "**Dimensionless groups (seed 002, eqs. 9-11).** Eq. (10) as printed, with f_fold = \
+        "**Dimensionless groups (Stowers & Lentink 2015, eqs. 9-11).** Eq. (10) as printed, with f_fold = \
          f_flap (the pair then reads as coefficients of (f_flap/f_fold)^2 and 1/f_fold^2), \
          1/AR = chord / hand length = {}: pi_1 = {}, pi_2 = {}, pi_1/pi_2 = {} (f_fold \
          cancels in the ratio). Eq. (11)'s typical case (FR = 2, 1/AR = 1, 20 deg) gives \
@@ -284,7 +284,7 @@ fn sweeps(out: &mut String, study: &Study) -> std::fmt::Result {
         writeln!(out, "### Sweep: {}\n", spec.title())?;
         if let Some(paper) = &spec.paper {
             let paper = paper.split_whitespace().collect::<Vec<_>>().join(" ");
-            writeln!(out, "> Seed 002: {paper}\n")?;
+            writeln!(out, "> Stowers & Lentink 2015: {paper}\n")?;
         }
         writeln!(
             out,

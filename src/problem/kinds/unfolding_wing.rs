@@ -670,7 +670,7 @@ impl Kind for UnfoldingWingSpec {
                 let le = self.leading_edge_g_per_m * 1e-3 * h;
                 let membrane = self.membrane_g_per_m2 * 1e-3 * h * c;
                 format!(
-                    "leading edge {:.1} %, membrane {:.1} %, spars {:.1} % (seed 002 eq. 9 \
+                    "leading edge {:.1} %, membrane {:.1} %, spars {:.1} % (Stowers & Lentink 2015 eq. 9 \
                          assumes 66.7, 16.7, 16.7)",
                     100.0 * le / mass,
                     100.0 * membrane / mass,
@@ -681,7 +681,7 @@ impl Kind for UnfoldingWingSpec {
                 "fold equation",
                 match self.inertia {
                     InertiaModel::Derived => "derived (membrane and spars behind the leading edge)",
-                    InertiaModel::SeedEq3 => "seed 002 eq. (3) (mass on the leading-edge line)",
+                    InertiaModel::SeedEq3 => "Stowers & Lentink 2015 eq. (3) (mass on the leading-edge line)",
                 },
             )
             .with_note(
