@@ -15,9 +15,11 @@ pub fn folder_name_of(a: &str, b: &str) -> String {
     format!("{a}_beside_{b}")
 }
 
-/// The one file of the comparison, `beside.md`.
+/// The files of the comparison: `beside.md` and its page, `report.html`.
 pub fn render(a: &Study, b: &Study) -> Vec<File> {
-    vec![("beside.md", markdown(a, b))]
+    let mut files = vec![("beside.md", markdown(a, b))];
+    files.push(super::html::file(&files, "beside.md"));
+    files
 }
 
 /// The headline figures, in order, by key.

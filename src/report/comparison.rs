@@ -53,12 +53,12 @@ pub fn folder_name_of(name: &str) -> String {
     format!("{name}_optimizers")
 }
 
-/// Both files of the comparison, rendered: `comparison.svg` and `comparison.md`.
+/// Every file of the comparison, rendered: `comparison.svg`, `comparison.md` and the page
+/// of both, `report.html`.
 pub fn render(c: &Comparison) -> Result<Vec<File>, ReportError> {
-    Ok(vec![
-        ("comparison.svg", svg(c)?),
-        ("comparison.md", markdown(c)),
-    ])
+    let mut files = vec![("comparison.svg", svg(c)?), ("comparison.md", markdown(c))];
+    files.push(super::html::file(&files, "comparison.md"));
+    Ok(files)
 }
 
 /// Write the comparison to `out_root/<name>_optimizers/` ([`folder_name`]), replacing any

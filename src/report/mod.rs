@@ -5,7 +5,8 @@
 //! sampled cycles and rendered in memory first: the pose drawing ([`drawing`]), the angle,
 //! size and transmission plots over the cycle ([`cycle_plots`]), the traced paths
 //! ([`paths`]), the loads plots and the convergence ([`plot`]), the animation
-//! ([`animation`]), the design review ([`markdown`]) and `design.json` ([`json`]); the
+//! ([`animation`]), the design review ([`markdown`]), the same as one page ([`html`]) and
+//! `design.json` ([`json`]); the
 //! command line's summary is [`summary`]. [`folder`] writes them to disk, marked as
 //! flapsynth's, so that a kill at any moment loses no report and nothing flapsynth did not
 //! write is ever replaced.
@@ -21,6 +22,7 @@ pub mod flight_plots;
 pub mod flight_section;
 pub mod folder;
 pub mod heatmap;
+pub mod html;
 pub mod json;
 pub mod map_section;
 pub mod markdown;
@@ -276,6 +278,7 @@ pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
     files.push(("design.json", json + "\n"));
     let plots = markdown::plot_list(study, front);
     files.push(("report.md", markdown::render(study, &plots)));
+    files.push(html::file(&files, "report.md"));
     Ok(files)
 }
 
