@@ -49,6 +49,8 @@ code { background: #f3f3f3; border-radius: 3px; padding: 0.05em 0.3em; }
 pre { background: #f6f6f6; border: 1px solid #e2e2e2; border-radius: 4px; padding: 0.6em 0.8em;
   overflow-x: auto; }
 pre code { background: none; padding: 0; }
+blockquote { margin: 1em 0; padding: 0.1em 1em; border-left: 4px solid #c8d3e0;
+  background: #f8f9fb; color: #333; }
 div.table { overflow-x: auto; margin: 1em 0; }
 table { border-collapse: collapse; font-variant-numeric: tabular-nums; }
 th, td { border: 1px solid #c8c8c8; padding: 0.25em 0.6em; vertical-align: top; }
