@@ -4,7 +4,8 @@
 //! into a [`model::Model`] by its kind) -> [`motion`] (one sampled cycle) -> [`analysis`] (the
 //! figure table) -> [`constraints`] (signed margins bound to figures) -> [`evaluate`](mod@evaluate) (one
 //! design, everything about it) -> [`optimize`] (design search) -> [`report`] (Markdown,
-//! SVG, JSON). See ARCHITECTURE.md.
+//! SVG, JSON); [`export`] writes one design's workshop files (DXF, CSV, SVG). See
+//! ARCHITECTURE.md.
 
 #![warn(missing_docs)]
 
@@ -14,6 +15,7 @@ pub mod constraints;
 pub mod convex;
 pub mod dynamics;
 pub mod evaluate;
+pub mod export;
 pub mod linkage;
 pub mod model;
 pub mod motion;
