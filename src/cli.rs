@@ -252,6 +252,65 @@ impl ProgressLine {
     }
 }
 
+/// Parse `--pin-mm`: a number of millimetres within the export's bounds.
+pub fn pin_mm(text: &str) -> Result<f64, String> {
+    use flapsynth::export::{MAX_PIN_MM, MIN_PIN_MM};
+    let value: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("{text:?} is not a number of millimetres"))?;
+    if (MIN_PIN_MM..=MAX_PIN_MM).contains(&value) {
+        Ok(value)
+    } else {
+        Err(format!(
+            "the pin diameter must be between {MIN_PIN_MM} and {MAX_PIN_MM} mm, got {value}"
+        ))
+    }
+}
+
+/// An export that cannot be made or written, from the problem file `path` (text `text`): an
+/// error of the file's `name` when the name cannot name a file, else the export's own error
+/// on one line.
+pub fn export_error(path: &Path, text: &str, error: flapsynth::export::ExportError) -> CliError {
+    match error {
+        flapsynth::export::ExportError::Name { .. } => CliError::Problem(ProblemError::at_field(
+            path.display().to_string(),
+            text,
+            "name",
+            one_line(&error.to_string()),
+        )),
+        other => CliError::Usage(one_line(&other.to_string())),
+    }
+}
+
+/// The line printed after an export: the files written, which design, for a DXF its pose
+/// and pin diameter, and what the files' notes say.
+pub fn export_line(
+    e: &flapsynth::Evaluation,
+    design: &str,
+    files: &[flapsynth::export::ExportFile],
+    written: &[PathBuf],
+    options: &flapsynth::export::Options,
+) -> String {
+    let paths: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+    let mut s = format!("wrote {} ({design}", paths.join(", "));
+    if files.iter().any(|f| f.name.ends_with(".dxf")) {
+        let _ = write!(
+            s,
+            "; DXF pose at {}; pin holes {} mm",
+            flapsynth::export::pose_label(e),
+            options.pin_mm
+        );
+    }
+    for f in files {
+        if let Some(note) = &f.note {
+            let _ = write!(s, "; {}: {note}", f.name);
+        }
+    }
+    s.push(')');
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -69,6 +69,59 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "reports")]
         out: PathBuf,
     },
+    /// Export one design for the workshop: the linkage as DXF, its cycle as CSV, or its pose
+    /// drawing as SVG.
+    ///
+    /// DXF (`<name>.dxf`, millimetres, $INSUNITS = mm): each link on a layer named after it,
+    /// drawn as centre lines between its points with pin holes at its pivots; the ground
+    /// pivots crossed on layer ground_pivots; each traced point's path as a closed polyline
+    /// on layer path_<point>; point names on joint_labels; notes (the design, the pose, each
+    /// link's lengths) on notes. The pose drawn is the cycle's first sample: crank angle 0
+    /// for a crank turning steadily, phase 0 of an integrated or rocked cycle.
+    ///
+    /// CSV: `<name>_points.csv`, every point's x, y (mm) and vx, vy (mm/s) at every sample
+    /// with its crank angle (deg) and time (s); `<name>_loads.csv`, every per-sample loads
+    /// series, when the problem has loads.
+    Export {
+        /// Problem file (TOML).
+        file: PathBuf,
+        /// Which design: the file's own, or the optimum its [optimize] search finds.
+        #[arg(long, value_enum, default_value_t = DesignChoice::Nominal)]
+        design: DesignChoice,
+        /// What to write; several with commas (dxf,csv,svg).
+        #[arg(long, value_enum, value_delimiter = ',', required = true)]
+        format: Vec<FormatChoice>,
+        /// Folder to write the files in, made when missing.
+        #[arg(long, value_name = "DIR", default_value = ".")]
+        out: PathBuf,
+        /// Diameter of the DXF's pin holes, mm, from 0.1 to 50.
+        #[arg(long, value_name = "MM", default_value_t = flapsynth::export::DEFAULT_PIN_MM,
+              value_parser = cli::pin_mm, allow_negative_numbers = true)]
+        pin_mm: f64,
+        /// Replace files of the same names already in the folder.
+        #[arg(long)]
+        overwrite: bool,
+    },
+}
+
+/// Which design `export` writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum DesignChoice {
+    /// The file's own dimensions.
+    Nominal,
+    /// The best design of the file's [optimize] search.
+    Optimum,
+}
+
+/// A file format `export` writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum FormatChoice {
+    /// `<name>.dxf`: the linkage in mm.
+    Dxf,
+    /// `<name>_points.csv` (and `<name>_loads.csv` with loads): the cycle.
+    Csv,
+    /// `<name>.svg`: the report's pose drawing.
+    Svg,
 }
 
 fn main() -> ExitCode {
@@ -84,7 +137,7 @@ fn main() -> ExitCode {
             eprintln!(
                 "error: {}",
                 cli::usage_error_line(
-                    "error: no command given: use analyze, run, compare or beside"
+                    "error: no command given: use analyze, run, compare, beside or export"
                 )
             );
             return ExitCode::from(EXIT_BAD_INPUT);
@@ -216,6 +269,56 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
             let folder = flapsynth::report::folder::write_folder(&out, &name, &files)
                 .map_err(|e| cli::output_error(&file, &texts[0], e))?;
             writeln!(stdout, "wrote {}", folder.join("beside.md").display())?;
+        }
+        Command::Export {
+            file,
+            design,
+            format,
+            out,
+            pin_mm,
+            overwrite,
+        } => {
+            use flapsynth::export::{self, Format, Options};
+            let (problem, text) = Problem::load_with_source(&file)?;
+            let mode = match design {
+                DesignChoice::Nominal => Mode::Analyze,
+                DesignChoice::Optimum if problem.optimize.is_none() => {
+                    return Err(CliError::Usage(format!(
+                        "--design optimum: {} has no [optimize] section to search: export its \
+                         nominal design (--design nominal, the default) or add one",
+                        file.display()
+                    )));
+                }
+                DesignChoice::Optimum => Mode::Run,
+            };
+            // Before the work: an --out that cannot hold the files.
+            export::check(&out, &[], overwrite).map_err(|e| cli::export_error(&file, &text, e))?;
+            let study = cli::study_of(&problem, &file, &text, mode, None)?;
+            let (e, label) = match &study.search {
+                Some(s) => (&s.best, "optimum"),
+                None => (&study.nominal, "nominal design"),
+            };
+            let formats: Vec<Format> = format
+                .iter()
+                .map(|f| match f {
+                    FormatChoice::Dxf => Format::Dxf,
+                    FormatChoice::Csv => Format::Csv,
+                    FormatChoice::Svg => Format::Svg,
+                })
+                .collect();
+            let options = Options {
+                design: label.to_string(),
+                pin_mm,
+            };
+            let files = export::render(e, &study.problem.name, &formats, &options)
+                .map_err(|err| cli::export_error(&file, &text, err))?;
+            let written = export::write(&out, &files, overwrite)
+                .map_err(|err| cli::export_error(&file, &text, err))?;
+            writeln!(
+                stdout,
+                "{}",
+                cli::export_line(e, label, &files, &written, &options)
+            )?;
         }
     }
     stdout.flush()?;
