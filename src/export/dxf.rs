@@ -5,7 +5,8 @@
 //! own layer; each traced point's path over the cycle as a closed polyline on a layer of its
 //! own; every point's name at its centre; and notes below the drawing (the design, the pose,
 //! the units and pin diameter, each link's lengths). Generic over every kind: it reads only
-//! the model's points, links and traced points.
+//! the model's points, links and traced points. A link of many points ([`ALL_PAIRS_UP_TO`])
+//! is drawn with the lines that fix it rather than every pair ([`centre_lines`]).
 //!
 //! Link lengths are stated in the notes rather than as DIMENSION entities: the `dxf` crate
 //! writes a dimension without the block of lines and arrows that many readers draw it from.
@@ -162,6 +163,24 @@ fn is_fixed(m: &Mechanism, p: PointId) -> bool {
     matches!(m.placements().get(p.0), Some(Placement::Fixed(_)))
 }
 
+/// A link of at most this many points is drawn with a centre line between every two of them.
+pub const ALL_PAIRS_UP_TO: usize = 16;
+
+/// The centre lines of a link of `n` points, as pairs of indices into its points: every two
+/// of them for up to [`ALL_PAIRS_UP_TO`] points; beyond, the line between the first two and
+/// a line from each of them to every other point (2n - 3 lines that still fix the body).
+pub fn centre_lines(n: usize) -> Vec<(usize, usize)> {
+    if n <= ALL_PAIRS_UP_TO {
+        (0..n)
+            .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+            .collect()
+    } else {
+        std::iter::once((0, 1))
+            .chain((2..n).flat_map(|j| [(0, j), (1, j)]))
+            .collect()
+    }
+}
+
 /// The points of `link`, each once, in the link's order.
 fn distinct(points: &[PointId]) -> Vec<PointId> {
     let mut v: Vec<PointId> = Vec::with_capacity(points.len());
@@ -253,17 +272,16 @@ pub fn drawing(e: &Evaluation, title: &str, pin_mm: f64) -> Result<Vec<u8>, Expo
         new_layer(&mut drawing, layer, LINK_COLOURS[k % LINK_COLOURS.len()]);
         let points = distinct(&link.points);
         let mut lengths = Vec::new();
-        for (i, &a) in points.iter().enumerate() {
-            for &b in &points[i + 1..] {
-                let (pa, pb) = (at(a), at(b));
-                lengths.push(format!(
-                    "{}-{} {:.3}",
-                    m.name(a),
-                    m.name(b),
-                    ((pb.x - pa.x).powi(2) + (pb.y - pa.y).powi(2)).sqrt()
-                ));
-                add(&mut drawing, layer, EntityType::Line(Line::new(pa, pb)));
-            }
+        for (i, j) in centre_lines(points.len()) {
+            let (a, b) = (points[i], points[j]);
+            let (pa, pb) = (at(a), at(b));
+            lengths.push(format!(
+                "{}-{} {:.3}",
+                m.name(a),
+                m.name(b),
+                ((pb.x - pa.x).powi(2) + (pb.y - pa.y).powi(2)).sqrt()
+            ));
+            add(&mut drawing, layer, EntityType::Line(Line::new(pa, pb)));
         }
         for &p in points.iter().filter(|p| pivot.get(p.0) == Some(&true)) {
             add(
@@ -346,4 +364,48 @@ pub fn drawing(e: &Evaluation, title: &str, pin_mm: f64) -> Result<Vec<u8>, Expo
         .save(&mut bytes)
         .map_err(|e| ExportError::Dxf(e.to_string()))?;
     Ok(bytes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn centre_lines_join_every_pair_of_a_small_link_and_fix_a_large_one() {
+        for n in 0..=40usize {
+            let lines = centre_lines(n);
+            let want = if n <= ALL_PAIRS_UP_TO {
+                n * n.saturating_sub(1) / 2
+            } else {
+                2 * n - 3
+            };
+            assert_eq!(lines.len(), want, "{n} points");
+            let mut seen = lines.clone();
+            seen.sort_unstable();
+            seen.dedup();
+            assert_eq!(seen.len(), lines.len(), "{n}: a line twice");
+            assert!(lines.iter().all(|&(i, j)| i < j && j < n), "{n}: {lines:?}");
+            // Every point has a line to at least two others (one, for a link of two points).
+            for p in 0..n {
+                let degree = lines.iter().filter(|&&(i, j)| i == p || j == p).count();
+                assert!(
+                    degree >= n.saturating_sub(1).min(2),
+                    "{n}: point {p} has {degree} lines"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn layer_names_are_valid_and_distinct_without_case() {
+        let mut taken: Vec<String> = vec!["0".into(), "notes".into()];
+        assert_eq!(claim(&mut taken, "rocker"), "rocker");
+        assert_eq!(claim(&mut taken, "Rocker"), "Rocker_2");
+        assert_eq!(claim(&mut taken, "NOTES"), "NOTES_2");
+        assert_eq!(claim(&mut taken, "a/b:c"), "a_b_c");
+        assert_eq!(claim(&mut taken, "  "), "link");
+        assert_eq!(claim(&mut taken, "0"), "0_2");
+        let long = "x".repeat(300);
+        assert_eq!(claim(&mut taken, &long).len(), MAX_LAYER_BYTES);
+    }
 }
