@@ -294,6 +294,13 @@ pub fn export_line(
 ) -> String {
     let paths: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
     let mut s = format!("wrote {} ({design}", paths.join(", "));
+    let violated = e.margins.iter().filter(|m| !m.satisfied).count();
+    if violated > 0 {
+        let _ = write!(
+            s,
+            ", INFEASIBLE: {violated} constraint margin(s) below zero"
+        );
+    }
     if files.iter().any(|f| f.name.ends_with(".dxf")) {
         let _ = write!(
             s,
