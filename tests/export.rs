@@ -507,6 +507,18 @@ fn check_points_csv(file: &str, links: &Links) {
             }
         }
     }
+    assert_velocities(&header, &rows, period);
+}
+
+/// Every point's velocity in a points CSV near the central difference of its positions over
+/// the periodic cycle of `period` seconds.
+fn assert_velocities(header: &[String], rows: &[Vec<f64>], period: f64) {
+    let steps = rows.len();
+    let xy = |p: &str| {
+        let x = column(header, rows, &format!("{p}_x_mm"));
+        let y = column(header, rows, &format!("{p}_y_mm"));
+        x.into_iter().zip(y).collect::<Vec<_>>()
+    };
     // Central differences over the periodic cycle: their error is h²/6 |x'''| with h one
     // sample of crank (1 deg at 360 samples, h²/6 = 5.1e-5 per radian), which for these
     // linkages' harmonics comes to at most 1.4e-4 of the point's peak speed at 360 samples
@@ -518,8 +530,8 @@ fn check_points_csv(file: &str, links: &Links) {
     assert!(!points.is_empty(), "no velocities: {header:?}");
     for p in &points {
         let x = xy(p);
-        let vx = column(&header, &rows, &format!("{p}_vx_mm_per_s"));
-        let vy = column(&header, &rows, &format!("{p}_vy_mm_per_s"));
+        let vx = column(header, rows, &format!("{p}_vx_mm_per_s"));
+        let vy = column(header, rows, &format!("{p}_vy_mm_per_s"));
         let peak = vx
             .iter()
             .zip(&vy)
@@ -553,6 +565,60 @@ fn four_bar_with_loads_points_csv_is_rigid_and_its_velocities_are_its_positions_
     // Its cycle carries rates for the loads: the points file takes them from there.
     let file = "seed003_min_power.toml";
     check_points_csv(file, &four_bar_links(file));
+}
+
+#[test]
+fn rocked_arm_points_csv_gives_phase_crank_angle_and_rates() {
+    // The sinusoid-driven arm of seed 002: sample k at phase 360 k / steps, the crank (the
+    // arm's flap angle, the arm along +x at 0) at offset + amplitude sin(phase).
+    let file = "seed002_unfolding.toml";
+    let m = mechanism(file);
+    let (amplitude, offset) = (
+        num(&m, "flap_amplitude_deg", None),
+        num(&m, "flap_offset_deg", None),
+    );
+    let (_dir, out, line) = export(&problem(file), &["--format", "csv,dxf"]);
+    assert!(line.contains("DXF pose at cycle phase 0.0 deg"), "{line}");
+    let (header, rows) = read_csv(&out.join("seed002_unfolding_points.csv"));
+    assert_eq!(
+        &header[..4],
+        ["sample", "cycle_phase_deg", "crank_angle_deg", "time_s"]
+    );
+    let steps = rows.len();
+    let table: toml::Table = toml::from_str(&common::committed(file)).unwrap();
+    assert_eq!(
+        steps as i64,
+        table["analysis"]["steps"].as_integer().unwrap()
+    );
+    // The cycle's clock is the analysis's frequency (1 Hz where the file gives none); the
+    // hand's own simulation runs at the mechanism's flap_frequency_hz.
+    let analysis = table["analysis"].as_table().unwrap();
+    let f = num(analysis, "frequency_hz", Some(1.0));
+    let (phase, crank, t) = (
+        column(&header, &rows, "cycle_phase_deg"),
+        column(&header, &rows, "crank_angle_deg"),
+        column(&header, &rows, "time_s"),
+    );
+    let (tx, ty) = (
+        column(&header, &rows, "T_x_mm"),
+        column(&header, &rows, "T_y_mm"),
+    );
+    let reach = num(&m, "wing_length_mm", None);
+    for k in 0..steps {
+        let p = 360.0 * k as f64 / steps as f64;
+        assert!((phase[k] - p).abs() < 1e-9, "{k}");
+        let want = offset + amplitude * p.to_radians().sin();
+        assert!(
+            (crank[k] - want).abs() < 1e-9,
+            "{k}: {} against {want}",
+            crank[k]
+        );
+        assert!((t[k] - p / 360.0 / f).abs() < 1e-12, "{k}");
+        // The tip at the wing's length along the crank angle.
+        assert!((tx[k].hypot(ty[k]) - reach).abs() < TOL_MM, "{k}");
+        assert!((ty[k].atan2(tx[k]).to_degrees() - want).abs() < 1e-9, "{k}");
+    }
+    assert_velocities(&header, &rows, 1.0 / f);
 }
 
 #[test]
