@@ -1,8 +1,8 @@
-//! The DXF drawing of one design (AutoCAD 2010 format, `$INSUNITS` millimetres), at the pose
-//! of the cycle's first sample ([`super::POSE_SAMPLE`]): each link of the mechanism on a layer
-//! named after it, drawn as the centre lines joining every two of its points, with a pin hole
-//! of the chosen diameter at each of its pivots; the ground pivots marked by crosses on their
-//! own layer; each traced point's path over the cycle as a closed polyline on a layer of its
+//! The DXF drawing of one design (AutoCAD 2000 format, which most CAD and cutting software
+//! reads; `$INSUNITS` millimetres), at the pose of the cycle's first sample
+//! ([`super::POSE_SAMPLE`]): each link of the mechanism on a layer named after it, drawn as
+//! the centre lines joining every two of its points, with a pin hole of the chosen diameter at
+//! each of its pivots; the ground pivots marked by crosses on their own layer; each traced point's path over the cycle as a closed polyline on a layer of its
 //! own; every point's name at its centre; and notes below the drawing (the design, the pose,
 //! the units and pin diameter, each link's lengths). Generic over every kind: it reads only
 //! the model's points, links and traced points. A link of many points ([`ALL_PAIRS_UP_TO`])
@@ -238,7 +238,7 @@ pub fn drawing(e: &Evaluation, title: &str, pin_mm: f64) -> Result<Vec<u8>, Expo
     let at = |p: PointId| pose.get(p.0).map(mm).unwrap_or(Point::origin());
 
     let mut drawing = Drawing::new();
-    drawing.header.version = AcadVersion::R2010;
+    drawing.header.version = AcadVersion::R2000;
     drawing.header.default_drawing_units = Units::Millimeters;
     drawing.header.drawing_units = DrawingUnits::Metric;
 
