@@ -197,7 +197,7 @@ fn cases() -> Vec<Case> {
         case("an unknown command", Nothing, &["optimise", "problems/target_flap.toml"],
             "error: unrecognized subcommand 'optimise' (see 'flapsynth --help')"),
         case("no command", Nothing, &[],
-            "error: no command given: use analyze, run, compare or beside (see 'flapsynth --help')"),
+            "error: no command given: use analyze, run, compare, beside or export (see 'flapsynth --help')"),
         case("no file", Nothing, &["run"],
             "error: the following required arguments were not provided: <FILE> (see 'flapsynth --help')"),
         case("an unknown option", Nothing, &["analyze", "problems/target_flap.toml", "--jsn"],
