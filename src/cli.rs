@@ -1,8 +1,8 @@
-//! The command line's work behind `flapsynth analyze`, `run`, `compare` and `init`: loading a problem
-//! file into a study, the JSON of `analyze --json`, the line printed after a run, writing a
-//! report without leaving anything behind when that fails, and failures as one-line messages
-//! (the file, the line where known, the field, what is wrong). The summary itself is the
-//! report's ([`flapsynth::report::summary`]).
+//! The command line's work behind `flapsynth analyze`, `run`, `compare`, `export` and `init`:
+//! loading a problem file into a study, the JSON of `analyze --json`, the line printed after a
+//! run, writing a report without leaving anything behind when that fails, and failures as
+//! one-line messages (the file, the line where known, the field, what is wrong). The summary
+//! itself is the report's ([`flapsynth::report::summary`]).
 
 use flapsynth::optimize::{Progress, Study, StudyError};
 use flapsynth::problem::{Problem, ProblemError};
@@ -297,6 +297,72 @@ impl ProgressLine {
     pub fn finish(&self) {
         self.bar.finish_and_clear();
     }
+}
+
+/// Parse `--pin-mm`: a number of millimetres within the export's bounds.
+pub fn pin_mm(text: &str) -> Result<f64, String> {
+    use flapsynth::export::{MAX_PIN_MM, MIN_PIN_MM};
+    let value: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("{text:?} is not a number of millimetres"))?;
+    if (MIN_PIN_MM..=MAX_PIN_MM).contains(&value) {
+        Ok(value)
+    } else {
+        Err(format!(
+            "the pin diameter must be between {MIN_PIN_MM} and {MAX_PIN_MM} mm, got {value}"
+        ))
+    }
+}
+
+/// An export that cannot be made or written, from the problem file `path` (text `text`): an
+/// error of the file's `name` when the name cannot name a file, else the export's own error
+/// on one line.
+pub fn export_error(path: &Path, text: &str, error: flapsynth::export::ExportError) -> CliError {
+    match error {
+        flapsynth::export::ExportError::Name { .. } => CliError::Problem(ProblemError::at_field(
+            path.display().to_string(),
+            text,
+            "name",
+            one_line(&error.to_string()),
+        )),
+        other => CliError::Usage(one_line(&other.to_string())),
+    }
+}
+
+/// The line printed after an export: the files written, which design, for a DXF its pose
+/// and pin diameter, and what the files' notes say.
+pub fn export_line(
+    e: &flapsynth::Evaluation,
+    design: &str,
+    files: &[flapsynth::export::ExportFile],
+    written: &[PathBuf],
+    options: &flapsynth::export::Options,
+) -> String {
+    let paths: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+    let mut s = format!("wrote {} ({design}", paths.join(", "));
+    let violated = e.margins.iter().filter(|m| !m.satisfied).count();
+    if violated > 0 {
+        let _ = write!(
+            s,
+            ", INFEASIBLE: {violated} constraint margin(s) below zero"
+        );
+    }
+    if files.iter().any(|f| f.name.ends_with(".dxf")) {
+        let _ = write!(
+            s,
+            "; DXF pose at {}; pin holes {} mm",
+            flapsynth::export::pose_label(e),
+            options.pin_mm
+        );
+    }
+    for f in files {
+        if let Some(note) = &f.note {
+            let _ = write!(s, "; {}: {note}", f.name);
+        }
+    }
+    s.push(')');
+    s
 }
 
 #[cfg(test)]

@@ -197,7 +197,7 @@ fn cases() -> Vec<Case> {
         case("an unknown command", Nothing, &["optimise", "problems/target_flap.toml"],
             "error: unrecognized subcommand 'optimise' (see 'flapsynth --help')"),
         case("no command", Nothing, &[],
-            "error: no command given: use analyze, run, compare, beside or init (see 'flapsynth --help')"),
+            "error: no command given: use analyze, run, compare, beside, export or init (see 'flapsynth --help')"),
         case("a starter of an unknown kind", Nothing, &["init", "six_bar", "--out", "DIR"],
             "error: init: unknown kind \"six_bar\": use one of four_bar, fold_wing, bat_wing, linkage, spring_wing, unfolding_wing"),
         case("a starter over an existing file", Edit("", ""), &["init", "four_bar", "p", "--out", "DIR"],

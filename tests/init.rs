@@ -25,7 +25,12 @@ fn every_starter_is_written_and_analyses_as_it_stands() {
         let analysed = flapsynth(&["analyze", &format!("{name}.toml"), "--json"], dir.path());
         assert_eq!(analysed.status.code(), Some(0), "{kind}: {analysed:?}");
         let json: serde_json::Value = serde_json::from_slice(&analysed.stdout).unwrap();
-        assert!(json["constraints"].as_array().is_some_and(|c| !c.is_empty()), "{kind}");
+        assert!(
+            json["constraints"]
+                .as_array()
+                .is_some_and(|c| !c.is_empty()),
+            "{kind}"
+        );
     }
     // The default name, in a folder given by --out.
     let sub = dir.path().join("designs");
