@@ -82,30 +82,10 @@ pub fn nominal_error(path: &Path, text: &str, error: &StudyError) -> ProblemErro
     )
 }
 
-/// The nominal design's figures as pretty JSON (the contract of `analyze --json`).
+/// The nominal design's figures as pretty JSON (the contract of `analyze --json`:
+/// [`flapsynth::report::json::analyze_json`]).
 pub fn figures_json(study: &Study) -> String {
-    let mut value = study.nominal.figures_json();
-    if let (false, serde_json::Value::Object(map)) = (study.sweep.is_empty(), &mut value) {
-        map.insert(
-            "sweep".into(),
-            serde_json::to_value(&study.sweep).unwrap_or(serde_json::Value::Null),
-        );
-    }
-    if let (Some(map), serde_json::Value::Object(object)) = (&study.map, &mut value) {
-        object.insert("map".into(), map.to_json());
-    }
-    if let (false, serde_json::Value::Object(object)) = (study.unfold_sweeps.is_empty(), &mut value)
-    {
-        object.insert(
-            "unfold_sweeps".into(),
-            flapsynth::evaluate::unfold_sweep::sweeps_json(&study.unfold_sweeps),
-        );
-    }
-    if let serde_json::Value::Object(object) = &mut value {
-        flapsynth::evaluate::free_flight::insert_json(object, study.flight.as_ref());
-    }
-    flapsynth::evaluate::json::explain_nulls(&mut value);
-    serde_json::to_string_pretty(&value)
+    serde_json::to_string_pretty(&report::json::analyze_json(study))
         .expect("figures serialise to JSON: plain numbers, strings and lists")
 }
 

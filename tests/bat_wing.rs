@@ -366,7 +366,7 @@ fn analyze_prints_the_span_and_area_ratios() {
             "{key}: {printed} vs {value}"
         );
     }
-    assert_eq!(json["mechanism"], "bat_wing");
+    assert_eq!(json["mechanism"]["kind"], "bat_wing");
     assert_eq!(json["mobility"], 1);
 }
 

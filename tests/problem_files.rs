@@ -34,7 +34,7 @@ fn assert_published(file: &str, up: f64, down: f64, range: f64) {
         );
     }
     assert_eq!(json["mobility"], 1);
-    if json["mechanism"] == "four_bar" {
+    if json["mechanism"]["kind"] == "four_bar" {
         assert_eq!(json["grashof"], "crank-rocker");
     }
 }

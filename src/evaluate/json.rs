@@ -1,12 +1,13 @@
-//! The stable JSON of one design, read off its figure table: each figure of the design as a
-//! whole under its key and unit (`flap_up_deg`), with `<key>_crank_angle_deg` where it occurs
-//! at a crank angle; each breakdown as an object (`mean_lift_by_term_N`); every loop in
-//! `transmission_by_loop`; the traced paths' shapes (`traces`, and the first as
-//! `figure_eight`); the point names (`points`) and each area's outline; the constraint
-//! margins; with loads, every sample of the cycle (`cycle`). Keys are added, never renamed or
-//! removed. Every number is finite; a figure the design does not give is null, and every
-//! object with a null holds `null_reasons`, which says for each such key why
-//! ([`explain_nulls`]).
+//! The stable JSON of one design, read off its figure table: `mechanism` (an object holding
+//! the `kind`; the documents, [`crate::report::json`], give the whole mechanism there and add
+//! its poses), each figure of the design as a whole under its key and unit (`flap_up_deg`),
+//! with `<key>_crank_angle_deg` where it occurs at a crank angle; each breakdown as an object
+//! (`mean_lift_by_term_N`); every loop in `transmission_by_loop`; the traced paths' shapes
+//! (`traces`, and the first as `figure_eight`); the point names (`points`) and each area's
+//! outline; the constraint margins; with loads, every sample of the cycle (`cycle`). Keys are
+//! added, never renamed or removed. Every number is finite; a figure the design does not give
+//! is null, and every object with a null holds `null_reasons`, which says for each such key
+//! why ([`explain_nulls`]).
 
 use super::Evaluation;
 use crate::analysis::figure_eight::{PathShape, Sense};
@@ -106,7 +107,7 @@ fn value(figure: &Figure) -> Value {
 pub fn figures(e: &Evaluation) -> Value {
     let mut object = Map::new();
     let figures = &e.analysis.figures;
-    object.insert("mechanism".into(), Value::from(e.spec.kind()));
+    object.insert("mechanism".into(), json!({ "kind": e.spec.kind() }));
     for f in figures.iter().filter(|f| f.group.is_none()) {
         let key = format!("{}{}", f.key, f.unit.suffix());
         object.insert(key.clone(), value(f));

@@ -256,7 +256,7 @@ fn bat_design_json_has_the_ratios() {
     close(number("area_ratio"), area.1 / area.0, "area ratio");
     close(number("span_max_mm"), span.1 * 1e3, "span max");
     close(number("area_min_mm2"), area.0 * 1e6, "area min");
-    assert_eq!(json["mechanism"], Value::from("bat_wing"));
+    assert_eq!(json["mechanism"]["kind"], Value::from("bat_wing"));
     assert!(json["design"]["crank_mm"].is_number());
     let outline: Vec<&str> = json["membrane_outline"]
         .as_array()

@@ -709,7 +709,7 @@ fn fold_design_json_has_the_fold_wing_keys() {
                 assert!(!v[key].is_null(), "{key}");
                 assert!(!v["nominal"][key].is_null(), "nominal.{key}");
             }
-            assert_eq!(v["mechanism"].as_str(), Some("fold_wing"));
+            assert_eq!(v["mechanism"]["kind"].as_str(), Some("fold_wing"));
             let fe = &v["figure_eight"];
             assert!(fe["is_figure_eight"].is_boolean());
             for key in ["crossings", "lobe_areas_mm2", "lobe_senses"] {

@@ -306,7 +306,7 @@ fn design_json_follows_the_contract() {
             assert!(v[key].is_f64(), "{key} is not a number");
         }
         assert!(v["grashof"].is_string());
-        assert!(v["mechanism"].is_string());
+        assert!(v["mechanism"]["kind"].is_string());
         assert!(v["mobility"].is_i64());
         assert!(v["objective"].is_f64());
         assert!(v["feasible"].is_boolean());
