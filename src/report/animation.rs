@@ -13,8 +13,14 @@
 //! their times through `keyTimes`. A cycle shorter than [`MIN_PLAYED_PERIOD_S`] plays slowed
 //! down to that length, as the caption and `<title>` say.
 
-use super::plot::{animate_element, escape, key_times, outline, progress_bar, svg_head};
+use super::markdown::plain;
+use super::plot::{
+    animate_element, escape, joint_labels, key_times, label_anchor, outline, progress_bar,
+    svg_head, text_width, FINE, LABEL_OFFSET_PX,
+};
+use super::unfolding_plots::{scale_bar_length, write_scale_bar};
 use crate::linkage::{Mechanism, Placement, PointId, Vec2};
+use plotters::style::text_anchor::{HPos, VPos};
 use std::fmt::Write;
 
 /// Frames per cycle, at most.
@@ -24,7 +30,7 @@ pub const MIN_PLAYED_PERIOD_S: f64 = 2.0;
 
 const WIDTH: f64 = 900.0;
 const HEADER: f64 = 62.0;
-const FOOTER: f64 = 34.0;
+const FOOTER: f64 = 44.0;
 const SIDE: f64 = 20.0;
 
 /// The faint path of one point over the cycle (m), closed.
@@ -52,8 +58,11 @@ pub struct Animation<'a> {
     pub times: &'a [f64],
     /// The links to draw: (index into [`Mechanism::links`], SVG colour).
     pub links: &'a [(usize, String)],
-    /// Paths drawn faintly behind the mechanism, labelled with their point's name.
+    /// Paths drawn faintly behind the mechanism.
     pub traces: &'a [Trace],
+    /// The colour key of the links: (role, SVG colour), the ground's colour (#808080) drawn
+    /// dashed; the traces' paths are added to it.
+    pub key: &'a [(String, String)],
     /// The cycle's real period, s.
     pub period_s: f64,
 }
@@ -131,6 +140,105 @@ pub fn svg(a: &Animation) -> String {
     out
 }
 
+/// Where one view of the mechanism sits on the page: px per m and the page position of the
+/// origin (y up in the mechanism, down on the page).
+#[derive(Clone, Copy)]
+struct View {
+    scale: f64,
+    ox: f64,
+    oy: f64,
+}
+
+impl View {
+    /// The view that shows `lo` to `hi` (m) centred in the page box `(x, y, w, h)` (px).
+    fn fit(lo: Vec2, hi: Vec2, (x, y, w, h): (f64, f64, f64, f64)) -> View {
+        let (w_m, h_m) = ((hi.x - lo.x).max(1e-9), (hi.y - lo.y).max(1e-9));
+        let scale = (w / w_m).min(h / h_m);
+        View {
+            scale,
+            ox: x + 0.5 * w - scale * 0.5 * (lo.x + hi.x),
+            oy: y + 0.5 * h + scale * 0.5 * (lo.y + hi.y),
+        }
+    }
+
+    fn page(&self, p: &Vec2) -> (f64, f64) {
+        (self.ox + self.scale * p.x, self.oy - self.scale * p.y)
+    }
+
+    /// px per mm.
+    fn per_mm(&self) -> f64 {
+        self.scale * 1e-3
+    }
+}
+
+/// The extent (m) of `points` of every frame, padded by `pad` of the larger span, or `None`.
+fn extent(frames: &[&[Vec2]], points: &[usize], pad: f64) -> Option<(Vec2, Vec2)> {
+    let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
+    let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for frame in frames {
+        for &i in points {
+            if let Some(p) = frame.get(i).filter(|p| p.x.is_finite() && p.y.is_finite()) {
+                lo = lo.inf(p);
+                hi = hi.sup(p);
+            }
+        }
+    }
+    if !(lo.x.is_finite() && hi.x.is_finite()) {
+        return None;
+    }
+    let span = (hi - lo).max().max(1e-6);
+    Some((
+        lo - Vec2::new(pad * span, pad * span),
+        hi + Vec2::new(pad * span, pad * span),
+    ))
+}
+
+/// The points of the drive: the ground points, the crank pins and every point of a link that
+/// carries a crank pin.
+pub(super) fn drive_points(m: &Mechanism) -> Vec<usize> {
+    let pin = |i: usize| matches!(m.placements()[i], Placement::Crank { .. });
+    let fixed = |i: usize| matches!(m.placements()[i], Placement::Fixed(_));
+    let mut v: Vec<usize> = (0..m.point_count())
+        .filter(|&i| fixed(i) || pin(i))
+        .collect();
+    for link in m.links() {
+        if link.points.iter().any(|p| pin(p.0)) {
+            v.extend(link.points.iter().map(|p| p.0));
+        }
+    }
+    v.sort_unstable();
+    v.dedup();
+    v
+}
+
+/// Height of the enlarged drive's view, px, and the gap above it for its caption.
+const DRIVE_HEIGHT: f64 = 300.0;
+const DRIVE_GAP: f64 = 34.0;
+
+/// Height of one row of the key, px.
+const KEY_ROW: f64 = 20.0;
+
+/// The key's rows: (x, row) of each entry across `width` px.
+fn key_layout(key: &[(String, String)], width: f64) -> Vec<(f64, usize)> {
+    let mut out = Vec::with_capacity(key.len());
+    let (mut x, mut row) = (0.0, 0usize);
+    for (text, _) in key {
+        let w = 34.0 + text_px(text) + 18.0;
+        if x > 0.0 && x + w > width {
+            x = 0.0;
+            row += 1;
+        }
+        out.push((x, row));
+        x += w;
+    }
+    out
+}
+
+/// The width of `text` at the animation's 13 px, px.
+fn text_px(text: &str) -> f64 {
+    f64::from(text_width(text, 13.0 * 1.24)) / f64::from(FINE)
+}
+
 fn write_svg(out: &mut String, a: &Animation) -> std::fmt::Result {
     let m = a.mechanism;
     let n = m.point_count();
@@ -144,50 +252,60 @@ fn write_svg(out: &mut String, a: &Animation) -> std::fmt::Result {
             (p.len() == n && finite(p)).then_some((k, p))
         })
         .collect();
-    let fixed = |i: usize| matches!(m.placements().get(i), Some(Placement::Fixed(_)));
-    let names: Vec<&str> = a
-        .traces
-        .iter()
-        .filter(|t| t.point.0 < n)
-        .map(|t| m.name(t.point))
-        .collect();
-    let mut caption = caption(a.period_s);
-    if !names.is_empty() {
-        write!(caption, "; faint: paths of {}", names.join(", "))?;
-    }
+    let caption = caption(a.period_s);
     let dur = format!("{}s", short(played_period(a.period_s)));
 
     // Extent (m) of every frame and path; equal scale.
-    let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
-    let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
-    let traced = a.traces.iter().flat_map(|t| t.runs.iter().flatten());
-    for p in kept
+    let kept_frames: Vec<&[Vec2]> = kept.iter().map(|(_, p)| *p).collect();
+    let all: Vec<usize> = (0..n).collect();
+    let traced: Vec<Vec2> = a
+        .traces
         .iter()
-        .flat_map(|(_, p)| p.iter())
-        .chain(traced)
-        .filter(|p| p.x.is_finite() && p.y.is_finite())
-    {
-        lo = lo.inf(p);
-        hi = hi.sup(p);
-    }
-    if !(lo.x.is_finite() && hi.x.is_finite()) {
-        lo = Vec2::new(-0.05, -0.05);
-        hi = Vec2::new(0.05, 0.05);
-    }
+        .flat_map(|t| t.runs.iter().flatten().copied())
+        .collect();
+    let (lo, hi) = match (
+        extent(&kept_frames, &all, 0.0),
+        extent(&[&traced[..]], &(0..traced.len()).collect::<Vec<_>>(), 0.0),
+    ) {
+        (Some((l1, h1)), Some((l2, h2))) => (l1.inf(&l2), h1.sup(&h2)),
+        (Some(e), None) | (None, Some(e)) => e,
+        (None, None) => (Vec2::new(-0.05, -0.05), Vec2::new(0.05, 0.05)),
+    };
     let span = (hi - lo).max().max(1e-6);
     let pad = 0.08 * span;
     let (lo, hi) = (lo - Vec2::new(pad, pad), hi + Vec2::new(pad, pad));
     let (w_m, h_m) = ((hi.x - lo.x).max(1e-6), (hi.y - lo.y).max(1e-6));
     let plot_w = WIDTH - 2.0 * SIDE;
     let plot_h = (plot_w * h_m / w_m).clamp(260.0, 1000.0);
-    let height = HEADER + plot_h + FOOTER;
-    // px per m, and the page position of (0, 0).
-    let scale = (plot_w / w_m).min(plot_h / h_m);
-    let ox = SIDE + 0.5 * plot_w - scale * 0.5 * (lo.x + hi.x);
-    let oy = HEADER + 0.5 * plot_h + scale * 0.5 * (lo.y + hi.y);
-    let s_mm = scale * 1e-3; // px per mm
-    let px = |p: f64| f(p / s_mm, 3); // a length of p px, in mm
-    let page = |p: &Vec2| (ox + scale * p.x, oy - scale * p.y);
+    let main = View::fit(lo, hi, (SIDE, HEADER, plot_w, plot_h));
+
+    // The drive enlarged below, when it is small beside the whole.
+    let drive = drive_points(m);
+    let drive_box = extent(&kept_frames, &drive, 0.12).filter(|(dl, dh)| {
+        drive.len() < n
+            && (dh.x - dl.x) < 0.4 * (hi.x - lo.x)
+            && (dh.y - dl.y) < 0.6 * (hi.y - lo.y)
+    });
+    let inset_top = HEADER + plot_h + DRIVE_GAP;
+    let inset =
+        drive_box.map(|(dl, dh)| View::fit(dl, dh, (SIDE, inset_top, plot_w, DRIVE_HEIGHT)));
+    let views_bottom = match inset {
+        Some(_) => inset_top + DRIVE_HEIGHT,
+        None => HEADER + plot_h,
+    };
+    let mut key: Vec<(String, String)> = a.key.to_vec();
+    let mut paths: Vec<(Vec<&str>, &str)> = Vec::new();
+    for t in a.traces.iter().filter(|t| t.point.0 < n) {
+        match paths.iter_mut().find(|(_, c)| *c == t.colour) {
+            Some((names, _)) => names.push(m.name(t.point)),
+            None => paths.push((vec![m.name(t.point)], &t.colour)),
+        }
+    }
+    for (names, colour) in paths {
+        key.push((format!("path of {}", names.join(", ")), colour.to_string()));
+    }
+    let key_rows = key_layout(&key, plot_w).last().map_or(0, |e| e.1 + 1);
+    let height = views_bottom + FOOTER + KEY_ROW * key_rows as f64 + 8.0;
 
     svg_head(
         out,
@@ -225,22 +343,161 @@ fn write_svg(out: &mut String, a: &Animation) -> std::fmt::Result {
         .collect();
     times.push(1.0);
     let key_times = key_times(&times, 6);
-    let animate =
-        |attribute: &str, values: String| animate_element(attribute, &dur, &key_times, &values);
+    let cycle = Cycle {
+        frames: &frames,
+        key_times: &key_times,
+        dur: &dur,
+    };
+
+    // With the drive enlarged, its joints are named there only.
+    let outside = |p: &Vec2| {
+        drive_box.is_none_or(|(dl, dh)| !(p.x >= dl.x && p.x <= dh.x && p.y >= dl.y && p.y <= dh.y))
+    };
+    write_view(out, a, &cycle, main, "", Some(&outside))?;
+    let right = WIDTH - SIDE;
+    if let (Some(view), Some((dl, dh))) = (inset, drive_box) {
+        let corner = |p: Vec2| main.page(&p);
+        let (x0, y0) = corner(Vec2::new(dl.x, dh.y));
+        let (x1, y1) = corner(Vec2::new(dh.x, dl.y));
+        writeln!(
+            out,
+            r##"<rect class="drive-box" x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#1E1E1E" stroke-width="1" stroke-dasharray="4 4"/>"##,
+            f(x0, 1),
+            f(y0, 1),
+            f(x1 - x0, 1),
+            f(y1 - y0, 1)
+        )?;
+        writeln!(
+            out,
+            r##"<text x="{}" y="{}" font-family="sans-serif" font-size="13" fill="#808080">the drive at the crank pivots, enlarged (dashed box above)</text>"##,
+            f(SIDE, 1),
+            f(inset_top - 10.0, 1)
+        )?;
+        let mm = scale_bar_length(0.2 * plot_w / view.per_mm(), -1, 1.0);
+        write_scale_bar(
+            out,
+            (right, inset_top - 10.0),
+            mm * view.per_mm(),
+            1,
+            &format!("{} mm", plain(mm)),
+        )?;
+        writeln!(
+            out,
+            r##"<clipPath id="drive-clip"><rect x="{}" y="{}" width="{}" height="{}"/></clipPath>"##,
+            f(SIDE, 1),
+            f(inset_top, 1),
+            f(plot_w, 1),
+            f(DRIVE_HEIGHT, 1)
+        )?;
+        writeln!(
+            out,
+            r##"<rect class="plot-area" x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#DCDCDC" stroke-width="1"/>"##,
+            f(SIDE, 1),
+            f(inset_top, 1),
+            f(plot_w, 1),
+            f(DRIVE_HEIGHT, 1)
+        )?;
+        writeln!(out, r#"<g clip-path="url(#drive-clip)">"#)?;
+        let inside = |p: &Vec2| p.x >= dl.x && p.x <= dh.x && p.y >= dl.y && p.y <= dh.y;
+        write_view(out, a, &cycle, view, "drive-", Some(&inside))?;
+        writeln!(out, "</g>")?;
+    }
+
+    // The cycle's progress, filling over one period, and the scale.
+    let bar_y = views_bottom + 12.0;
+    let bar_w = WIDTH - 2.0 * SIDE;
+    progress_bar(out, (SIDE, bar_y), bar_w, &dur, "#1F64BE")?;
+    writeln!(
+        out,
+        r##"<text x="{}" y="{}" font-family="sans-serif" font-size="12" fill="#808080">crank angle 0° to 360° over one cycle</text>"##,
+        f(SIDE, 1),
+        f(bar_y + 21.0, 1)
+    )?;
+    let mm = scale_bar_length(0.2 * plot_w / main.per_mm(), -1, 1.0);
+    write_scale_bar(
+        out,
+        (right, bar_y + 21.0),
+        mm * main.per_mm(),
+        1,
+        &format!("{} mm", plain(mm)),
+    )?;
+    // The key: a line of each link role's colour (the ground's dashed) and each path's.
+    writeln!(out, r#"<g class="legend">"#)?;
+    let key_y = bar_y + 44.0;
+    for ((text, colour), (x, row)) in key.iter().zip(key_layout(&key, plot_w)) {
+        let (x, y) = (SIDE + x, key_y + KEY_ROW * row as f64);
+        let dash = if colour == "#808080" {
+            r#" stroke-dasharray="5 3""#
+        } else {
+            ""
+        };
+        writeln!(
+            out,
+            r#"<polyline points="{},{y} {},{y}" fill="none" stroke="{}" stroke-width="3"{dash}/>"#,
+            f(x + 4.0, 1),
+            f(x + 28.0, 1),
+            escape(colour),
+            y = f(y - 4.0, 1)
+        )?;
+        writeln!(
+            out,
+            r##"<text x="{}" y="{}" font-family="sans-serif" font-size="13" fill="#1E1E1E">{}</text>"##,
+            f(x + 34.0, 1),
+            f(y, 1),
+            escape(text)
+        )?;
+    }
+    writeln!(out, "</g>")?;
+    writeln!(out, "</svg>")
+}
+
+/// The frames of one cycle as the animations play them.
+struct Cycle<'a> {
+    frames: &'a [&'a [Vec2]],
+    key_times: &'a str,
+    dur: &'a str,
+}
+
+/// One view of the mechanism moving: its faint paths, links, ground pivots and joints in a
+/// group in mm (ids prefixed by `prefix`), then the joints' names following them on the page;
+/// where `labelled` is given, only the joints it holds for (in the first frame) are named.
+fn write_view(
+    out: &mut String,
+    a: &Animation,
+    cycle: &Cycle,
+    view: View,
+    prefix: &str,
+    labelled: Option<&dyn Fn(&Vec2) -> bool>,
+) -> std::fmt::Result {
+    let m = a.mechanism;
+    let n = m.point_count();
+    let frames = cycle.frames;
+    let fixed = |i: usize| matches!(m.placements().get(i), Some(Placement::Fixed(_)));
+    let animate = |attribute: &str, values: String| {
+        animate_element(attribute, cycle.dur, cycle.key_times, &values)
+    };
     let points_of = |frame: &[Vec2], ids: &[PointId]| {
         ids.iter()
             .map(|id| format!("{},{}", mm(frame[id.0].x), mm(frame[id.0].y)))
             .collect::<Vec<_>>()
             .join(" ")
     };
-
+    let s_mm = view.per_mm();
+    let px = |p: f64| f(p / s_mm, 3); // a length of p px, in mm
+                                      // The main view's group is the plotted data; the enlarged drive's is cut to its frame,
+                                      // which stands for it (the group itself reaches beyond).
+    let (group_id, class) = if prefix.is_empty() {
+        ("mechanism".to_string(), r#" class="data""#)
+    } else {
+        (format!("{prefix}mechanism"), "")
+    };
     writeln!(
         out,
-        r#"<g id="mechanism" transform="matrix({} 0 0 {} {} {})" stroke-linejoin="round" stroke-linecap="round">"#,
+        r#"<g id="{group_id}"{class} transform="matrix({} 0 0 {} {} {})" stroke-linejoin="round" stroke-linecap="round">"#,
         f(s_mm, 6),
         f(-s_mm, 6),
-        f(ox, 3),
-        f(oy, 3)
+        f(view.ox, 3),
+        f(view.oy, 3)
     )?;
     // Faint paths.
     for trace in a.traces {
@@ -310,7 +567,7 @@ fn write_svg(out: &mut String, a: &Animation) -> std::fmt::Result {
             };
             writeln!(
                 out,
-                r##"<{shape} id="link-{}" points="{}" fill="none" stroke="#808080" stroke-width="{}" stroke-dasharray="{} {}"/>"##,
+                r##"<{shape} id="{prefix}link-{}" points="{}" fill="none" stroke="#808080" stroke-width="{}" stroke-dasharray="{} {}"/>"##,
                 escape(&link.name),
                 points_of(first, &ordered),
                 px(1.0),
@@ -361,7 +618,7 @@ fn write_svg(out: &mut String, a: &Animation) -> std::fmt::Result {
         };
         writeln!(
             out,
-            r#"<{shape} id="link-{}" class="link" points="{}" {fill} stroke="{colour}" stroke-width="{}">"#,
+            r#"<{shape} id="{prefix}link-{}" class="link" points="{}" {fill} stroke="{colour}" stroke-width="{}">"#,
             escape(&link.name),
             points_of(first, ordered),
             px(3.0)
@@ -377,7 +634,7 @@ fn write_svg(out: &mut String, a: &Animation) -> std::fmt::Result {
         if fixed(i) {
             writeln!(
                 out,
-                r##"<circle id="joint-{name}" cx="{}" cy="{}" r="{r}" fill="#FFFFFF" stroke="#1E1E1E" stroke-width="{}"/>"##,
+                r##"<circle id="{prefix}joint-{name}" cx="{}" cy="{}" r="{r}" fill="#FFFFFF" stroke="#1E1E1E" stroke-width="{}"/>"##,
                 mm(p.x),
                 mm(p.y),
                 px(1.5)
@@ -393,7 +650,7 @@ fn write_svg(out: &mut String, a: &Animation) -> std::fmt::Result {
         };
         writeln!(
             out,
-            r##"<circle id="joint-{name}" class="joint" cx="{}" cy="{}" r="{r}" fill="#FFFFFF" stroke="#1E1E1E" stroke-width="{}">"##,
+            r##"<circle id="{prefix}joint-{name}" class="joint" cx="{}" cy="{}" r="{r}" fill="#FFFFFF" stroke="#1E1E1E" stroke-width="{}">"##,
             mm(p.x),
             mm(p.y),
             px(1.5)
@@ -404,14 +661,49 @@ fn write_svg(out: &mut String, a: &Animation) -> std::fmt::Result {
     }
     writeln!(out, "</g>")?;
 
-    // Names of the traced points, following them (page coordinates: text stays upright).
-    for trace in a.traces.iter().filter(|t| t.point.0 < n) {
-        let i = trace.point.0;
+    // Every joint's name (joints on one spot share one), placed as the pose drawing places
+    // them in the first frame and following its joint from there (page coordinates: the text
+    // stays upright).
+    let first_mm: Vec<(f64, f64)> = first.iter().map(|p| (p.x * 1e3, p.y * 1e3)).collect();
+    let mm_per_unit = 1.0 / s_mm / f64::from(FINE);
+    for label in joint_labels(m, &first_mm, mm_per_unit) {
+        let Some(i) = (0..n).find(|&i| first_mm[i] == label.at) else {
+            continue;
+        };
+        if labelled.is_some_and(|keep| !keep(&first[i])) {
+            continue;
+        }
+        let (dx, dy) = label.direction;
+        let (h, v) = label_anchor(label.direction);
+        let anchor = match h {
+            HPos::Left => "start",
+            HPos::Right => "end",
+            HPos::Center => "middle",
+        };
+        let shift = match v {
+            VPos::Top => "0.76em",
+            VPos::Center => "0.5ex",
+            VPos::Bottom => "-0.5ex",
+        };
+        let offset = f64::from(LABEL_OFFSET_PX);
         let at = |frame: &[Vec2]| {
-            let (x, y) = page(&frame[i]);
-            (x + 7.0, y - 7.0)
+            let (x, y) = view.page(&frame[i]);
+            (x + dx * offset, y - dy * offset)
         };
         let (x0, y0) = at(first);
+        write!(
+            out,
+            r##"<text id="{prefix}label-{}" class="label" x="{}" y="{}" dy="{shift}" text-anchor="{anchor}" font-family="sans-serif" font-size="12" fill="#1E1E1E">{}"##,
+            escape(m.name(PointId(i))),
+            f(x0, 1),
+            f(y0, 1),
+            escape(&label.text)
+        )?;
+        if fixed(i) {
+            writeln!(out, "</text>")?;
+            continue;
+        }
+        writeln!(out)?;
         let xs = frames
             .iter()
             .map(|fr| f(at(fr).0, 1))
@@ -422,27 +714,9 @@ fn write_svg(out: &mut String, a: &Animation) -> std::fmt::Result {
             .map(|fr| f(at(fr).1, 1))
             .collect::<Vec<_>>()
             .join(";");
-        writeln!(
-            out,
-            r##"<text class="label" x="{}" y="{}" font-family="sans-serif" font-size="14" fill="#1E1E1E">{}"##,
-            f(x0, 1),
-            f(y0, 1),
-            escape(m.name(trace.point))
-        )?;
         writeln!(out, "{}", animate("x", xs))?;
         writeln!(out, "{}", animate("y", ys))?;
         writeln!(out, "</text>")?;
     }
-
-    // The cycle's progress, filling over one period.
-    let bar_y = HEADER + plot_h + 12.0;
-    let bar_w = WIDTH - 2.0 * SIDE;
-    progress_bar(out, (SIDE, bar_y), bar_w, &dur, "#1F64BE")?;
-    writeln!(
-        out,
-        r##"<text x="{}" y="{}" font-family="sans-serif" font-size="12" fill="#808080">crank angle 0° to 360° over one cycle</text>"##,
-        f(SIDE, 1),
-        f(bar_y + 19.0, 1)
-    )?;
-    writeln!(out, "</svg>")
+    Ok(())
 }

@@ -7,11 +7,13 @@
 
 use super::curves::{bounds, padded, Run};
 use super::markdown::{cell, num, plain};
-use super::plot::{self, font, mesh, titled, Chart, LIGHT_GREY, LOOP_COLOURS};
+use super::plot::{
+    self, font, group, key_below, key_height_px, mesh, title_line, titled, upx, with_key_band,
+    Swatch, LOOP_COLOURS,
+};
 use super::{File, ReportError};
 use crate::optimize::compare::{Comparison, OptimizerRuns, RunRecord, REACHED, TIE};
 use crate::problem::{Objective, OptimizerSpec};
-use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -531,89 +533,71 @@ pub fn svg(c: &Comparison) -> Result<String, ReportError> {
          each optimiser's median run",
         c.seeds.len()
     );
-    let height = if close.is_some() { 900 } else { 520 };
+    let key: Vec<(String, Swatch)> = lines
+        .iter()
+        .map(|(k, o, runs)| {
+            let colour = LOOP_COLOURS[k % LOOP_COLOURS.len()];
+            let median = o.summary.median_run.and_then(|i| runs.get(i));
+            if median.is_some_and(|r| !r.is_empty()) {
+                (o.label.clone(), Swatch::Line(colour, 3))
+            } else {
+                (
+                    format!("{} (no feasible run)", o.label),
+                    Swatch::Line(colour, 1),
+                )
+            }
+        })
+        .collect();
+    let height = if close.is_some() { 900 } else { 520 } + key_height_px(&key);
     plot::render("comparison.svg", (plot::WIDTH, height), |root| {
         let area = titled(root, &title, &subtitle)?;
+        let (area, band) = with_key_band(&area, &key);
         let panels: Vec<_> = match close {
             Some(_) => {
                 let (upper, lower) = area.split_vertically(area.dim_in_pixel().1 / 2);
                 vec![
-                    (upper, all, "every evaluation".to_string(), true),
+                    (upper, all, "every evaluation".to_string()),
                     (
                         lower,
                         close.unwrap_or(all),
                         "close to the final values".to_string(),
-                        false,
                     ),
                 ]
             }
-            None => vec![(area, all, "every evaluation".to_string(), true)],
+            None => vec![(area, all, "every evaluation".to_string())],
         };
-        for (panel, y, caption, with_legend) in panels {
+        for (panel, y, caption) in panels {
+            let panel = title_line(&panel, &caption, font(14.0))?;
             let mut chart = ChartBuilder::on(&panel)
-                .caption(caption, font(14.0))
                 .x_label_area_size(plot::X_LABEL_AREA)
                 .y_label_area_size(plot::Y_LABEL_AREA)
                 .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
             mesh(&mut chart, "evaluations", &y_label)?;
-            for (k, _, runs) in &lines {
-                let colour = LOOP_COLOURS[k % LOOP_COLOURS.len()];
-                for run in runs {
-                    for piece in plot::clip(run, x, y) {
-                        chart
-                            .draw_series(LineSeries::new(piece, colour.mix(0.4).stroke_width(1)))?;
+            let data = chart.plotting_area().strip_coord_spec();
+            group(&data, "data", || {
+                for (k, _, runs) in &lines {
+                    let colour = LOOP_COLOURS[k % LOOP_COLOURS.len()];
+                    for run in runs {
+                        for piece in plot::clip(run, x, y) {
+                            chart.draw_series(LineSeries::new(
+                                piece,
+                                colour.mix(0.4).stroke_width(upx(1)),
+                            ))?;
+                        }
                     }
                 }
-            }
-            for (k, o, runs) in &lines {
-                let colour = LOOP_COLOURS[k % LOOP_COLOURS.len()];
-                let style = colour.stroke_width(3);
-                let median = o.summary.median_run.and_then(|i| runs.get(i));
-                let mut labelled = false;
-                for piece in median.map(|run| plot::clip(run, x, y)).unwrap_or_default() {
-                    let series = chart.draw_series(LineSeries::new(piece, style))?;
-                    if with_legend && !labelled {
-                        series.label(o.label.clone()).legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 22, y)], style)
-                        });
-                        labelled = true;
+                for (k, o, runs) in &lines {
+                    let style = LOOP_COLOURS[k % LOOP_COLOURS.len()].stroke_width(upx(3));
+                    let median = o.summary.median_run.and_then(|i| runs.get(i));
+                    for piece in median.map(|run| plot::clip(run, x, y)).unwrap_or_default() {
+                        chart.draw_series(LineSeries::new(piece, style))?;
                     }
                 }
-                if with_legend && !labelled {
-                    // No feasible run: still named in the legend, thin.
-                    let thin = colour.mix(0.4).stroke_width(1);
-                    chart
-                        .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
-                        .label(format!("{} (no feasible run)", o.label))
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], thin));
-                }
-            }
-            if with_legend {
-                legend(&mut chart, c.objective)?;
-            }
+                Ok(())
+            })?;
         }
-        Ok(())
+        key_below(&band, &key)
     })
-}
-
-/// The legend away from where the runs end: lower right for a maximised objective (the runs
-/// climb to the top), upper right for a minimised one.
-fn legend<'a, 'b: 'a>(
-    chart: &mut Chart<'a, 'b, RangedCoordf64>,
-    objective: Objective,
-) -> plot::DrawResult {
-    chart
-        .configure_series_labels()
-        .position(if objective.maximizes() {
-            SeriesLabelPosition::LowerRight
-        } else {
-            SeriesLabelPosition::UpperRight
-        })
-        .background_style(WHITE.mix(0.9))
-        .border_style(LIGHT_GREY)
-        .label_font(font(13.0))
-        .draw()?;
-    Ok(())
 }
 
 #[cfg(test)]

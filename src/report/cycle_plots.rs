@@ -6,9 +6,11 @@
 //! are marked and written beside the curves.
 
 use super::curves::{bounds, padded, Curve, Curves, Run};
+use super::markdown::num;
 use super::plot::{
-    annotate, draw_dashed, draw_line, font, hpos_in, legend, mesh, render, titled,
-    transmission_chart, Chart, CrankAxis, DrawResult, BEST, GREY, NOMINAL, WIDTH, X_LABEL_AREA,
+    annotate, annotate_apart, draw_dashed, draw_line, font, group, hpos_in, key_below,
+    key_height_px, mesh, mesh_xy, px, render, text_width, titled, transmission_chart, upx,
+    with_key_band, Chart, CrankAxis, DrawResult, Swatch, BEST, GREY, NOMINAL, WIDTH, X_LABEL_AREA,
     Y_LABEL_AREA,
 };
 use super::ReportError;
@@ -106,7 +108,7 @@ fn extremes(figures: &Figures, curve: &Curve) -> Vec<(f64, f64, String, bool)> {
         };
         if let (Some(v), Some(at)) = (f.shown(), f.at) {
             let x = at.rem_euclid(TAU).to_degrees();
-            let note = format!("{name} {:.2} {unit} at {x:.1}°", v);
+            let note = format!("{name} {} {unit} at {}°", num(v, 2), num(x, 1));
             marks.push((x, sign * v, note.replace(" deg ", "° "), above));
         }
     };
@@ -114,8 +116,14 @@ fn extremes(figures: &Figures, curve: &Curve) -> Vec<(f64, f64, String, bool)> {
         mark(format!("{prefix}flap_up"), "flap up", 1.0, true);
         mark(format!("{prefix}flap_down"), "flap down", -1.0, false);
     } else {
-        mark(format!("{}_max", curve.key), "max", 1.0, true);
-        mark(format!("{}_min", curve.key), "min", 1.0, false);
+        // Named by the curve when beside others ("fold angle max"), so no note is read as
+        // another curve's.
+        let (max, min) = (
+            format!("{} max", curve.label),
+            format!("{} min", curve.label),
+        );
+        mark(format!("{}_max", curve.key), &max, 1.0, true);
+        mark(format!("{}_min", curve.key), &min, 1.0, false);
     }
     marks
 }
@@ -124,9 +132,9 @@ fn extremes(figures: &Figures, curve: &Curve) -> Vec<(f64, f64, String, bool)> {
 fn marker(chart: &mut Chart<CrankAxis>, x: f64, y: (f64, f64), name: &str) -> DrawResult {
     chart.draw_series([DashedPathElement::new(
         vec![(x, y.0), (x, y.1)],
-        5,
-        4,
-        GREY.stroke_width(1),
+        px(5),
+        px(4),
+        GREY.stroke_width(upx(1)),
     )])?;
     chart.draw_series([Text::new(
         name.to_string(),
@@ -195,34 +203,63 @@ pub fn angles(file: &str, title: &str, shown: &[Shown]) -> Result<String, Report
         "{}; one cycle lasts {} s at {} Hz",
         names.join("; "),
         super::markdown::num(main.eval.motion.period(), 4),
-        super::markdown::plain(main.eval.motion.frequency_hz()),
+        {
+            // As short as it prints, but not to sixteen places.
+            let hz = main.eval.motion.frequency_hz();
+            let plain = super::markdown::plain(hz);
+            if plain.len() > 6 {
+                num(hz, 3)
+            } else {
+                plain
+            }
+        },
     );
-    render(file, (WIDTH, 540), |root| {
+    let mut key: Vec<(String, Swatch)> = Vec::new();
+    for s in shown.iter().filter(|s| !s.highlight) {
+        for (k, c) in s.curves.angles.iter().enumerate() {
+            let swatch = if k == 0 {
+                Swatch::Line(NOMINAL, 1)
+            } else {
+                Swatch::DashedWide(NOMINAL, 1)
+            };
+            key.push((format!("{} ({})", c.label, s.label), swatch));
+        }
+    }
+    for s in shown.iter().filter(|s| s.highlight) {
+        let suffix = if shown.len() > 1 {
+            format!(" ({})", s.label)
+        } else {
+            String::new()
+        };
+        for (k, c) in s.curves.angles.iter().enumerate() {
+            let colour = CURVE_COLOURS[k % CURVE_COLOURS.len()];
+            let swatch = if k == 0 {
+                Swatch::Line(colour, 2)
+            } else {
+                Swatch::DashedWide(colour, 2)
+            };
+            key.push((format!("{}{suffix}", c.label), swatch));
+        }
+    }
+    if strokes.is_some() {
+        key.push(("downstroke".to_string(), Swatch::Fill(DOWNSTROKE)));
+        key.push(("upstroke".to_string(), Swatch::Fill(UPSTROKE)));
+    }
+    render(file, (WIDTH, 540 + key_height_px(&key)), |root| {
         let area = titled(root, title, &subtitle)?;
+        let (area, band) = with_key_band(&area, &key);
         let mut chart = ChartBuilder::on(&area)
             .x_label_area_size(X_LABEL_AREA)
             .y_label_area_size(Y_LABEL_AREA)
             .build_cartesian_2d(CrankAxis, y.0..y.1)?;
         mesh(&mut chart, "crank angle (deg)", "angle (deg)")?;
         if let Some((down, up)) = &strokes {
-            for (intervals, colour, name) in
-                [(down, DOWNSTROKE, "downstroke"), (up, UPSTROKE, "upstroke")]
-            {
+            for (intervals, colour) in [(down, DOWNSTROKE), (up, UPSTROKE)] {
                 for &(a, b) in intervals {
                     chart.draw_series([Rectangle::new(
                         [(a, y.0), (b, y.1)],
                         colour.mix(0.12).filled(),
                     )])?;
-                    if b - a > 0.08 * 360.0 {
-                        let style = font(13.0)
-                            .color(&colour)
-                            .pos(Pos::new(HPos::Center, VPos::Bottom));
-                        chart.draw_series([Text::new(
-                            name.to_string(),
-                            (0.5 * (a + b), y.0 + 0.015 * (y.1 - y.0)),
-                            style,
-                        )])?;
-                    }
                 }
             }
         }
@@ -231,51 +268,49 @@ pub fn angles(file: &str, title: &str, shown: &[Shown]) -> Result<String, Report
         }
         chart.draw_series(LineSeries::new(
             [(0.0, 0.0), (360.0, 0.0)],
-            GREY.stroke_width(1),
+            GREY.stroke_width(upx(1)),
         ))?;
-        for s in shown.iter().filter(|s| !s.highlight) {
-            let style = NOMINAL.mix(0.8).stroke_width(1);
-            for (k, c) in s.curves.angles.iter().enumerate() {
-                let label = (k == 0).then(|| s.label.to_string());
-                draw_line(&mut chart, std::slice::from_ref(&c.points), style, label)?;
+        let data = chart.plotting_area().strip_coord_spec();
+        group(&data, "data", || {
+            for s in shown.iter().filter(|s| !s.highlight) {
+                let style = NOMINAL.mix(0.8).stroke_width(upx(1));
+                for (k, c) in s.curves.angles.iter().enumerate() {
+                    let runs = std::slice::from_ref(&c.points);
+                    if k == 0 {
+                        draw_line(&mut chart, runs, style)?;
+                    } else {
+                        draw_dashed(&mut chart, runs, style)?;
+                    }
+                }
             }
-        }
+            for s in shown.iter().filter(|s| s.highlight) {
+                for (k, c) in s.curves.angles.iter().enumerate() {
+                    let style = CURVE_COLOURS[k % CURVE_COLOURS.len()].stroke_width(upx(2));
+                    let runs: [Run; 1] = [c.points.clone()];
+                    if k == 0 {
+                        draw_line(&mut chart, &runs, style)?;
+                    } else {
+                        draw_dashed(&mut chart, &runs, style)?;
+                    }
+                }
+            }
+            Ok(())
+        })?;
+        let mut placed = Vec::new();
         for s in shown.iter().filter(|s| s.highlight) {
-            let suffix = if shown.len() > 1 {
-                format!(" ({})", s.label)
-            } else {
-                String::new()
-            };
             for (k, c) in s.curves.angles.iter().enumerate() {
                 let colour = CURVE_COLOURS[k % CURVE_COLOURS.len()];
-                let label = format!("{}{suffix}", c.label);
-                let runs: [Run; 1] = [c.points.clone()];
-                if k == 0 {
-                    draw_line(&mut chart, &runs, colour.stroke_width(2), Some(label))?;
-                } else {
-                    let style = colour.stroke_width(2);
-                    chart
-                        .draw_series([DashedPathElement::new(
-                            c.points.iter().copied(),
-                            7,
-                            4,
-                            style,
-                        )])?
-                        .label(label)
-                        .legend(move |(x, y)| {
-                            DashedPathElement::new(vec![(x, y), (x + 22, y)], 5, 3, style)
-                        });
-                }
                 for (x, v, note, above) in extremes(s.eval.figures(), c) {
                     // At an edge every note goes the same way: odd curves' on the other side
                     // vertically.
                     let at_edge = !matches!(hpos_in(x, 360.0).0, HPos::Center);
                     let above = above != (at_edge && k % 2 == 1);
-                    annotate(&mut chart, (x, v), colour, Some(note), above, side(k, x))?;
+                    let wanted = (above, side(k, x));
+                    annotate_apart(&mut chart, (x, v), colour, note, wanted, &mut placed)?;
                 }
             }
         }
-        legend(&mut chart)
+        key_below(&band, &key)
     })
 }
 
@@ -285,8 +320,8 @@ pub fn angles(file: &str, title: &str, shown: &[Shown]) -> Result<String, Report
 fn side(k: usize, x: f64) -> (HPos, i32) {
     match (k % 2, hpos_in(x, 360.0)) {
         (_, edge @ (HPos::Left | HPos::Right, _)) => edge,
-        (0, _) => (HPos::Left, 8),
-        _ => (HPos::Right, -8),
+        (0, _) => (HPos::Left, px(8)),
+        _ => (HPos::Right, px(-8)),
     }
 }
 
@@ -314,12 +349,31 @@ pub fn sizes(
         format!("largest to least: {}", ratios.join(", "))
     };
     let phases = beat_phases(e);
+    // Every panel's y axis where the widest tick label of any leaves room for the axis title,
+    // so that the panels share their crank-angle axis.
+    let y_area = curves
+        .sizes
+        .iter()
+        .map(|c| {
+            let (lo, hi) = padded(bounds(c.points.iter().map(|p| p.1)), 0.0);
+            let span = (hi - lo).max(1e-9);
+            let y = (lo - 0.25 * span, hi + 0.3 * span);
+            [y.0, y.1, 0.5 * (y.0 + y.1)]
+                .iter()
+                .map(|v| text_width(&super::dynamics_plots::tick(*v, y.1 - y.0), 13.0))
+                .max()
+                .unwrap_or(0)
+        })
+        .max()
+        .map_or(Y_LABEL_AREA, |widest| {
+            Y_LABEL_AREA.max((widest + px(42)) as u32)
+        });
     render(file, (WIDTH, 110 + 330 * n), |root| {
         let area = titled(root, title, &subtitle)?;
         let panels = area.split_evenly((n as usize, 1));
         for (k, (panel, c)) in panels.iter().zip(&curves.sizes).enumerate() {
             let panel = if k > 0 {
-                panel.margin(10, 0, 0, 0)
+                panel.margin(px(10), 0, 0, 0)
             } else {
                 panel.clone()
             };
@@ -327,14 +381,19 @@ pub fn sizes(
             let (lo, hi) = padded(bounds(c.points.iter().map(|p| p.1)), 0.0);
             let span = (hi - lo).max(1e-9);
             let y = (lo - 0.25 * span, hi + 0.3 * span);
+            let y_tick = |v: &f64| super::dynamics_plots::tick(*v, y.1 - y.0);
             let mut chart = ChartBuilder::on(&panel)
                 .x_label_area_size(X_LABEL_AREA)
-                .y_label_area_size(Y_LABEL_AREA)
+                .y_label_area_size(y_area)
                 .build_cartesian_2d(CrankAxis, y.0..y.1)?;
-            mesh(
+            mesh_xy(
                 &mut chart,
-                "crank angle (deg)",
-                &format!("{} ({})", c.label, c.unit.symbol()),
+                (
+                    "crank angle (deg)",
+                    &format!("{} ({})", c.label, c.unit.symbol()),
+                ),
+                &super::plot::crank_label,
+                &y_tick,
             )?;
             for (x, name) in &phases {
                 marker(&mut chart, *x, y, name)?;
@@ -342,8 +401,7 @@ pub fn sizes(
             draw_line(
                 &mut chart,
                 std::slice::from_ref(&c.points),
-                colour.stroke_width(2),
-                None,
+                colour.stroke_width(upx(2)),
             )?;
             for (x, v, note, above) in extremes(figures, c) {
                 annotate(
@@ -401,67 +459,97 @@ pub fn transmission(
         window.0,
         window.1
     );
-    render(file, (WIDTH, 540), |root| {
+    // One colour per driven-side loop of the design in front; a mirror twin shares it.
+    let loop_colour = |s: &Shown, name: &str| {
+        let own = twin_of(s.eval, name).unwrap_or(name);
+        let k = s
+            .curves
+            .loops
+            .iter()
+            .map(|l| l.key.as_str())
+            .filter(|n| twin_of(s.eval, n).is_none())
+            .position(|p| p == own)
+            .unwrap_or(0);
+        LOOP_COLOURS[k % LOOP_COLOURS.len()]
+    };
+    let mut key: Vec<(String, Swatch)> = Vec::new();
+    for s in shown.iter().filter(|s| !s.highlight) {
+        key.push((s.label.to_string(), Swatch::Line(NOMINAL, 1)));
+    }
+    for s in shown.iter().filter(|s| s.highlight) {
+        for l in s.curves.loops.iter() {
+            if twin_of(s.eval, &l.key).is_some() {
+                continue;
+            }
+            let twin = s
+                .curves
+                .loops
+                .iter()
+                .find(|t| twin_of(s.eval, &t.key) == Some(l.key.as_str()));
+            let label = match twin {
+                Some(t) => format!("{} (and {} dashed)", l.key, t.key),
+                None => l.key.clone(),
+            };
+            key.push((label, Swatch::Line(loop_colour(s, &l.key), 2)));
+        }
+    }
+    key.push((
+        "allowed window".to_string(),
+        Swatch::Fill(super::plot::BAND),
+    ));
+    render(file, (WIDTH, 540 + key_height_px(&key)), |root| {
         let area = titled(root, title, &subtitle)?;
+        let (area, band) = with_key_band(&area, &key);
         let mut chart = transmission_chart(&area, y, window)?;
-        for s in shown.iter().filter(|s| !s.highlight) {
-            let driven = s
+        let data = chart.plotting_area().strip_coord_spec();
+        group(&data, "data", || {
+            for s in shown.iter().filter(|s| !s.highlight) {
+                let driven = s
+                    .curves
+                    .loops
+                    .iter()
+                    .filter(|l| twin_of(s.eval, &l.key).is_none());
+                for l in driven {
+                    draw_line(
+                        &mut chart,
+                        std::slice::from_ref(&l.points),
+                        NOMINAL.mix(0.8).stroke_width(upx(1)),
+                    )?;
+                }
+            }
+            for s in shown.iter().filter(|s| s.highlight) {
+                // The mirrored loops first, wide and pale, under their twins.
+                let (twins, own): (Vec<_>, Vec<_>) = s
+                    .curves
+                    .loops
+                    .iter()
+                    .partition(|l| twin_of(s.eval, &l.key).is_some());
+                for l in &twins {
+                    draw_dashed(
+                        &mut chart,
+                        std::slice::from_ref(&l.points),
+                        loop_colour(s, &l.key).mix(0.4).stroke_width(upx(5)),
+                    )?;
+                }
+                for l in &own {
+                    draw_line(
+                        &mut chart,
+                        std::slice::from_ref(&l.points),
+                        loop_colour(s, &l.key).stroke_width(upx(2)),
+                    )?;
+                }
+            }
+            Ok(())
+        })?;
+        let mut placed = Vec::new();
+        for s in shown.iter().filter(|s| s.highlight) {
+            let own = s
                 .curves
                 .loops
                 .iter()
                 .filter(|l| twin_of(s.eval, &l.key).is_none());
-            for (k, l) in driven.enumerate() {
-                let label = (k == 0).then(|| s.label.to_string());
-                draw_line(
-                    &mut chart,
-                    std::slice::from_ref(&l.points),
-                    NOMINAL.mix(0.8).stroke_width(1),
-                    label,
-                )?;
-            }
-        }
-        for s in shown.iter().filter(|s| s.highlight) {
-            let driven: Vec<&str> = s
-                .curves
-                .loops
-                .iter()
-                .map(|l| l.key.as_str())
-                .filter(|name| twin_of(s.eval, name).is_none())
-                .collect();
-            let colour_of = |name: &str| {
-                let own = twin_of(s.eval, name).unwrap_or(name);
-                let k = driven.iter().position(|p| *p == own).unwrap_or(0);
-                LOOP_COLOURS[k % LOOP_COLOURS.len()]
-            };
-            // The mirrored loops first, wide and pale, under their twins.
-            let (twins, own): (Vec<_>, Vec<_>) = s
-                .curves
-                .loops
-                .iter()
-                .partition(|l| twin_of(s.eval, &l.key).is_some());
-            for l in &twins {
-                let colour = colour_of(&l.key);
-                draw_dashed(
-                    &mut chart,
-                    std::slice::from_ref(&l.points),
-                    colour.mix(0.4).stroke_width(5),
-                )?;
-            }
-            for (k, l) in own.iter().enumerate() {
-                let colour = colour_of(&l.key);
-                let twin = twins
-                    .iter()
-                    .find(|t| twin_of(s.eval, &t.key) == Some(l.key.as_str()));
-                let label = match twin {
-                    Some(t) => format!("{} (and {} dashed)", l.key, t.key),
-                    None => l.key.clone(),
-                };
-                draw_line(
-                    &mut chart,
-                    std::slice::from_ref(&l.points),
-                    colour.stroke_width(2),
-                    Some(label),
-                )?;
+            for (k, l) in own.enumerate() {
+                let colour = loop_colour(s, &l.key);
                 let figures = s.eval.figures();
                 for (quantity, name, above) in [
                     ("transmission_angle_max", "max", true),
@@ -474,18 +562,12 @@ pub fn transmission(
                         continue;
                     };
                     let x = at.rem_euclid(TAU).to_degrees();
-                    let note = format!("{} {name} {v:.2}° at {x:.1}°", l.key);
-                    annotate(
-                        &mut chart,
-                        (x, v),
-                        colour,
-                        Some(note),
-                        above,
-                        side(k + 1, x),
-                    )?;
+                    let note = format!("{} {name} {}° at {}°", l.key, num(v, 2), num(x, 1));
+                    let wanted = (above, side(k + 1, x));
+                    annotate_apart(&mut chart, (x, v), colour, note, wanted, &mut placed)?;
                 }
             }
         }
-        legend(&mut chart)
+        key_below(&band, &key)
     })
 }

@@ -8,13 +8,13 @@
 use super::curves::{bounds, mm, padded, Curves};
 use super::plot::{
     clip_polygon, draw_bold_pose, draw_clipped, draw_faint_poses, draw_joint_labels, draw_joints,
-    draw_key, equal_height, equal_scale, font, in_window, is_fixed, key_rows, mm_mesh, render,
-    titled, DrawResult, Plot, Roles, Swatch, GREY, INK, KEY_ROW, LIGHT_GREY, MARGIN, PATH_COLOURS,
-    WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
+    draw_key, equal_height, equal_scale, font, in_window, is_fixed, key_rows, mm_mesh, page, px,
+    render, square_ring, title_line, titled, upx, DrawResult, Plot, Roles, Swatch, FULL_WIDTH,
+    GREY, INK, KEY_ROW, LIGHT_GREY, MARGIN, PATH_COLOURS, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
 };
 use super::ReportError;
 use crate::evaluate::Evaluation;
-use crate::linkage::{Placement, PointId};
+use crate::linkage::PointId;
 use crate::model::Flap;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -163,7 +163,7 @@ pub fn mechanism(
     let (x0, x1) = padded(xs, 0.08);
     let (y0, y1) = padded(ys, 0.1);
     let full = ((x0, x1), (y0 - 0.04 * (y1 - y0), y1));
-    let drive = drive_points(e);
+    let drive = super::animation::drive_points(m);
     let detail = match span(&drive) {
         (Some(dx), Some(dy)) if drive.len() < m.point_count() => {
             let (dx0, dx1) = padded(Some(dx), 0.12);
@@ -217,7 +217,7 @@ pub fn mechanism(
         let first = m.name(e.model.outputs.traces[0]);
         key.push((
             format!("{first} at flap up and flap down"),
-            Swatch::Mark(scene.paths[0].1),
+            Swatch::Ring(scene.paths[0].1),
         ));
     }
     key.extend(area_key);
@@ -225,16 +225,16 @@ pub fn mechanism(
         "paths of the other moving points".into(),
         Swatch::Line(LIGHT_GREY, 1),
     ));
-    let key_height = key_rows(&key, WIDTH - 2 * MARGIN) as u32 * KEY_ROW + 12;
+    let key_height = key_rows(&key, FULL_WIDTH - 2 * MARGIN) as u32 * KEY_ROW + px(12) as u32;
 
-    let overhead = 70.0 + f64::from(MARGIN + X_LABEL_AREA);
+    let overhead = 70.0 + f64::from(page(MARGIN + X_LABEL_AREA));
     let main_height = equal_height(full.0, full.1, overhead);
     let detail_height = detail.map_or(0, |(x, y)| {
-        let plot_w = f64::from(WIDTH - 2 * MARGIN - Y_LABEL_AREA);
-        (plot_w * (y.1 - y.0) / (x.1 - x.0) + 40.0 + f64::from(MARGIN + X_LABEL_AREA))
+        let plot_w = f64::from(page(FULL_WIDTH - 2 * MARGIN - Y_LABEL_AREA));
+        (plot_w * (y.1 - y.0) / (x.1 - x.0) + 40.0 + f64::from(page(MARGIN + X_LABEL_AREA)))
             .clamp(360.0, 620.0) as u32
     });
-    let height = main_height + detail_height + key_height;
+    let height = main_height + detail_height + page(key_height);
     // An integrated drive's sample angles are phases of its cycle, not crank angles.
     let input = if motion.angles_are_phases() {
         "cycle phase"
@@ -254,11 +254,12 @@ pub fn mechanism(
         let area = titled(root, title, &subtitle)?;
         let (_, h) = area.dim_in_pixel();
         let (area, key_band) = area.split_vertically(h.saturating_sub(key_height).max(1));
+        let (_, key_band) = key_band.split_vertically(px(4));
         draw_key(&key_band, &key)?;
         let (top, bottom) = match detail {
             Some(_) => {
                 let (_, h) = area.dim_in_pixel();
-                let (t, b) = area.split_vertically(h.saturating_sub(detail_height).max(1));
+                let (t, b) = area.split_vertically(h.saturating_sub(upx(detail_height)).max(1));
                 (t, Some(b))
             }
             None => (area, None),
@@ -286,11 +287,12 @@ pub fn mechanism(
                 (dx.0, dy.1),
                 (dx.0, dy.0),
             ],
-            4,
-            4,
-            INK.stroke_width(1),
+            px(4),
+            px(4),
+            INK.stroke_width(upx(1)),
         ))?;
-        let bottom = bottom.margin(8, 0, 0, 0).titled(
+        let bottom = title_line(
+            &bottom.margin(px(8), 0, 0, 0),
             "the drive at the crank pivots, enlarged (dashed box above)",
             font(13.0).color(&GREY),
         )?;
@@ -302,24 +304,6 @@ pub fn mechanism(
         mm_mesh(&mut chart)?;
         draw_scene(chart.plotting_area(), &scene, (x, y), scale, |_| true)
     })
-}
-
-/// The points of the drive: the ground points, the crank pins and every point of a link
-/// that carries a crank pin.
-fn drive_points(e: &Evaluation) -> Vec<usize> {
-    let m = &e.model.mechanism;
-    let pin = |i: usize| matches!(m.placements()[i], Placement::Crank { .. });
-    let mut v: Vec<usize> = (0..m.point_count())
-        .filter(|&i| is_fixed(m, i) || pin(i))
-        .collect();
-    for link in m.links() {
-        if link.points.iter().any(|p| pin(p.0)) {
-            v.extend(link.points.iter().map(|p| p.0));
-        }
-    }
-    v.sort_unstable();
-    v.dedup();
-    v
 }
 
 /// One panel over the ranges `x` by `y` (mm; everything cut to them), `scale` mm per pixel;
@@ -343,7 +327,7 @@ fn draw_scene(
             plot,
             &outline_ring(ring),
             window,
-            colour.mix(0.8).stroke_width(1),
+            colour.mix(0.8).stroke_width(upx(1)),
         )?;
     }
     // Paths of the moving points, the traced ones in colour on top.
@@ -351,21 +335,24 @@ fn draw_scene(
         if is_fixed(m, i) || k.paths.iter().any(|(p, _)| p.0 == i) {
             continue;
         }
-        draw_clipped(plot, run, window, LIGHT_GREY.stroke_width(1))?;
+        draw_clipped(plot, run, window, LIGHT_GREY.stroke_width(upx(1)))?;
     }
     for &(p, colour) in &k.paths {
-        draw_clipped(plot, k.curves.path(p), window, colour.stroke_width(2))?;
+        draw_clipped(plot, k.curves.path(p), window, colour.stroke_width(upx(2)))?;
     }
     draw_faint_poses(plot, m, &k.faint, window, k.roles)?;
     draw_bold_pose(plot, m, &k.bold, window, 0.15, k.roles)?;
+    draw_joints(plot, &k.bold, inside)?;
+    // The traced point at flap up and flap down: a square ring around the spot, drawn over
+    // the joint that may stand on it.
     if let Some(&(_, colour)) = k.paths.first() {
         for &t in k.marks.iter().filter(|t| inside(**t)) {
             plot.draw(
-                &(EmptyElement::at(t) + Rectangle::new([(-4, -4), (4, 4)], colour.filled())),
+                &(EmptyElement::at(t)
+                    + PathElement::new(square_ring(px(7)), colour.stroke_width(upx(2)))),
             )?;
         }
     }
-    draw_joints(plot, &k.bold, inside)?;
     draw_joint_labels(plot, m, &k.bold, scale, |p| inside(p) && label(p))
 }
 

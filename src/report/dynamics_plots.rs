@@ -7,8 +7,9 @@
 use super::curves::{bounds, padded, Run};
 use super::markdown::num;
 use super::plot::{
-    font, key_below, key_height, render, titled, Area, DrawResult, Swatch, BEST, CRANK, GREY, INK,
-    PATH_COLOURS, ROLE_COLOURS, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
+    fine_mesh, font, key_below, key_height_px, mark_plot_area, px, render, titled, upx, Area,
+    DrawResult, Swatch, BEST, CRANK, FINE, GREY, INK, PATH_COLOURS, ROLE_COLOURS, WIDTH,
+    X_LABEL_AREA, Y_LABEL_AREA,
 };
 use super::ReportError;
 use crate::dynamics::spring_wing::SpringCycle;
@@ -154,7 +155,7 @@ fn zero_aligned(left: (f64, f64), right: (f64, f64), pad: f64) -> ((f64, f64), (
 
 /// The upper and lower bands of `area`: the top `height` px and the rest.
 fn split_at<'a>(area: &Area<'a>, height: u32) -> (Area<'a>, Area<'a>) {
-    area.split_vertically(height.min(area.dim_in_pixel().1) as i32)
+    area.split_vertically(upx(height).min(area.dim_in_pixel().1) as i32)
 }
 
 /// θ, φ, torque and lift of a spring wing's steady cycle over one period: two panels stacked,
@@ -213,7 +214,7 @@ pub fn cycle(file: &str, title: &str, cycle: &SpringCycle) -> Result<String, Rep
             .copied(),
     );
     let (torque_range, lift_range) = zero_aligned(torques, reach(cycle.lift.iter().copied()), 0.06);
-    let (upper_key_h, lower_key_h) = (key_height(&upper_key), key_height(&lower_key));
+    let (upper_key_h, lower_key_h) = (key_height_px(&upper_key), key_height_px(&lower_key));
     let height = HEADER + UPPER + upper_key_h + LOWER + lower_key_h + 10;
     let subtitle = format!(
         "steady cycle at {} Hz (period {} s; natural frequency {} Hz), the stroke lagging the \
@@ -232,29 +233,29 @@ pub fn cycle(file: &str, title: &str, cycle: &SpringCycle) -> Result<String, Rep
         // The upper panel keeps an empty margin as wide as the lower's right axis, so that
         // the two share one time axis.
         let mut chart = ChartBuilder::on(&upper)
-            .x_label_area_size(X_LABEL_AREA - 15)
+            .x_label_area_size(X_LABEL_AREA - upx(15))
             .y_label_area_size(Y_LABEL_AREA)
             .margin_right(Y_LABEL_AREA)
             .build_cartesian_2d(0.0..1.0, angles.0..angles.1)?;
         let span = angles.1 - angles.0;
-        chart
-            .configure_mesh()
+        fine_mesh(&mut chart.configure_mesh())
             .x_label_formatter(&|v| tick(*v, 1.0))
             .y_label_formatter(&|v| tick(*v, span))
             .y_desc("angle (deg)")
             .label_style(font(13.0))
             .axis_desc_style(font(14.0))
-            .light_line_style(RGBColor(242, 242, 242))
-            .bold_line_style(RGBColor(225, 225, 225))
+            .light_line_style(RGBColor(242, 242, 242).stroke_width(upx(1)))
+            .bold_line_style(RGBColor(225, 225, 225).stroke_width(upx(1)))
             .draw()?;
+        mark_plot_area(&chart)?;
         zero_line(&mut chart, angles)?;
         for (runs, colour) in [(&pitch, PITCH), (&stroke, STROKE)] {
             chart.draw_series(
                 runs.iter()
-                    .map(|r| PathElement::new(r.clone(), colour.stroke_width(2))),
+                    .map(|r| PathElement::new(r.clone(), colour.stroke_width(upx(2)))),
             )?;
         }
-        key_below(&upper_band, &upper_key, &[])?;
+        key_below(&upper_band, &upper_key)?;
 
         let mut chart = ChartBuilder::on(&lower)
             .x_label_area_size(X_LABEL_AREA)
@@ -264,36 +265,38 @@ pub fn cycle(file: &str, title: &str, cycle: &SpringCycle) -> Result<String, Rep
             .set_secondary_coord(0.0..1.0, lift_range.0..lift_range.1);
         let (torque_span, lift_span) =
             (torque_range.1 - torque_range.0, lift_range.1 - lift_range.0);
-        chart
-            .configure_mesh()
+        fine_mesh(&mut chart.configure_mesh())
             .x_label_formatter(&|v| tick(*v, 1.0))
             .y_label_formatter(&|v| tick(*v, torque_span))
             .x_desc("time (fraction of the period)")
             .y_desc("torque (N m)")
             .label_style(font(13.0))
             .axis_desc_style(font(14.0))
-            .light_line_style(RGBColor(242, 242, 242))
-            .bold_line_style(RGBColor(225, 225, 225))
+            .light_line_style(RGBColor(242, 242, 242).stroke_width(upx(1)))
+            .bold_line_style(RGBColor(225, 225, 225).stroke_width(upx(1)))
             .draw()?;
         chart
             .configure_secondary_axes()
+            .set_all_tick_mark_size(px(5))
+            .axis_style(BLACK.stroke_width(upx(1)))
             .y_label_formatter(&|v| tick(*v, lift_span))
             .y_desc("lift (N)")
             .label_style(font(13.0))
             .axis_desc_style(font(14.0))
             .draw()?;
+        mark_plot_area(&chart)?;
         zero_line(&mut chart, torque_range)?;
         for (runs, colour) in [(&spring, SPRING), (&drag, DRAG), (&motor, MOTOR)] {
             chart.draw_series(
                 runs.iter()
-                    .map(|r| PathElement::new(r.clone(), colour.stroke_width(2))),
+                    .map(|r| PathElement::new(r.clone(), colour.stroke_width(upx(2)))),
             )?;
         }
         chart.draw_secondary_series(
             lift.iter()
-                .map(|r| PathElement::new(r.clone(), LIFT.stroke_width(2))),
+                .map(|r| PathElement::new(r.clone(), LIFT.stroke_width(upx(2)))),
         )?;
-        key_below(&lower_band, &lower_key, &[])
+        key_below(&lower_band, &lower_key)
     })
 }
 
@@ -308,7 +311,7 @@ where
     if y.0 < 0.0 && y.1 > 0.0 {
         chart.draw_series([PathElement::new(
             vec![(0.0, 0.0), (1.0, 0.0)],
-            GREY.stroke_width(1),
+            GREY.stroke_width(upx(1)),
         )])?;
     }
     Ok(())
@@ -359,7 +362,7 @@ pub fn phase_portrait(file: &str, title: &str, cycle: &SpringCycle) -> Result<St
             Swatch::Mark(START),
         ),
     ];
-    let key_h = key_height(&key);
+    let key_h = key_height_px(&key);
     let subtitle = format!(
         "steady cycle at {} Hz, travelled clockwise",
         num(1.0 / period, 3)
@@ -375,32 +378,32 @@ pub fn phase_portrait(file: &str, title: &str, cycle: &SpringCycle) -> Result<St
                 .y_label_area_size(Y_LABEL_AREA)
                 .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
             let (x_span, y_span) = (x.1 - x.0, y.1 - y.0);
-            chart
-                .configure_mesh()
+            fine_mesh(&mut chart.configure_mesh())
                 .x_label_formatter(&|v| tick(*v, x_span))
                 .y_label_formatter(&|v| tick(*v, y_span))
                 .x_desc("stroke θ (deg)")
                 .y_desc("stroke rate dθ/dt (deg/s)")
                 .label_style(font(13.0))
                 .axis_desc_style(font(14.0))
-                .light_line_style(RGBColor(242, 242, 242))
-                .bold_line_style(RGBColor(225, 225, 225))
+                .light_line_style(RGBColor(242, 242, 242).stroke_width(upx(1)))
+                .bold_line_style(RGBColor(225, 225, 225).stroke_width(upx(1)))
                 .draw()?;
+            mark_plot_area(&chart)?;
             if y.0 < 0.0 && y.1 > 0.0 {
                 chart.draw_series([PathElement::new(
                     vec![(x.0, 0.0), (x.1, 0.0)],
-                    GREY.stroke_width(1),
+                    GREY.stroke_width(upx(1)),
                 )])?;
             }
             if x.0 < 0.0 && x.1 > 0.0 {
                 chart.draw_series([PathElement::new(
                     vec![(0.0, y.0), (0.0, y.1)],
-                    GREY.stroke_width(1),
+                    GREY.stroke_width(upx(1)),
                 )])?;
             }
             chart.draw_series(
                 runs.iter()
-                    .map(|r| PathElement::new(r.clone(), PORTRAIT.stroke_width(2))),
+                    .map(|r| PathElement::new(r.clone(), PORTRAIT.stroke_width(upx(2)))),
             )?;
             // Data units per pixel, to shape the arrowheads in pixels (y down) but draw them in
             // data coordinates.
@@ -413,10 +416,10 @@ pub fn phase_portrait(file: &str, title: &str, cycle: &SpringCycle) -> Result<St
             }
             if start.0.is_finite() && start.1.is_finite() {
                 chart.draw_series([EmptyElement::at(start)
-                    + Rectangle::new([(-6, -6), (6, 6)], WHITE.filled())
-                    + Rectangle::new([(-4, -4), (4, 4)], START.filled())])?;
+                    + Rectangle::new([(px(-6), px(-6)), (px(6), px(6))], WHITE.filled())
+                    + Rectangle::new([(px(-4), px(-4)), (px(4), px(4))], START.filled())])?;
             }
-            key_below(&band, &key, &[])
+            key_below(&band, &key)
         },
     )
 }
@@ -433,7 +436,8 @@ fn arrowhead(at: (f64, f64), velocity: (f64, f64), per_px: (f64, f64)) -> Option
     let (ux, uy) = (dx / length, dy / length);
     let (nx, ny) = (-uy, ux);
     let to_data = |px: f64, py: f64| (at.0 + px * per_px.0, at.1 - py * per_px.1);
-    let (ahead, behind, half) = (7.0, 7.0, 5.5);
+    let fine = f64::from(FINE);
+    let (ahead, behind, half) = (7.0 * fine, 7.0 * fine, 5.5 * fine);
     Some(vec![
         to_data(ux * ahead, uy * ahead),
         to_data(-ux * behind + nx * half, -uy * behind + ny * half),

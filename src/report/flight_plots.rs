@@ -11,9 +11,10 @@ use super::curves::{bounds, padded, Run};
 use super::dynamics_plots::tick;
 use super::markdown::{num, plain};
 use super::plot::{
-    animate_element, equal_height, equal_scale, font, hex, key_below, key_height, key_times,
-    progress_bar, render, svg_head, text_width, titled, Area, Chart, DrawResult, Swatch, BEST,
-    CRANK, GREY, INK, LIGHT_GREY, PATH_COLOURS, ROLE_COLOURS, WIDTH, X_LABEL_AREA,
+    animate_element, equal_height, equal_scale, font, fpx, group, hex, key_below, key_height,
+    key_times, page, progress_bar, px, render, svg_head, text_width, titled, upx, Area, Chart,
+    DrawResult, Swatch, BEST, CRANK, FINE, GREY, INK, LIGHT_GREY, PATH_COLOURS, ROLE_COLOURS,
+    WIDTH, X_LABEL_AREA,
 };
 use super::unfolding_plots::{
     linear_chart, plot_error, scale_bar_length, square_mark, write_reading, write_scale_bar,
@@ -56,9 +57,9 @@ const HEADER: u32 = 62;
 /// Height of the safe-zone chart's plot, px.
 const CHART_HEIGHT: u32 = 540;
 /// Gap between the safe-zone chart and its legend, and the legend's inner margin, px.
-const LEGEND_GAP: i32 = 16;
+const LEGEND_GAP: i32 = px(16);
 /// Height of one line of the safe-zone legend, px.
-const LEGEND_LINE: i32 = 18;
+const LEGEND_LINE: i32 = px(18);
 /// Heights of the time history's panels (airspeed, angles, altitude with the time axis), px.
 const SPEED_PANEL: u32 = 210;
 const ANGLE_PANEL: u32 = 240;
@@ -165,29 +166,31 @@ where
 {
     let here = || EmptyElement::at(at.clone());
     match marker {
-        Marker::Disc(c) => area.draw(&(here() + Circle::new((0, 0), r, c.filled())))?,
+        Marker::Disc(c) => area.draw(&(here() + Circle::new((0, 0), r as u32, c.filled())))?,
         Marker::Circle(c) => area.draw(
             &(here()
-                + Circle::new((0, 0), r, WHITE.filled())
-                + Circle::new((0, 0), r - 1, c.stroke_width(2))),
+                + Circle::new((0, 0), r as u32, WHITE.filled())
+                + Circle::new((0, 0), (r - px(1)) as u32, c.stroke_width(upx(2)))),
         )?,
         Marker::Cross(c) => area.draw(
             &(here()
-                + PathElement::new(vec![(-r, -r), (r, r)], c.stroke_width(3))
-                + PathElement::new(vec![(-r, r), (r, -r)], c.stroke_width(3))),
+                + PathElement::new(vec![(-r, -r), (r, r)], c.stroke_width(upx(3)))
+                + PathElement::new(vec![(-r, r), (r, -r)], c.stroke_width(upx(3)))),
         )?,
         Marker::Diamond(c) => {
-            let d = r + 3;
+            let d = r + px(3);
             let corners = vec![(0, -d), (d, 0), (0, d), (-d, 0)];
             let mut edge = corners.clone();
             edge.push((0, -d));
             area.draw(
                 &(here()
                     + Polygon::new(corners, c.filled())
-                    + PathElement::new(edge, INK.stroke_width(1))),
+                    + PathElement::new(edge, INK.stroke_width(upx(1)))),
             )?
         }
-        Marker::Ring(c) => area.draw(&(here() + Circle::new((0, 0), r, c.stroke_width(2))))?,
+        Marker::Ring(c) => {
+            area.draw(&(here() + Circle::new((0, 0), r as u32, c.stroke_width(upx(2)))))?
+        }
     }
     Ok(())
 }
@@ -305,7 +308,7 @@ pub fn safe_zone_chart(
         .map(|t| text_width(t, 13.0))
         .max()
         .unwrap_or(0)
-        + 50
+        + px(50)
         + 2 * LEGEND_GAP;
 
     let safe = cells.iter().filter(|c| c.outcome.is_safe()).count();
@@ -333,7 +336,7 @@ pub fn safe_zone_chart(
         let (pw, ph) = plotting.dim_in_pixel();
         let cell_px =
             (f64::from(pw) * x_step / (x.1 - x.0)).min(f64::from(ph) * y_step / (y.1 - y.0));
-        let r = (0.3 * cell_px).clamp(3.0, 9.0) as i32;
+        let r = fpx((0.3 * cell_px / f64::from(FINE)).clamp(3.0, 9.0));
         for c in cells {
             let at = (c.tail_elevation_deg, c.frequency_hz);
             if at.0.is_finite() && at.1.is_finite() {
@@ -345,7 +348,7 @@ pub fn safe_zone_chart(
                 plotting,
                 (c.tail_elevation_deg, c.frequency_hz),
                 Marker::Ring(INK),
-                r + 5,
+                r + px(5),
             )?;
         }
         if let Some(t) = trim {
@@ -353,10 +356,11 @@ pub fn safe_zone_chart(
                 plotting,
                 (t.tail_elevation_deg, t.frequency_hz),
                 Marker::Diamond(TRIM),
-                r.min(6),
+                r.min(px(6)),
             )?;
         }
-        draw_legend(&side.margin(0, 0, LEGEND_GAP, 0), &legend)
+        let side = side.margin(0, 0, LEGEND_GAP, 0);
+        group(&side, "legend", || draw_legend(&side, &legend))
     })
 }
 
@@ -364,23 +368,32 @@ pub fn safe_zone_chart(
 fn draw_legend(area: &Area, entries: &[LegendEntry]) -> DrawResult {
     let (w, _) = area.dim_in_pixel();
     let lines: i32 = entries.iter().map(|e| 1 + i32::from(e.2.is_some())).sum();
-    let height = lines * LEGEND_LINE + (entries.len() as i32 - 1) * 8 + 2 * 10;
-    area.draw(&Rectangle::new(
-        [(0, 0), (w as i32 - 1, height)],
-        LIGHT_GREY.stroke_width(1),
+    let height = lines * LEGEND_LINE + (entries.len() as i32 - 1) * px(8) + 2 * px(10);
+    let right = w as i32 - px(1);
+    area.draw(&PathElement::new(
+        vec![(0, 0), (right, 0), (right, height), (0, height), (0, 0)],
+        LIGHT_GREY.stroke_width(upx(1)),
     ))?;
-    let mut y = 10;
+    let mut y = px(10);
     for (marker, text, second) in entries {
-        let at = (22, y + 7);
-        let r = if let Marker::Ring(_) = marker { 9 } else { 6 };
+        let at = (px(22), y + px(7));
+        let r = if let Marker::Ring(_) = marker {
+            px(9)
+        } else {
+            px(6)
+        };
         draw_marker(area, at, *marker, r)?;
-        area.draw(&Text::new(text.clone(), (42, y), font(13.0)))?;
+        area.draw(&Text::new(text.clone(), (px(42), y), font(13.0)))?;
         y += LEGEND_LINE;
         if let Some(second) = second {
-            area.draw(&Text::new(second.clone(), (42, y), font(13.0).color(&GREY)))?;
+            area.draw(&Text::new(
+                second.clone(),
+                (px(42), y),
+                font(13.0).color(&GREY),
+            ))?;
             y += LEGEND_LINE;
         }
-        y += 8;
+        y += px(8);
     }
     Ok(())
 }
@@ -468,7 +481,7 @@ pub fn trajectory(file: &str, title: &str, case: &FlightCase) -> Result<String, 
     let ground_at = key.len();
     key.push(("ground".to_string(), Swatch::Line(GROUND, 2)));
     let key_h = key_height(&key);
-    let overhead = f64::from(HEADER + X_LABEL_AREA + key_h + 10);
+    let overhead = f64::from(HEADER + page(X_LABEL_AREA + key_h) + 10);
     let height = equal_height(x, y, overhead);
     let subtitle = format!("{}; equal scale", case_words(case));
     render(file, (WIDTH, height), |root| {
@@ -487,29 +500,31 @@ pub fn trajectory(file: &str, title: &str, case: &FlightCase) -> Result<String, 
         if ground_shown {
             chart.draw_series([PathElement::new(
                 vec![(x.0, 0.0), (x.1, 0.0)],
-                GROUND.stroke_width(2),
+                GROUND.stroke_width(upx(2)),
             )])?;
         }
-        chart.draw_series([PathElement::new(path.clone(), PATH.stroke_width(2))])?;
+        chart.draw_series([PathElement::new(path.clone(), PATH.stroke_width(upx(2)))])?;
         let half = 0.5 * FUSELAGE_FRACTION * (x.1 - x.0);
         for &i in &bodies {
             let s = samples[i];
             let (sin, cos) = body_angle(s).sin_cos();
             let nose = (s.distance + half * cos, s.altitude + half * sin);
             let tail = (s.distance - half * cos, s.altitude - half * sin);
-            chart.draw_series([PathElement::new(vec![tail, nose], INK.stroke_width(3))])?;
-            chart.draw_series([EmptyElement::at(nose) + Circle::new((0, 0), 3, INK.filled())])?;
+            chart.draw_series([PathElement::new(vec![tail, nose], INK.stroke_width(upx(3)))])?;
+            chart.draw_series([
+                EmptyElement::at(nose) + Circle::new((0, 0), upx(3), INK.filled())
+            ])?;
         }
-        square_mark(&mut chart, path[0], START, 4)?;
+        square_mark(&mut chart, path[0], START, px(4))?;
         if let Some(at) = contact_at {
-            square_mark(&mut chart, at, CONTACT, 4)?;
+            square_mark(&mut chart, at, CONTACT, px(4))?;
         }
         let shown = if ground_shown {
             &key[..]
         } else {
             &key[..ground_at]
         };
-        key_below(&band, shown, &[])
+        key_below(&band, shown)
     })
 }
 
@@ -547,7 +562,7 @@ fn against_time(
 fn lines(chart: &mut Chart<RangedCoordf64>, runs: &[Run], colour: RGBColor) -> DrawResult {
     chart.draw_series(
         runs.iter()
-            .map(|r| PathElement::new(r.clone(), colour.stroke_width(2))),
+            .map(|r| PathElement::new(r.clone(), colour.stroke_width(upx(2)))),
     )?;
     Ok(())
 }
@@ -556,9 +571,9 @@ fn lines(chart: &mut Chart<RangedCoordf64>, runs: &[Run], colour: RGBColor) -> D
 fn at_time(chart: &mut Chart<RangedCoordf64>, t: f64, y: (f64, f64)) -> DrawResult {
     chart.draw_series([DashedPathElement::new(
         vec![(t, y.0), (t, y.1)],
-        5,
-        3,
-        CONTACT.stroke_width(1),
+        px(5),
+        px(3),
+        CONTACT.stroke_width(upx(1)),
     )])?;
     Ok(())
 }
@@ -615,14 +630,14 @@ pub fn time_history(file: &str, title: &str, case: &FlightCase) -> Result<String
         ));
     }
     let key_h = key_height(&key);
-    let height = HEADER + SPEED_PANEL + ANGLE_PANEL + key_h + ALTITUDE_PANEL + 10;
+    let height = HEADER + SPEED_PANEL + ANGLE_PANEL + page(key_h) + ALTITUDE_PANEL + 10;
     let subtitle = case_words(case);
     render(file, (WIDTH, height), |root| {
         let area = titled(root, title, &subtitle)?;
-        let (upper, rest) = area.split_vertically(SPEED_PANEL as i32);
-        let (middle, rest) = rest.split_vertically(ANGLE_PANEL as i32);
+        let (upper, rest) = area.split_vertically(upx(SPEED_PANEL) as i32);
+        let (middle, rest) = rest.split_vertically(upx(ANGLE_PANEL) as i32);
         let (band, lower) = rest.split_vertically(key_h as i32);
-        let upper_axis = X_LABEL_AREA - 15;
+        let upper_axis = X_LABEL_AREA - upx(15);
 
         let mut chart = linear_chart(
             &upper,
@@ -640,7 +655,7 @@ pub fn time_history(file: &str, title: &str, case: &FlightCase) -> Result<String
         if angle_y.0 < 0.0 && angle_y.1 > 0.0 {
             chart.draw_series([PathElement::new(
                 vec![(x.0, 0.0), (x.1, 0.0)],
-                GREY.stroke_width(1),
+                GREY.stroke_width(upx(1)),
             )])?;
         }
         lines(&mut chart, &alpha, ALPHA)?;
@@ -648,7 +663,7 @@ pub fn time_history(file: &str, title: &str, case: &FlightCase) -> Result<String
         if let Some(t) = contact {
             at_time(&mut chart, t, angle_y)?;
         }
-        key_below(&band, &key, &[])?;
+        key_below(&band, &key)?;
 
         let mut chart = linear_chart(
             &lower,
@@ -660,7 +675,7 @@ pub fn time_history(file: &str, title: &str, case: &FlightCase) -> Result<String
         if altitude_y.0 <= 0.0 && altitude_y.1 >= 0.0 {
             chart.draw_series([PathElement::new(
                 vec![(x.0, 0.0), (x.1, 0.0)],
-                GROUND.stroke_width(2),
+                GROUND.stroke_width(upx(2)),
             )])?;
         }
         lines(&mut chart, &altitude, INK)?;

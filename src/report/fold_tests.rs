@@ -164,11 +164,16 @@ fn check_animation(svg: &str, mechanism: &Mechanism, steps: usize, k: usize) {
         .iter()
         .filter(|l| !l.points.iter().all(fixed))
         .collect();
+    // The main view animates each moving link once (an enlarged drive below repeats some,
+    // under ids of its own).
     assert_eq!(
-        svg.matches("<animate attributeName=\"points\"").count(),
+        svg.lines()
+            .filter(|l| l.contains(" id=\"link-") && l.contains("class=\"link\""))
+            .count(),
         moving.len(),
         "one animated element per moving link"
     );
+    assert!(svg.matches("<animate attributeName=\"points\"").count() >= moving.len());
     let position = solved(mechanism, steps, k);
     for link in &moving {
         let id = format!("link-{}", link.name);
@@ -362,6 +367,7 @@ fn animation_skips_unassembled_frames() {
         times: &times,
         links: &links,
         traces: &[],
+        key: &[],
         period_s: 0.5,
     });
     assert_clean(&svg, "animation.svg");
@@ -388,6 +394,7 @@ fn animation_skips_unassembled_frames() {
         times: &times,
         links: &links,
         traces: &[],
+        key: &[],
         period_s: f64::NAN,
     });
     assert!(svg.trim_end().ends_with("</svg>") && !svg.contains("<animate"));
@@ -477,8 +484,8 @@ fn flap_angle_shades_both_strokes() {
     assert!(labels.iter().any(|l| l == "crank angle (deg)"));
     assert!(labels.iter().any(|l| l.starts_with("flap up ")));
     assert!(
-        labels.iter().any(|l| l.starts_with("min ")),
-        "the fold's least"
+        labels.iter().any(|l| l.starts_with("fold angle min ")),
+        "the fold's least, named by its curve"
     );
     // One cycle: 0.2 s at 5 Hz.
     assert!(

@@ -3,8 +3,9 @@
 
 use super::curves::{bounds, padded};
 use super::plot::{
-    clip, font, key_layout, render, text_width, titled, Area, DrawResult, Plot, GREY, INK, KEY_ROW,
-    MARGIN, TEXT_HEIGHT, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
+    clip, fine_mesh, font, group, key_layout, mark_plot_area, page, px, render, text_width, titled,
+    upx, Area, DrawResult, Plot, FULL_WIDTH, GREY, INK, KEY_ROW, MARGIN, TEXT_HEIGHT, WIDTH,
+    X_LABEL_AREA, Y_LABEL_AREA,
 };
 use super::ReportError;
 use plotters::element::DashedPathElement;
@@ -43,13 +44,13 @@ pub struct HeatMap<'a> {
 /// Height of the figure without its key, px.
 const HEIGHT: u32 = 600;
 /// Space between the plot and the colour bar, px.
-const BAR_GAP: i32 = 24;
+const BAR_GAP: i32 = px(24);
 /// Width of the colour bar, px.
-const BAR: i32 = 18;
+const BAR: i32 = px(18);
 /// Fill of a cell without a value, under its hatching.
 const NO_VALUE: RGBColor = RGBColor(212, 212, 212);
 /// Spacing of the hatching, px.
-const HATCH: i32 = 6;
+const HATCH: i32 = px(6);
 /// Key text for cells without a value.
 const NOT_CONVERGED: &str = "not converged";
 
@@ -107,23 +108,23 @@ pub fn heatmap(file: &str, map: &HeatMap) -> Result<String, ReportError> {
         .map(|(_, t)| text_width(t, 13.0))
         .max()
         .unwrap_or(0);
-    let bar_width = (BAR_GAP + BAR + 8 + widest + 14 + TEXT_HEIGHT + 6) as u32;
+    let bar_width = (BAR_GAP + BAR + px(8) + widest + px(14) + TEXT_HEIGHT + px(6)) as u32;
     let key = key_entries(map);
     let key_height = if key.is_empty() {
         0
     } else {
-        key_layout(&key, WIDTH - 2 * MARGIN)
+        key_layout(&key, FULL_WIDTH - 2 * MARGIN)
             .last()
             .map_or(0, |e| e.1 + 1) as u32
             * KEY_ROW
-            + 14
+            + upx(14)
     };
     let xs = edges(map.x);
     let ys = edges(map.y);
     let x_range = (xs[0], xs[xs.len() - 1]);
     let y_range = (ys[0], ys[ys.len() - 1]);
-    render(file, (WIDTH, HEIGHT + key_height), |root| {
-        let area = titled(root, map.title, "")?.margin(10, 0, 0, 0);
+    render(file, (WIDTH, HEIGHT + page(key_height)), |root| {
+        let area = titled(root, map.title, "")?.margin(px(10), 0, 0, 0);
         let (w, h) = area.dim_in_pixel();
         let (area, band) = area.split_vertically(h.saturating_sub(key_height).max(1));
         let (main, bar_area) = area.split_horizontally(w.saturating_sub(bar_width).max(1));
@@ -133,8 +134,7 @@ pub fn heatmap(file: &str, map: &HeatMap) -> Result<String, ReportError> {
             .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)?;
         let x_span = x_range.1 - x_range.0;
         let y_span = y_range.1 - y_range.0;
-        chart
-            .configure_mesh()
+        fine_mesh(&mut chart.configure_mesh())
             .disable_mesh()
             .x_label_formatter(&|v| trimmed(*v, x_span))
             .y_label_formatter(&|v| trimmed(*v, y_span))
@@ -143,6 +143,7 @@ pub fn heatmap(file: &str, map: &HeatMap) -> Result<String, ReportError> {
             .label_style(font(13.0))
             .axis_desc_style(font(14.0))
             .draw()?;
+        mark_plot_area(&chart)?;
         let plot = chart.plotting_area();
         draw_cells(root, plot, map, &xs, &ys, range)?;
         let window = (x_range, y_range);
@@ -333,7 +334,7 @@ fn hatch(area: &Area, (x0, y0, x1, y1): (i32, i32, i32, i32)) -> DrawResult {
         if from < to {
             area.draw(&PathElement::new(
                 vec![(from, c - from), (to, c - to)],
-                GREY.stroke_width(1),
+                GREY.stroke_width(upx(1)),
             ))?;
         }
         c += HATCH;
@@ -346,13 +347,13 @@ fn hatch(area: &Area, (x0, y0, x1, y1): (i32, i32, i32, i32)) -> DrawResult {
 fn draw_frame(root: &Area, (a, b): ((i32, i32), (i32, i32))) -> DrawResult {
     root.draw(&PathElement::new(
         vec![
-            (a.0 - 1, a.1 + 1),
-            (b.0 + 1, a.1 + 1),
-            (b.0 + 1, b.1 - 1),
-            (a.0 - 1, b.1 - 1),
-            (a.0 - 1, a.1 + 1),
+            (a.0 - px(1), a.1 + px(1)),
+            (b.0 + px(1), a.1 + px(1)),
+            (b.0 + px(1), b.1 - px(1)),
+            (a.0 - px(1), b.1 - px(1)),
+            (a.0 - px(1), a.1 + px(1)),
         ],
-        BLACK.stroke_width(2),
+        BLACK.stroke_width(upx(2)),
     ))?;
     Ok(())
 }
@@ -380,8 +381,13 @@ fn draw_lines(
 ) -> DrawResult {
     for line in lines {
         if let Some(ends) = line_ends(line, window) {
-            plot.draw(&PathElement::new(ends.to_vec(), INK.stroke_width(2)))?;
-            plot.draw(&DashedPathElement::new(ends, 7, 7, WHITE.stroke_width(2)))?;
+            plot.draw(&PathElement::new(ends.to_vec(), INK.stroke_width(upx(2))))?;
+            plot.draw(&DashedPathElement::new(
+                ends,
+                px(7),
+                px(7),
+                WHITE.stroke_width(upx(2)),
+            ))?;
         }
     }
     Ok(())
@@ -394,7 +400,7 @@ fn draw_ridge(plot: &Plot, points: &[(f64, f64)], window: ((f64, f64), (f64, f64
     for run in runs.filter(|r| r.len() > 1) {
         for piece in clip(run, window.0, window.1) {
             if piece.len() > 1 {
-                plot.draw(&PathElement::new(piece, INK.stroke_width(1)))?;
+                plot.draw(&PathElement::new(piece, INK.stroke_width(upx(1))))?;
             }
         }
     }
@@ -402,8 +408,8 @@ fn draw_ridge(plot: &Plot, points: &[(f64, f64)], window: ((f64, f64), (f64, f64
         p.0 >= window.0 .0 && p.0 <= window.0 .1 && p.1 >= window.1 .0 && p.1 <= window.1 .1
     };
     for p in points.iter().filter(inside) {
-        plot.draw(&(EmptyElement::at(*p) + Circle::new((0, 0), 5, WHITE.filled())))?;
-        plot.draw(&(EmptyElement::at(*p) + Circle::new((0, 0), 3, INK.filled())))?;
+        plot.draw(&(EmptyElement::at(*p) + Circle::new((0, 0), upx(5), WHITE.filled())))?;
+        plot.draw(&(EmptyElement::at(*p) + Circle::new((0, 0), upx(3), INK.filled())))?;
     }
     Ok(())
 }
@@ -433,15 +439,15 @@ fn label_lines(
         let (w, t) = (text_width(text, 13.0), TEXT_HEIGHT);
         // Top-left corners of the text.
         let candidates: Vec<(i32, i32)> = if line.2 {
-            let (right, left) = (a.0 + 6, a.0 - 6 - w);
-            let (top, bottom) = (rows.start + 8, rows.end - 8 - t);
+            let (right, left) = (a.0 + px(6), a.0 - px(6) - w);
+            let (top, bottom) = (rows.start + px(8), rows.end - px(8) - t);
             vec![(right, top), (left, top), (right, bottom), (left, bottom)]
         } else {
-            let (left, right) = (cols.start + 8, cols.end - 8 - w);
-            let (above, below) = (a.1 - 6 - t, a.1 + 6);
+            let (left, right) = (cols.start + px(8), cols.end - px(8) - w);
+            let (above, below) = (a.1 - px(6) - t, a.1 + px(6));
             vec![(left, above), (right, above), (left, below), (right, below)]
         };
-        let boxed = |(x, y): (i32, i32)| [x - 3, y - 2, x + w + 3, y + t + 2];
+        let boxed = |(x, y): (i32, i32)| [x - px(3), y - px(2), x + w + px(3), y + t + px(2)];
         let overlaps =
             |b: &[i32; 4], c: &[i32; 4]| b[0] < c[2] && c[0] < b[2] && b[1] < c[3] && c[1] < b[3];
         let cost = |at: (i32, i32)| {
@@ -451,7 +457,7 @@ fn label_lines(
             }
             let dots = ridge
                 .iter()
-                .filter(|p| overlaps(&b, &[p.0 - 5, p.1 - 5, p.0 + 5, p.1 + 5]))
+                .filter(|p| overlaps(&b, &[p.0 - px(5), p.1 - px(5), p.0 + px(5), p.1 + px(5)]))
                 .count();
             let labels = placed.iter().filter(|c| overlaps(&b, c)).count();
             let crossed = ends
@@ -463,10 +469,10 @@ fn label_lines(
                     overlaps(
                         &b,
                         &[
-                            p.0.min(q.0) - 1,
-                            p.1.min(q.1) - 1,
-                            p.0.max(q.0) + 1,
-                            p.1.max(q.1) + 1,
+                            p.0.min(q.0) - px(1),
+                            p.1.min(q.1) - px(1),
+                            p.0.max(q.0) + px(1),
+                            p.1.max(q.1) + px(1),
                         ],
                     )
                 })
@@ -510,7 +516,7 @@ fn draw_bar(
         |v: f64| bottom - ((v - range.0) / (range.1 - range.0) * f64::from(height)).round() as i32;
     let mut y = bottom;
     while y > top {
-        let next = (y - 2).max(top);
+        let next = (y - px(2)).max(top);
         let mid = 0.5 * f64::from(bottom - y + bottom - next) / f64::from(height);
         let v = range.0 + mid * (range.1 - range.0);
         root.draw(&Polygon::new(
@@ -527,21 +533,21 @@ fn draw_bar(
             (left, bottom),
             (left, top),
         ],
-        INK.stroke_width(1),
+        INK.stroke_width(upx(1)),
     ))?;
     for (v, text) in ticks {
         let y = at(*v);
         root.draw(&PathElement::new(
-            vec![(right, y), (right + 5, y)],
-            INK.stroke_width(1),
+            vec![(right, y), (right + px(5), y)],
+            INK.stroke_width(upx(1)),
         ))?;
         root.draw(&Text::new(
             text.clone(),
-            (right + 8, y),
+            (right + px(8), y),
             font(13.0).pos(Pos::new(HPos::Left, VPos::Center)),
         ))?;
     }
-    let x = right + 8 + widest + 14 + TEXT_HEIGHT / 2;
+    let x = right + px(8) + widest + px(14) + TEXT_HEIGHT / 2;
     root.draw(&Text::new(
         label.to_string(),
         (x, (top + bottom) / 2),
@@ -573,28 +579,38 @@ fn key_entries(map: &HeatMap) -> Vec<(String, Swatch)> {
 
 /// The key in `area`, a band below the plot: each entry its swatch and text.
 fn draw_key(area: &Area, entries: &[(String, Swatch)]) -> DrawResult {
+    group(area, "legend", || draw_key_entries(area, entries))
+}
+
+/// The entries of the key in `area`.
+fn draw_key_entries(area: &Area, entries: &[(String, Swatch)]) -> DrawResult {
     let (w, _) = area.dim_in_pixel();
     for ((text, swatch), (x, row)) in entries.iter().zip(key_layout(entries, w)) {
-        let y = 8 + (row as u32 * KEY_ROW) as i32;
-        let at = (x + 4, y + 7);
+        let y = px(8) + (row as u32 * KEY_ROW) as i32;
+        let at = (x + px(4), y + px(7));
         match swatch {
             Swatch::Ridge => {
                 area.draw(&PathElement::new(
-                    vec![at, (at.0 + 24, at.1)],
-                    INK.stroke_width(1),
+                    vec![at, (at.0 + px(24), at.1)],
+                    INK.stroke_width(upx(1)),
                 ))?;
-                for dx in [5, 19] {
-                    area.draw(&Circle::new((at.0 + dx, at.1), 5, WHITE.filled()))?;
-                    area.draw(&Circle::new((at.0 + dx, at.1), 3, INK.filled()))?;
+                for dx in [px(5), px(19)] {
+                    area.draw(&Circle::new((at.0 + dx, at.1), upx(5), WHITE.filled()))?;
+                    area.draw(&Circle::new((at.0 + dx, at.1), upx(3), INK.filled()))?;
                 }
             }
             Swatch::Line => {
-                let ends = vec![at, (at.0 + 24, at.1)];
-                area.draw(&PathElement::new(ends.clone(), INK.stroke_width(2)))?;
-                area.draw(&DashedPathElement::new(ends, 5, 5, WHITE.stroke_width(2)))?;
+                let ends = vec![at, (at.0 + px(24), at.1)];
+                area.draw(&PathElement::new(ends.clone(), INK.stroke_width(upx(2))))?;
+                area.draw(&DashedPathElement::new(
+                    ends,
+                    px(5),
+                    px(5),
+                    WHITE.stroke_width(upx(2)),
+                ))?;
             }
             Swatch::Hatched => {
-                let cell = (at.0, at.1 - 6, at.0 + 24, at.1 + 6);
+                let cell = (at.0, at.1 - px(6), at.0 + px(24), at.1 + px(6));
                 area.draw(&Rectangle::new(
                     [(cell.0, cell.1), (cell.2, cell.3)],
                     NO_VALUE.filled(),
@@ -602,7 +618,7 @@ fn draw_key(area: &Area, entries: &[(String, Swatch)]) -> DrawResult {
                 hatch(area, cell)?;
             }
         }
-        area.draw(&Text::new(text.clone(), (x + 34, y), font(13.0)))?;
+        area.draw(&Text::new(text.clone(), (x + px(34), y), font(13.0)))?;
     }
     Ok(())
 }
@@ -640,9 +656,10 @@ mod tests {
         let svg = heatmap("map.svg", &map(&x, &y, &values)).unwrap();
         assert!(svg.contains("stroke amplitude over the grid"));
         assert!(svg.contains("stroke amplitude (deg)"));
-        // Besides the cells, only the background is a rectangle (the colour bar is drawn
-        // as polygons and there is no key).
-        assert_eq!(svg.matches("<rect").count(), 1 + x.len() * y.len());
+        // Besides the cells, only the background and the plot area's mark are rectangles
+        // (the colour bar is drawn as polygons and there is no key).
+        assert_eq!(svg.matches("<rect class=\"plot-area\"").count(), 1);
+        assert_eq!(svg.matches("<rect").count(), 2 + x.len() * y.len());
     }
 
     #[test]

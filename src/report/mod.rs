@@ -424,6 +424,11 @@ fn animation_file(study: &Study, e: &Evaluation) -> File {
             }
         })
         .collect();
+    let key: Vec<(String, String)> = roles
+        .key
+        .iter()
+        .map(|(r, c)| (r.clone(), hex(*c)))
+        .collect();
     let title = format!("{}: {}, one cycle", study.problem.name, design_name(study));
     let svg = animation::svg(&animation::Animation {
         title: &title,
@@ -432,6 +437,7 @@ fn animation_file(study: &Study, e: &Evaluation) -> File {
         times: &times,
         links: &links,
         traces: &traces,
+        key: &key,
         period_s: motion.period(),
     });
     ("animation.svg", svg)

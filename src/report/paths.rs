@@ -6,8 +6,9 @@
 use super::curves::{bounds, mm, padded};
 use super::drawing::path_colours;
 use super::plot::{
-    draw_key, equal_height, equal_scale, font, key_rows, mm_mesh, render, text_width, titled,
-    Swatch, CRANK, GREY, KEY_ROW, MARGIN, TEXT_HEIGHT, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
+    draw_key, equal_height, equal_scale, font, key_rows, mm_mesh, page, px, render, text_width,
+    titled, upx, Swatch, CRANK, FINE, FULL_WIDTH, GREY, KEY_ROW, MARGIN, TEXT_HEIGHT, WIDTH,
+    X_LABEL_AREA, Y_LABEL_AREA,
 };
 use super::ReportError;
 use crate::analysis::figure_eight::{Lobe, PathShape, PathSpan, Sense};
@@ -164,9 +165,12 @@ pub fn tip_path(file: &str, title: &str, e: &Evaluation) -> Result<Option<String
             ));
         }
     }
-    let key_height = key_rows(&key, WIDTH - 2 * MARGIN) as u32 * KEY_ROW + 12;
-    let height =
-        equal_height((x0, x1), (y0, y1), 90.0 + f64::from(MARGIN + X_LABEL_AREA)) + key_height;
+    let key_height = key_rows(&key, FULL_WIDTH - 2 * MARGIN) as u32 * KEY_ROW + upx(12);
+    let height = equal_height(
+        (x0, x1),
+        (y0, y1),
+        90.0 + f64::from(page(MARGIN + X_LABEL_AREA)),
+    ) + page(key_height);
     let first = &traced[0];
     let subtitle = format!(
         "arrows in the direction of travel; lobes shaded by sense (blue counter-clockwise, \
@@ -177,6 +181,7 @@ pub fn tip_path(file: &str, title: &str, e: &Evaluation) -> Result<Option<String
         let area = titled(root, title, &subtitle)?;
         let (_, h) = area.dim_in_pixel();
         let (area, band) = area.split_vertically(h.saturating_sub(key_height).max(1));
+        let (_, band) = band.split_vertically(px(4));
         draw_key(&band, &key)?;
         let ((x0, x1), (y0, y1), _) = equal_scale(area.dim_in_pixel(), (x0, x1), (y0, y1));
         let mut chart = ChartBuilder::on(&area)
@@ -199,25 +204,25 @@ pub fn tip_path(file: &str, title: &str, e: &Evaluation) -> Result<Option<String
         if let (Some((bx0, bx1)), Some((by0, by1))) = (fx, fy) {
             plot.draw(&DashedPathElement::new(
                 vec![(bx0, by0), (bx1, by0), (bx1, by1), (bx0, by1), (bx0, by0)],
-                5,
-                4,
-                GREY.stroke_width(1),
+                px(5),
+                px(4),
+                GREY.stroke_width(upx(1)),
             ))?;
             let style = |h, v| font(13.0).color(&GREY).pos(Pos::new(h, v));
             plot.draw(
                 &(EmptyElement::at((0.5 * (bx0 + bx1), by0))
                     + Text::new(
                         format!("width {:.1} mm", first.shape.width * 1e3),
-                        (0, 5),
+                        (0, px(5)),
                         style(HPos::Center, VPos::Top),
                     )),
             )?;
             // Beside the box on whichever side has more room.
             let right = x1 - bx1 >= bx0 - x0;
             let (at, offset, h) = if right {
-                (bx1, 6, HPos::Left)
+                (bx1, px(6), HPos::Left)
             } else {
-                (bx0, -6, HPos::Right)
+                (bx0, px(-6), HPos::Right)
             };
             plot.draw(
                 &(EmptyElement::at((at, 0.5 * (by0 + by1)))
@@ -229,7 +234,10 @@ pub fn tip_path(file: &str, title: &str, e: &Evaluation) -> Result<Option<String
             )?;
         }
         for t in &traced {
-            plot.draw(&PathElement::new(t.path.clone(), t.colour.stroke_width(2)))?;
+            plot.draw(&PathElement::new(
+                t.path.clone(),
+                t.colour.stroke_width(upx(2)),
+            ))?;
             // Arrowheads along the path, pointing the way it is travelled.
             let run = &t.path;
             let every = (run.len() / 10).max(2);
@@ -241,10 +249,11 @@ pub fn tip_path(file: &str, title: &str, e: &Evaluation) -> Result<Option<String
                     continue;
                 }
                 let (ux, uy) = (dx / d, dy / d);
+                let fine = f64::from(FINE);
                 let at = |a: f64, b: f64| {
                     (
-                        (a * ux - b * uy).round() as i32,
-                        (a * uy + b * ux).round() as i32,
+                        ((a * ux - b * uy) * fine).round() as i32,
+                        ((a * uy + b * ux) * fine).round() as i32,
                     )
                 };
                 let head = vec![at(7.0, 0.0), at(-5.0, 5.0), at(-5.0, -5.0)];
@@ -265,8 +274,8 @@ pub fn tip_path(file: &str, title: &str, e: &Evaluation) -> Result<Option<String
                 let colour = sense_colour(lobe.sense);
                 plot.draw(
                     &(EmptyElement::at(c)
-                        + Circle::new((0, 0), 9, WHITE.mix(0.85).filled())
-                        + Circle::new((0, 0), 9, colour.stroke_width(1))
+                        + Circle::new((0, 0), upx(9), WHITE.mix(0.85).filled())
+                        + Circle::new((0, 0), upx(9), colour.stroke_width(upx(1)))
                         + Text::new(
                             format!("{}", k + 1),
                             (0, 0),
@@ -281,27 +290,39 @@ pub fn tip_path(file: &str, title: &str, e: &Evaluation) -> Result<Option<String
                 if !(p.0.is_finite() && p.1.is_finite()) {
                     continue;
                 }
-                plot.draw(&(EmptyElement::at(p) + Circle::new((0, 0), 6, CRANK.stroke_width(2))))?;
-                plot.draw(&(EmptyElement::at(p) + Circle::new((0, 0), 2, CRANK.filled())))?;
-                let label = format!("{} crossing {}: ({:.1}, {:.1}) mm", t.name, k + 1, p.0, p.1);
+                plot.draw(
+                    &(EmptyElement::at(p)
+                        + Circle::new((0, 0), upx(6), CRANK.stroke_width(upx(2)))),
+                )?;
+                plot.draw(&(EmptyElement::at(p) + Circle::new((0, 0), upx(2), CRANK.filled())))?;
+                let label = format!(
+                    "{} crossing {}: ({}, {}) mm",
+                    t.name,
+                    k + 1,
+                    super::markdown::num(p.0, 1),
+                    super::markdown::num(p.1, 1)
+                );
                 let style = font(13.0)
                     .color(&CRANK)
                     .pos(Pos::new(HPos::Left, VPos::Bottom));
                 let (w, h) = (text_width(&label, 13.0), TEXT_HEIGHT);
                 plot.draw(
                     &(EmptyElement::at(p)
-                        + Rectangle::new([(8, -11 - h), (14 + w, -7)], WHITE.mix(0.85).filled())
-                        + Text::new(label, (11, -9), style)),
+                        + Rectangle::new(
+                            [(px(8), px(-11) - h), (px(14) + w, px(-7))],
+                            WHITE.mix(0.85).filled(),
+                        )
+                        + Text::new(label, (px(11), px(-9)), style)),
                 )?;
             }
             // The point's name at the start of its path.
             if let Some(&p) = t.path.first() {
                 plot.draw(
                     &(EmptyElement::at(p)
-                        + Circle::new((0, 0), 3, t.colour.filled())
+                        + Circle::new((0, 0), upx(3), t.colour.filled())
                         + Text::new(
                             t.name.clone(),
-                            (-6, -6),
+                            (px(-6), px(-6)),
                             font(14.0)
                                 .color(&t.colour)
                                 .pos(Pos::new(HPos::Right, VPos::Bottom)),

@@ -9,6 +9,7 @@ use super::markdown::num;
 use super::ReportError;
 use crate::linkage::mechanism::Link;
 use crate::linkage::{Mechanism, Placement};
+use plotters::chart::MeshStyle;
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -22,10 +23,38 @@ pub(super) type Plot<'a> = DrawingArea<SVGBackend<'a>, Cartesian2d<RangedCoordf6
 pub(super) type Chart<'a, 'b, X> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, RangedCoordf64>>;
 
 pub(super) const FONT: &str = "sans-serif";
+/// How many drawing units make one pixel of the page: plots are laid out and drawn on a grid
+/// this much finer than the page, and the SVG's `viewBox` scales it back, so curves keep
+/// sub-pixel positions. Every length handed to plotters is in drawing units ([`px`]); the
+/// sizes of whole figures ([`render`], [`WIDTH`]) are in page pixels.
+pub(super) const FINE: u32 = 10;
+/// The width of a figure, page pixels.
 pub(super) const WIDTH: u32 = 900;
-pub(super) const X_LABEL_AREA: u32 = 45;
-pub(super) const Y_LABEL_AREA: u32 = 65;
-pub(super) const MARGIN: u32 = 15;
+/// The width of a figure, drawing units.
+pub(super) const FULL_WIDTH: u32 = WIDTH * FINE;
+
+/// `v` drawing units in page pixels (rounded up).
+pub(super) const fn page(v: u32) -> u32 {
+    v.div_ceil(FINE)
+}
+pub(super) const X_LABEL_AREA: u32 = 45 * FINE;
+pub(super) const Y_LABEL_AREA: u32 = 65 * FINE;
+pub(super) const MARGIN: u32 = 15 * FINE;
+
+/// `v` page pixels in drawing units.
+pub(super) const fn px(v: i32) -> i32 {
+    v * FINE as i32
+}
+
+/// `v` page pixels in drawing units, unsigned (stroke widths, radii, sizes).
+pub(super) const fn upx(v: u32) -> u32 {
+    v * FINE
+}
+
+/// `v` page pixels in drawing units, for sizes computed in floating point.
+pub(super) fn fpx(v: f64) -> i32 {
+    (v * f64::from(FINE)).round() as i32
+}
 
 pub(super) const INK: RGBColor = RGBColor(30, 30, 30);
 pub(super) const GREY: RGBColor = RGBColor(128, 128, 128);
@@ -100,27 +129,42 @@ impl Roles {
 /// How an entry of a key is drawn.
 #[derive(Clone, Copy)]
 pub(super) enum Swatch {
-    /// A line of this colour and width.
+    /// A line of this colour and width (page pixels).
     Line(RGBColor, u32),
     /// A dashed line.
     Dashed(RGBColor),
+    /// A dashed line of this width (page pixels) with the dashes of the curve it stands for.
+    DashedWide(RGBColor, u32),
+    /// A dotted line.
+    Dotted(RGBColor),
+    /// A solid and a dashed line side by side (one colour for two curves, e.g. lift and
+    /// thrust), of this width.
+    SolidDashed(RGBColor, u32),
     /// A filled patch.
     Fill(RGBColor),
     /// A small square mark.
     Mark(RGBColor),
+    /// A square ring, as drawn around a marked joint.
+    Ring(RGBColor),
+    /// A filled disc, as a marked point.
+    Dot(RGBColor),
 }
 
-/// Rows of a key laid out across `width` pixels (entries flow left to right).
+/// Rows of a key laid out across `width` (drawing units; entries flow left to right).
 pub(super) fn key_rows(entries: &[(String, Swatch)], width: u32) -> usize {
     key_layout(entries, width).last().map_or(0, |e| e.1 + 1)
 }
 
-/// (column x, row) of each entry of a key across `width` px, flowing left to right.
+/// Width of a key entry's swatch and the gap to its text, drawing units.
+const SWATCH: i32 = px(34);
+
+/// (column x, row) of each entry of a key across `width` (drawing units), flowing left to
+/// right.
 pub(super) fn key_layout<S>(entries: &[(String, S)], width: u32) -> Vec<(i32, usize)> {
     let mut out = Vec::with_capacity(entries.len());
     let (mut x, mut row) = (0i32, 0usize);
     for (text, _) in entries {
-        let w = 34 + text_width(text, 13.0) + 18;
+        let w = SWATCH + text_width(text, 13.0) + px(18);
         if x > 0 && x + w > width as i32 {
             x = 0;
             row += 1;
@@ -131,103 +175,220 @@ pub(super) fn key_layout<S>(entries: &[(String, S)], width: u32) -> Vec<(i32, us
     out
 }
 
-/// Height of one row of a key, px.
-pub(super) const KEY_ROW: u32 = 20;
+/// Height of one row of a key, drawing units.
+pub(super) const KEY_ROW: u32 = 20 * FINE;
 
-/// A key in `area` (a band below a plot): each entry its swatch and text.
+/// A key in `area` (a band below a plot): each entry its swatch and text, marked as a
+/// legend in the SVG.
 pub(super) fn draw_key(area: &Area, entries: &[(String, Swatch)]) -> DrawResult {
-    let (w, _) = area.dim_in_pixel();
-    for ((text, swatch), (x, row)) in entries.iter().zip(key_layout(entries, w)) {
-        let y = 6 + (row as u32 * KEY_ROW) as i32;
-        let at = (x + 4, y + 7);
-        match *swatch {
-            Swatch::Line(c, width) => area.draw(&PathElement::new(
-                vec![at, (at.0 + 24, at.1)],
-                c.stroke_width(width),
-            ))?,
-            Swatch::Dashed(c) => area.draw(&DashedPathElement::new(
-                vec![at, (at.0 + 24, at.1)],
-                5,
-                3,
-                c.stroke_width(2),
-            ))?,
-            Swatch::Fill(c) => area.draw(&Rectangle::new(
-                [(at.0, at.1 - 5), (at.0 + 24, at.1 + 5)],
-                c.mix(0.35).filled(),
-            ))?,
-            Swatch::Mark(c) => area.draw(&Rectangle::new(
-                [(at.0 + 8, at.1 - 4), (at.0 + 16, at.1 + 4)],
-                c.filled(),
-            ))?,
+    group(area, "legend", || {
+        let (w, _) = area.dim_in_pixel();
+        for ((text, swatch), (x, row)) in entries.iter().zip(key_layout(entries, w)) {
+            let y = px(6) + (row as u32 * KEY_ROW) as i32;
+            draw_swatch(area, *swatch, (x + px(4), y + px(7)))?;
+            area.draw(&Text::new(text.clone(), (x + SWATCH, y), font(13.0)))?;
         }
-        area.draw(&Text::new(text.clone(), (x + 34, y), font(13.0)))?;
+        Ok(())
+    })
+}
+
+/// One swatch 24 px wide whose left end, at mid-height, is `at`.
+fn draw_swatch(area: &Area, swatch: Swatch, at: (i32, i32)) -> DrawResult {
+    let end = (at.0 + px(24), at.1);
+    match swatch {
+        Swatch::Line(c, width) => {
+            area.draw(&PathElement::new(vec![at, end], c.stroke_width(upx(width))))?
+        }
+        Swatch::Dashed(c) => area.draw(&DashedPathElement::new(
+            vec![at, end],
+            px(5),
+            px(3),
+            c.stroke_width(upx(2)),
+        ))?,
+        Swatch::DashedWide(c, width) => area.draw(&DashedPathElement::new(
+            vec![at, end],
+            px(7),
+            px(4),
+            c.stroke_width(upx(width)),
+        ))?,
+        Swatch::Dotted(c) => area.draw(&DashedPathElement::new(
+            vec![at, end],
+            px(2),
+            px(3),
+            c.stroke_width(upx(2)),
+        ))?,
+        Swatch::SolidDashed(c, width) => {
+            let style = c.stroke_width(upx(width));
+            area.draw(&PathElement::new(vec![at, (at.0 + px(10), at.1)], style))?;
+            area.draw(&DashedPathElement::new(
+                vec![(at.0 + px(14), at.1), end],
+                px(4),
+                px(2),
+                style,
+            ))?
+        }
+        Swatch::Fill(c) => area.draw(&Rectangle::new(
+            [(at.0, at.1 - px(5)), (end.0, at.1 + px(5))],
+            c.mix(0.35).filled(),
+        ))?,
+        Swatch::Mark(c) => area.draw(&Rectangle::new(
+            [(at.0 + px(8), at.1 - px(4)), (at.0 + px(16), at.1 + px(4))],
+            c.filled(),
+        ))?,
+        Swatch::Ring(c) => area.draw(
+            &(EmptyElement::at((at.0 + px(12), at.1))
+                + PathElement::new(square_ring(px(7)), c.stroke_width(upx(2)))),
+        )?,
+        Swatch::Dot(c) => area.draw(&Circle::new((at.0 + px(12), at.1), upx(5), c.filled()))?,
     }
     Ok(())
 }
 
-/// Space above and below a key's rows, px.
-pub(super) const KEY_PAD: u32 = 10;
+/// The closed outline of a square `half` from its centre to a side, about (0, 0): plotters'
+/// SVG backend writes an outlined rectangle without its stroke width.
+pub(super) fn square_ring(half: i32) -> Vec<(i32, i32)> {
+    vec![
+        (-half, -half),
+        (half, -half),
+        (half, half),
+        (-half, half),
+        (-half, -half),
+    ]
+}
+
+/// Space above and below a key's rows, drawing units.
+pub(super) const KEY_PAD: u32 = 10 * FINE;
 
 /// The width a key's rows flow across: the plot's, from its left axis.
 pub(super) fn key_width() -> u32 {
-    WIDTH - 2 * MARGIN - Y_LABEL_AREA
+    FULL_WIDTH - 2 * MARGIN - Y_LABEL_AREA
 }
 
-/// The height of a key of `entries` below a plot, with its padding.
+/// The height of a key of `entries` below a plot, with its padding, drawing units.
 pub(super) fn key_height(entries: &[(String, Swatch)]) -> u32 {
     key_rows(entries, key_width()) as u32 * KEY_ROW + KEY_PAD
 }
 
-/// A key below a plot, starting under its left axis; the entries listed in `dotted` get a
-/// dotted line of their colour over a blank swatch.
-pub(super) fn key_below(
-    band: &Area,
-    entries: &[(String, Swatch)],
-    dotted: &[(usize, RGBColor)],
-) -> DrawResult {
-    let (w, _) = band.dim_in_pixel();
-    let (_, band) = band.split_horizontally(Y_LABEL_AREA.min(w) as i32);
-    draw_key(&band, entries)?;
-    let (w, _) = band.dim_in_pixel();
-    let layout = key_layout(entries, w);
-    for &(index, colour) in dotted {
-        if let Some(&(x, row)) = layout.get(index) {
-            let y = 13 + (row as u32 * KEY_ROW) as i32;
-            band.draw(&DashedPathElement::new(
-                vec![(x + 4, y), (x + 28, y)],
-                2,
-                3,
-                colour.stroke_width(2),
-            ))?;
-        }
-    }
-    Ok(())
+/// The height of a key of `entries` below a plot, with its padding, page pixels.
+pub(super) fn key_height_px(entries: &[(String, Swatch)]) -> u32 {
+    key_height(entries).div_ceil(FINE)
 }
 
-/// Render into an SVG string; plot errors name the file.
+/// A key below a plot, starting under its left axis.
+pub(super) fn key_below(band: &Area, entries: &[(String, Swatch)]) -> DrawResult {
+    let (w, _) = band.dim_in_pixel();
+    let (_, band) = band.split_horizontally(Y_LABEL_AREA.min(w) as i32);
+    draw_key(&band, entries)
+}
+
+/// `area` split into the plot and a band below it for a key of `entries`.
+pub(super) fn with_key_band<'a>(
+    area: &Area<'a>,
+    entries: &[(String, Swatch)],
+) -> (Area<'a>, Area<'a>) {
+    let (_, h) = area.dim_in_pixel();
+    area.split_vertically(h.saturating_sub(key_height(entries)).max(1))
+}
+
+/// Render into an SVG string `size` page pixels; plot errors name the file. `draw` gets an
+/// area [`FINE`] times finer, and the SVG's `viewBox` maps it back onto the page.
 pub(super) fn render(
     file: &str,
     size: (u32, u32),
     draw: impl FnOnce(&Area) -> DrawResult,
 ) -> Result<String, ReportError> {
+    let fine = (upx(size.0), upx(size.1));
     let mut svg = String::new();
     let result = {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, fine).into_drawing_area();
         draw(&root).and_then(|_| root.present().map_err(Into::into))
     };
     result.map_err(|e| ReportError::Plot {
         name: file.to_string(),
         message: e.to_string(),
     })?;
-    Ok(svg)
+    let header = format!(r#"<svg width="{}" height="{}" "#, fine.0, fine.1);
+    let page = format!(r#"<svg width="{}" height="{}" "#, size.0, size.1);
+    Ok(replace_markers(&svg.replacen(&header, &page, 1)))
 }
 
+/// The text that stands for markup in plotters' output until [`replace_markers`] puts it in.
+const MARKER: &str = "flapsynth-markup:";
+
+/// Write `markup` into the SVG at this point of the drawing (plotters writes only what it
+/// draws: the markup rides in a text element that [`render`] replaces).
+fn markup<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, markup: &str) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    area.draw_text(&format!("{MARKER}{markup}"), &font(1.0), (0, 0))?;
+    Ok(())
+}
+
+/// Plotters' text elements that carry markup replaced by it (the markup unescaped).
+fn replace_markers(svg: &str) -> String {
+    let lines: Vec<&str> = svg.lines().collect();
+    let mut out = String::with_capacity(svg.len());
+    let mut i = 0;
+    while i < lines.len() {
+        if i + 2 < lines.len()
+            && lines[i].starts_with("<text")
+            && lines[i + 1].starts_with(MARKER)
+            && lines[i + 2] == "</text>"
+        {
+            let m = &lines[i + 1][MARKER.len()..];
+            out.push_str(
+                &m.replace("&quot;", "\"")
+                    .replace("&lt;", "<")
+                    .replace("&gt;", ">")
+                    .replace("&amp;", "&"),
+            );
+            out.push('\n');
+            i += 3;
+            continue;
+        }
+        out.push_str(lines[i]);
+        out.push('\n');
+        i += 1;
+    }
+    out
+}
+
+/// Whatever `draw` draws, inside `<g class="{class}">` in the SVG: `legend` marks a key,
+/// `data` what a plot shows, so that readers of the SVG (and the render test) find them.
+pub(super) fn group(area: &Area, class: &str, draw: impl FnOnce() -> DrawResult) -> DrawResult {
+    markup(area, &format!(r#"<g class="{class}">"#))?;
+    let drawn = draw();
+    markup(area, "</g>")?;
+    drawn
+}
+
+/// Mark a chart's plotting area in the SVG: an empty `<rect class="plot-area">` over it.
+pub(super) fn mark_plot_area<DB, X, Y>(chart: &ChartContext<DB, Cartesian2d<X, Y>>) -> DrawResult
+where
+    DB: DrawingBackend,
+    DB::ErrorType: 'static,
+    X: Ranged,
+    Y: Ranged,
+{
+    let plot = chart.plotting_area();
+    let (x, y) = plot.get_base_pixel();
+    let (w, h) = plot.dim_in_pixel();
+    markup(
+        &plot.strip_coord_spec(),
+        &format!(
+            r#"<rect class="plot-area" x="{x}" y="{y}" width="{w}" height="{h}" fill="none" stroke="none"/>"#
+        ),
+    )
+}
+
+/// The sans-serif of every plot at `size` page pixels (as plotters counts a font's size).
 pub(super) fn font(size: f64) -> TextStyle<'static> {
-    (FONT, size).into_font().color(&INK)
+    (FONT, size * f64::from(FINE)).into_font().color(&INK)
 }
 
 /// The height in pixels of a line set in `font(13.0)`, as the SVG backend writes it.
-pub(super) const TEXT_HEIGHT: i32 = 10;
+pub(super) const TEXT_HEIGHT: i32 = px(10);
 
 /// The width in pixels of `text` set in `font(size)`, from the advance widths of a
 /// Helvetica-metric sans-serif (Arial, Liberation Sans), in em. Plotters' own estimate counts
@@ -254,7 +415,7 @@ pub(super) fn text_width(text: &str, size: f64) -> i32 {
             _ => 0.667,
         })
         .sum();
-    (em * size / 1.24).ceil() as i32
+    (em * size / 1.24 * f64::from(FINE)).ceil() as i32
 }
 
 /// Title and subtitle lines at the top; the rest of the area below them, inside the margin.
@@ -264,11 +425,27 @@ pub(super) fn titled<'a>(
     subtitle: &str,
 ) -> Result<Area<'a>, Box<dyn std::error::Error>> {
     root.fill(&WHITE)?;
-    let mut area = root.titled(title, font(20.0))?;
+    let mut area = title_line(root, title, font(20.0))?;
     if !subtitle.is_empty() {
-        area = area.titled(subtitle, font(13.0).color(&GREY))?;
+        area = title_line(&area, subtitle, font(13.0).color(&GREY))?;
     }
     Ok(area.margin(0, MARGIN, MARGIN, MARGIN))
+}
+
+/// `text` centred at the top of `area` in `style`; the area below it.
+pub(super) fn title_line<'a>(
+    area: &Area<'a>,
+    text: &str,
+    style: TextStyle,
+) -> Result<Area<'a>, Box<dyn std::error::Error>> {
+    let (w, _) = area.dim_in_pixel();
+    let height = (style.font.get_size() / 1.24).ceil() as i32;
+    area.draw_text(
+        text,
+        &style.pos(Pos::new(HPos::Center, VPos::Top)),
+        (w as i32 / 2, px(5)),
+    )?;
+    Ok(area.split_vertically(height + px(10)).1)
 }
 
 // ----------------------------------------------------------------------------------------
@@ -516,18 +693,25 @@ pub(super) fn is_fixed(m: &Mechanism, i: usize) -> bool {
 
 /// A ground pivot: a small triangle under the joint standing on a hatched base.
 pub(super) fn draw_ground_pivot(plot: &Plot, p: (f64, f64)) -> DrawResult {
-    let triangle = vec![(0, 0), (-9, 15), (9, 15)];
+    let triangle = vec![(0, 0), (px(-9), px(15)), (px(9), px(15))];
     plot.draw(&(EmptyElement::at(p) + Polygon::new(triangle.clone(), LIGHT_GREY.filled())))?;
     let mut closed = triangle;
     closed.push((0, 0));
-    plot.draw(&(EmptyElement::at(p) + PathElement::new(closed, INK.stroke_width(1))))?;
+    plot.draw(&(EmptyElement::at(p) + PathElement::new(closed, INK.stroke_width(upx(1)))))?;
     plot.draw(
-        &(EmptyElement::at(p) + PathElement::new(vec![(-14, 15), (14, 15)], INK.stroke_width(2))),
+        &(EmptyElement::at(p)
+            + PathElement::new(
+                vec![(px(-14), px(15)), (px(14), px(15))],
+                INK.stroke_width(upx(2)),
+            )),
     )?;
-    for x in (-12..=14).step_by(6) {
+    for x in (-12..=14).step_by(6).map(px) {
         plot.draw(
             &(EmptyElement::at(p)
-                + PathElement::new(vec![(x, 15), (x - 5, 21)], INK.stroke_width(1))),
+                + PathElement::new(
+                    vec![(x, px(15)), (x - px(5), px(21))],
+                    INK.stroke_width(upx(1)),
+                )),
         )?;
     }
     Ok(())
@@ -552,24 +736,25 @@ pub(super) fn equal_scale(
     )
 }
 
-/// A figure height that shows `x` by `y` (mm) at equal scale across the standard width.
+/// A figure height (page pixels) that shows `x` by `y` (mm) at equal scale across the
+/// standard width, with `overhead` page pixels of titles, labels and keys.
 pub(super) fn equal_height(x: (f64, f64), y: (f64, f64), overhead: f64) -> u32 {
-    let plot_w = f64::from(WIDTH - 2 * MARGIN - Y_LABEL_AREA);
+    let plot_w = f64::from(FULL_WIDTH - 2 * MARGIN - Y_LABEL_AREA) / f64::from(FINE);
     (plot_w * (y.1 - y.0) / (x.1 - x.0) + overhead).clamp(420.0, 1100.0) as u32
 }
 
 /// Grid, tick labels and axis titles of a drawing in mm.
 pub(super) fn mm_mesh(chart: &mut Chart<RangedCoordf64>) -> DrawResult {
-    chart
-        .configure_mesh()
-        .x_desc("x (mm)")
-        .y_desc("y (mm)")
-        .label_style(font(13.0))
-        .axis_desc_style(font(14.0))
-        .light_line_style(RGBColor(240, 240, 240))
-        .bold_line_style(RGBColor(225, 225, 225))
-        .draw()?;
-    Ok(())
+    {
+        let mut mesh = chart.configure_mesh();
+        fine_mesh(&mut mesh)
+            .x_label_formatter(&tick_label)
+            .y_label_formatter(&tick_label)
+            .x_desc("x (mm)")
+            .y_desc("y (mm)")
+            .draw()?;
+    }
+    mark_plot_area(chart)
 }
 
 /// The ranges `x` by `y` (mm) a drawing is cut to.
@@ -616,7 +801,12 @@ pub(super) fn draw_faint_poses(
             }
             let pts = link_points(link, pose);
             let color = roles.colours[index];
-            draw_clipped(plot, &outline(&pts), window, color.mix(0.3).stroke_width(1))?;
+            draw_clipped(
+                plot,
+                &outline(&pts),
+                window,
+                color.mix(0.3).stroke_width(upx(1)),
+            )?;
         }
     }
     Ok(())
@@ -638,7 +828,12 @@ pub(super) fn draw_bold_pose(
         let color = roles.colours[index];
         if roles.is_ground(index) {
             for piece in clip(&outline(&pts), x, y) {
-                plot.draw(&DashedPathElement::new(piece, 6, 4, GREY.stroke_width(1)))?;
+                plot.draw(&DashedPathElement::new(
+                    piece,
+                    px(6),
+                    px(4),
+                    GREY.stroke_width(upx(1)),
+                ))?;
             }
             continue;
         }
@@ -650,7 +845,7 @@ pub(super) fn draw_bold_pose(
                 plot.draw(&Polygon::new(cut, color.mix(fill).filled()))?;
             }
         }
-        draw_clipped(plot, &outline(&pts), window, color.stroke_width(3))?;
+        draw_clipped(plot, &outline(&pts), window, color.stroke_width(upx(3)))?;
     }
     for i in (0..m.point_count()).filter(|&i| is_fixed(m, i)) {
         if let Some(&p) = pose.get(i).filter(|&&p| in_window(window, p)) {
@@ -667,8 +862,8 @@ pub(super) fn draw_joints(
     show: impl Fn((f64, f64)) -> bool,
 ) -> DrawResult {
     for &p in pose.iter().filter(|&&p| show(p)) {
-        plot.draw(&(EmptyElement::at(p) + Circle::new((0, 0), 4, WHITE.filled())))?;
-        plot.draw(&(EmptyElement::at(p) + Circle::new((0, 0), 4, INK.stroke_width(2))))?;
+        plot.draw(&(EmptyElement::at(p) + Circle::new((0, 0), upx(4), WHITE.filled())))?;
+        plot.draw(&(EmptyElement::at(p) + Circle::new((0, 0), upx(4), INK.stroke_width(upx(2)))))?;
     }
     Ok(())
 }
@@ -686,7 +881,7 @@ pub(super) struct JointLabel {
 /// sits on the side facing away from the links at the joint (a unit direction, y up), and
 /// beside (not under) a ground pivot, whose symbol hangs below it.
 pub(super) fn joint_labels(m: &Mechanism, pose: &[(f64, f64)], mm_per_px: f64) -> Vec<JointLabel> {
-    let same = 6.0 * mm_per_px;
+    let same = 6.0 * f64::from(FINE) * mm_per_px;
     let fixed = |i: usize| is_fixed(m, i);
     let mut groups: Vec<(usize, Vec<usize>)> = Vec::new();
     for i in 0..pose.len().min(m.point_count()) {
@@ -763,13 +958,15 @@ pub(super) fn joint_labels(m: &Mechanism, pose: &[(f64, f64)], mm_per_px: f64) -
     labels
 }
 
-/// Offset of a joint label from its joint along its direction, px.
-const LABEL_OFFSET: f64 = 10.0;
+/// Offset of a joint label from its joint along its direction, page pixels.
+pub(super) const LABEL_OFFSET_PX: u32 = 10;
+/// Offset of a joint label from its joint along its direction, drawing units.
+const LABEL_OFFSET: f64 = (LABEL_OFFSET_PX * FINE) as f64;
 /// Font size of joint labels.
 const LABEL_FONT: f64 = 15.0;
 
 /// How a label in direction `(dx, dy)` is anchored: beside, above or below its offset point.
-fn label_anchor((dx, dy): (f64, f64)) -> (HPos, VPos) {
+pub(super) fn label_anchor((dx, dy): (f64, f64)) -> (HPos, VPos) {
     let h = if dx > 0.35 {
         HPos::Left
     } else if dx < -0.35 {
@@ -791,7 +988,7 @@ fn label_anchor((dx, dy): (f64, f64)) -> (HPos, VPos) {
 fn label_box(at: (f64, f64), text: &str, direction: (f64, f64), mm_per_px: f64) -> [f64; 4] {
     let (w, h) = (
         text_width(text, LABEL_FONT) as f64 * mm_per_px,
-        LABEL_FONT / 1.24 * mm_per_px,
+        LABEL_FONT / 1.24 * f64::from(FINE) * mm_per_px,
     );
     let (x, y) = (
         at.0 + direction.0 * LABEL_OFFSET * mm_per_px,
@@ -900,61 +1097,101 @@ pub(super) fn mesh_with<X>(
 where
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
-    chart
-        .configure_mesh()
-        .x_label_formatter(x_label)
-        .x_desc(x)
-        .y_desc(y)
+    mesh_xy(chart, (x, y), x_label, &tick_label)
+}
+
+/// Grid, tick labels (x by `x_label`, y by `y_label`) and axis titles.
+pub(super) fn mesh_xy<X>(
+    chart: &mut Chart<X>,
+    (x, y): (&str, &str),
+    x_label: &dyn Fn(&f64) -> String,
+    y_label: &dyn Fn(&f64) -> String,
+) -> DrawResult
+where
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let x_tick = |v: &f64| unsigned_zero(x_label(v));
+    let y_tick = |v: &f64| unsigned_zero(y_label(v));
+    {
+        let mut mesh = chart.configure_mesh();
+        fine_mesh(&mut mesh)
+            .x_label_formatter(&x_tick)
+            .y_label_formatter(&y_tick)
+            .x_desc(x)
+            .y_desc(y)
+            .light_line_style(RGBColor(242, 242, 242).stroke_width(upx(1)))
+            .draw()?;
+    }
+    mark_plot_area(chart)
+}
+
+/// The lengths of a mesh in drawing units (tick marks, axis, grid lines) and its fonts.
+pub(super) fn fine_mesh<'m, 'a, 'b, X, Y, DB>(
+    mesh: &'m mut MeshStyle<'a, 'b, X, Y, DB>,
+) -> &'m mut MeshStyle<'a, 'b, X, Y, DB>
+where
+    X: Ranged,
+    Y: Ranged,
+    DB: DrawingBackend,
+{
+    mesh.set_all_tick_mark_size(px(5))
+        .axis_style(BLACK.stroke_width(upx(1)))
         .label_style(font(13.0))
         .axis_desc_style(font(14.0))
-        .light_line_style(RGBColor(242, 242, 242))
-        .bold_line_style(RGBColor(225, 225, 225))
-        .draw()?;
-    Ok(())
+        .light_line_style(RGBColor(240, 240, 240).stroke_width(upx(1)))
+        .bold_line_style(RGBColor(225, 225, 225).stroke_width(upx(1)))
+}
+
+/// A tick label of a value axis: plotters' own, with no minus sign on a zero ("-0.0").
+pub(super) fn tick_label(v: &f64) -> String {
+    unsigned_zero(<RangedCoordf64 as ValueFormatter<f64>>::format(v))
+}
+
+/// `text` without the minus sign of a negative zero ("-0.00" reads "0.00").
+pub(super) fn unsigned_zero(text: String) -> String {
+    match text.strip_prefix('-') {
+        Some(rest) if !rest.is_empty() && rest.chars().all(|c| c == '0' || c == '.') => {
+            rest.to_string()
+        }
+        _ => text,
+    }
 }
 
 /// Where to anchor a note beside a point at `x` of an axis running 0 to `end`.
 pub(super) fn hpos_in(x: f64, end: f64) -> (HPos, i32) {
     let t = if end > 0.0 { x / end } else { 0.5 };
     if t < 0.14 {
-        (HPos::Left, 6)
+        (HPos::Left, px(6))
     } else if t > 0.86 {
-        (HPos::Right, -6)
+        (HPos::Right, px(-6))
     } else {
         (HPos::Center, 0)
     }
 }
 
-/// Runs drawn dashed.
+/// Runs drawn dashed (7 px dashes, 4 px gaps).
 pub(super) fn draw_dashed<X>(chart: &mut Chart<X>, runs: &[Run], style: ShapeStyle) -> DrawResult
 where
     X: Ranged<ValueType = f64>,
 {
     for run in runs {
-        chart.draw_series([DashedPathElement::new(run.iter().copied(), 7, 4, style)])?;
+        chart.draw_series([DashedPathElement::new(
+            run.iter().copied(),
+            px(7),
+            px(4),
+            style,
+        )])?;
     }
     Ok(())
 }
 
-/// Runs drawn as lines, the first with `label` in the legend.
-pub(super) fn draw_line<X>(
-    chart: &mut Chart<X>,
-    runs: &[Run],
-    style: ShapeStyle,
-    label: Option<String>,
-) -> DrawResult
+/// Runs drawn as lines.
+pub(super) fn draw_line<X>(chart: &mut Chart<X>, runs: &[Run], style: ShapeStyle) -> DrawResult
 where
     X: Ranged<ValueType = f64>,
 {
-    for (k, run) in runs.iter().enumerate() {
-        let series = chart.draw_series(LineSeries::new(run.iter().copied(), style))?;
-        if k == 0 {
-            if let Some(label) = &label {
-                series
-                    .label(label.clone())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
-            }
-        }
+    for run in runs {
+        chart.draw_series(LineSeries::new(run.iter().copied(), style))?;
     }
     Ok(())
 }
@@ -982,11 +1219,25 @@ pub(super) fn transmission_chart<'a, 'b>(
         if limit >= y.0 && limit <= y.1 {
             chart.draw_series(LineSeries::new(
                 [(0.0, limit), (360.0, limit)],
-                BAND.stroke_width(2),
+                BAND.stroke_width(upx(2)),
             ))?;
         }
     }
     Ok(chart)
+}
+
+/// The box a note covers about its point (drawing units, y down): the note above or below
+/// the point, anchored at `hpos` with that horizontal offset, with its pale margin.
+fn note_box(note: &str, above: bool, (h, dx): (HPos, i32)) -> [i32; 4] {
+    let (w, t) = (text_width(note, 13.0), TEXT_HEIGHT);
+    let dy = if above { px(-9) } else { px(9) };
+    let x0 = match h {
+        HPos::Left => dx,
+        HPos::Right => dx - w,
+        HPos::Center => dx - w / 2,
+    };
+    let y0 = if above { dy - t } else { dy };
+    [x0 - px(3), y0 - px(2), x0 + w + px(3), y0 + t + px(2)]
 }
 
 /// A marked point in `color`, with `note` beside it (above or below, anchored at `hpos`
@@ -1005,48 +1256,76 @@ where
     if !(at.0.is_finite() && at.1.is_finite()) {
         return Ok(());
     }
-    chart.draw_series([EmptyElement::at(at) + Circle::new((0, 0), 5, color.filled())])?;
+    chart.draw_series([EmptyElement::at(at) + Circle::new((0, 0), upx(5), color.filled())])?;
     if let Some(note) = note {
         let (h, dx) = hpos;
         let (v, dy) = if above {
-            (VPos::Bottom, -9)
+            (VPos::Bottom, px(-9))
         } else {
-            (VPos::Top, 9)
+            (VPos::Top, px(9))
         };
         let style = font(13.0).color(&color).pos(Pos::new(h, v));
-        let (w, t) = (text_width(&note, 13.0), TEXT_HEIGHT);
-        let x0 = match h {
-            HPos::Left => dx,
-            HPos::Right => dx - w,
-            HPos::Center => dx - w / 2,
-        };
-        let y0 = match v {
-            VPos::Bottom => dy - t,
-            VPos::Top => dy,
-            VPos::Center => dy - t / 2,
-        };
+        let b = note_box(&note, above, hpos);
         chart.draw_series([EmptyElement::at(at)
-            + Rectangle::new(
-                [(x0 - 3, y0 - 2), (x0 + w + 3, y0 + t + 2)],
-                WHITE.mix(0.85).filled(),
-            )])?;
+            + Rectangle::new([(b[0], b[1]), (b[2], b[3])], WHITE.mix(0.85).filled())])?;
         chart.draw_series([EmptyElement::at(at) + Text::new(note, (dx, dy), style)])?;
     }
     Ok(())
 }
 
-pub(super) fn legend<'a, 'b: 'a, X>(chart: &mut Chart<'a, 'b, X>) -> DrawResult
+/// [`annotate`], the note moved off the notes already `placed` on the chart (boxes in
+/// drawing units): to the other side vertically, then horizontally, then both, keeping it
+/// inside the plot; where every place is taken it keeps the one asked for. Its box joins
+/// `placed`.
+pub(super) fn annotate_apart<X>(
+    chart: &mut Chart<X>,
+    at: (f64, f64),
+    color: RGBColor,
+    note: String,
+    (above, hpos): (bool, (HPos, i32)),
+    placed: &mut Vec<[i32; 4]>,
+) -> DrawResult
 where
     X: Ranged<ValueType = f64>,
 {
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.9))
-        .border_style(LIGHT_GREY)
-        .label_font(font(13.0))
-        .draw()?;
-    Ok(())
+    if !(at.0.is_finite() && at.1.is_finite()) {
+        return Ok(());
+    }
+    let (x, y) = chart.backend_coord(&at);
+    let (cols, rows) = chart.plotting_area().get_pixel_range();
+    let flipped = match hpos {
+        (HPos::Left, dx) => (HPos::Right, -dx),
+        (HPos::Right, dx) => (HPos::Left, -dx),
+        centre => centre,
+    };
+    let candidates = [
+        (above, hpos),
+        (!above, hpos),
+        (above, flipped),
+        (!above, flipped),
+    ];
+    let page_box = |(a, h): (bool, (HPos, i32))| {
+        let b = note_box(&note, a, h);
+        [x + b[0], y + b[1], x + b[2], y + b[3]]
+    };
+    let fits = |b: &[i32; 4]| {
+        b[0] >= cols.start && b[2] <= cols.end && b[1] >= rows.start && b[3] <= rows.end
+    };
+    let free = |b: &[i32; 4]| {
+        !placed
+            .iter()
+            .any(|q| b[0] < q[2] && q[0] < b[2] && b[1] < q[3] && q[1] < b[3])
+    };
+    let chosen = candidates
+        .iter()
+        .copied()
+        .find(|&c| {
+            let b = page_box(c);
+            fits(&b) && free(&b)
+        })
+        .unwrap_or(candidates[0]);
+    placed.push(page_box(chosen));
+    annotate(chart, at, color, Some(note), chosen.0, chosen.1)
 }
 
 // ----------------------------------------------------------------------------------------
@@ -1103,50 +1382,56 @@ pub fn convergence(file: &str, c: &Convergence) -> Result<String, ReportError> {
     let span = hi - lo;
     let y = (lo - 0.15 * span, hi + 0.35 * span);
     let x = (0.0, end * 1.02);
-    render(file, (WIDTH, 520), |root| {
+    let mut key = vec![(
+        "best merit of each run".to_string(),
+        Swatch::Line(FAINT_RUN, 1),
+    )];
+    if !step.is_empty() {
+        key.push(("best feasible objective".to_string(), Swatch::Line(BEST, 2)));
+    }
+    let optimum_shown = c.optimum.is_finite() && c.optimum >= y.0 && c.optimum <= y.1;
+    if optimum_shown {
+        key.push((
+            format!("reported optimum {}", num(c.optimum, 3)),
+            Swatch::Dot(CRANK),
+        ));
+    }
+    render(file, (WIDTH, 520 + key_height_px(&key)), |root| {
         let area = titled(
             root,
             c.title,
             "step: best feasible objective so far; faint: best merit of each run (penalised)",
         )?;
+        let (area, band) = with_key_band(&area, &key);
         let mut chart = ChartBuilder::on(&area)
             .x_label_area_size(X_LABEL_AREA)
             .y_label_area_size(Y_LABEL_AREA)
             .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
         mesh(&mut chart, "evaluations", c.objective_label)?;
-        let mut labelled = false;
-        for run in &c.runs {
-            for piece in clip(run, x, y) {
-                let s =
-                    chart.draw_series(LineSeries::new(piece, GREY.mix(0.45).stroke_width(1)))?;
-                if !labelled {
-                    s.label("best merit of each run").legend(|(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 22, y)], GREY.mix(0.45).stroke_width(1))
-                    });
-                    labelled = true;
+        let plot = chart.plotting_area().strip_coord_spec();
+        group(&plot, "data", || {
+            for run in &c.runs {
+                for piece in clip(run, x, y) {
+                    chart.draw_series(LineSeries::new(piece, FAINT_RUN.stroke_width(upx(1))))?;
                 }
             }
-        }
-        let mut labelled = false;
-        for piece in clip(&step, x, y) {
-            let s = chart.draw_series(LineSeries::new(piece, BEST.stroke_width(2)))?;
-            if !labelled {
-                s.label("best feasible objective").legend(|(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 22, y)], BEST.stroke_width(2))
-                });
-                labelled = true;
+            for piece in clip(&step, x, y) {
+                chart.draw_series(LineSeries::new(piece, BEST.stroke_width(upx(2))))?;
             }
-        }
-        if c.optimum.is_finite() && c.optimum >= y.0 && c.optimum <= y.1 {
-            let at = (end, c.optimum);
-            chart
-                .draw_series([EmptyElement::at(at) + Circle::new((0, 0), 5, CRANK.filled())])?
-                .label(format!("reported optimum {:.3}", c.optimum))
-                .legend(|(x, y)| Circle::new((x + 11, y), 5, CRANK.filled()));
-        }
-        legend(&mut chart)
+            if optimum_shown {
+                let at = (end, c.optimum);
+                chart.draw_series([
+                    EmptyElement::at(at) + Circle::new((0, 0), upx(5), CRANK.filled())
+                ])?;
+            }
+            Ok(())
+        })?;
+        key_below(&band, &key)
     })
 }
+
+/// The faint lines of each run's merit.
+const FAINT_RUN: RGBColor = RGBColor(185, 185, 185);
 
 /// Colours of a mechanism's loops in transmission plots, in the analysis's order.
 pub(super) const LOOP_COLOURS: [RGBColor; 6] = [
@@ -1180,27 +1465,26 @@ pub(super) fn crank_torque(
             .chain(v.first().map(|t| (360.0, *t)))
             .collect()
     };
-    let mut series: Vec<(String, Run, ShapeStyle)> = vec![
+    let mut series: Vec<(String, Run, RGBColor, u32)> = vec![
         (
             "aerodynamic part".into(),
             run(&crank.aero),
-            LOOP_COLOURS[2].stroke_width(1),
+            LOOP_COLOURS[2],
+            1,
         ),
         (
             "inertia part".into(),
             run(&crank.inertia),
-            LOOP_COLOURS[3].stroke_width(1),
+            LOOP_COLOURS[3],
+            1,
         ),
         (
             "gravity part".into(),
             run(&crank.gravity),
-            LOOP_COLOURS[5].stroke_width(1),
+            LOOP_COLOURS[5],
+            1,
         ),
-        (
-            "without the spring".into(),
-            run(&crank.total),
-            NOMINAL.stroke_width(2),
-        ),
+        ("without the spring".into(), run(&crank.total), NOMINAL, 2),
     ];
     if let Some(torque) = nominal.and_then(|n| n.torque()) {
         series.insert(
@@ -1208,7 +1492,8 @@ pub(super) fn crank_torque(
             (
                 "nominal design, as it runs".into(),
                 run(torque),
-                LIGHT_GREY.stroke_width(3),
+                LIGHT_GREY,
+                3,
             ),
         );
     }
@@ -1220,7 +1505,8 @@ pub(super) fn crank_torque(
                 s.rest_angle.to_degrees()
             ),
             run(&s.torque),
-            BEST.stroke_width(2),
+            BEST,
+            2,
         ));
     }
     lines_against_crank(
@@ -1236,19 +1522,21 @@ pub(super) fn crank_torque(
 }
 
 /// A colour for each aerodynamic term in the lift and thrust plot (the total is [`INK`]),
-/// told apart on white and from each other.
-const TERM_COLOURS: [RGBColor; 6] = [
+/// in the order of the model's terms: hues told apart on white and from each other.
+const TERM_COLOURS: [RGBColor; 8] = [
     RGBColor(31, 100, 190),
     RGBColor(200, 45, 45),
-    RGBColor(60, 150, 80),
-    RGBColor(150, 80, 170),
-    RGBColor(225, 140, 30),
-    RGBColor(30, 160, 170),
+    RGBColor(25, 135, 60),
+    RGBColor(140, 50, 170),
+    RGBColor(230, 140, 20),
+    RGBColor(130, 85, 40),
+    RGBColor(210, 60, 150),
+    RGBColor(0, 150, 160),
 ];
 
 /// One wing-set's lift (solid) and thrust (dashed) over one cycle against crank angle (every
-/// wing): the total bold and black, each term of the aerodynamic model thin in its own
-/// colour, with the cycle means in a legend below the chart.
+/// wing): the total bold and black, each term of the aerodynamic model in its own colour, with
+/// the cycle means in a key below the chart.
 pub(super) fn lift_thrust(
     file: &str,
     title: &str,
@@ -1264,27 +1552,34 @@ pub(super) fn lift_thrust(
             .chain(v.first().map(|t| (360.0, wings * t)))
             .collect()
     };
-    let mut rows: Vec<(String, &crate::aero::TermLoads, ShapeStyle)> =
-        vec![("total".to_string(), &loads.aero.total, INK.stroke_width(2))];
+    let mut rows: Vec<(String, &crate::aero::TermLoads, RGBColor, u32)> =
+        vec![("total".to_string(), &loads.aero.total, INK, 2)];
     for (part, colour) in loads.aero.parts.iter().zip(TERM_COLOURS.iter().cycle()) {
         if loads.aero.terms.is_on(part.term) {
-            rows.push((
-                part.term.label().to_string(),
-                &part.loads,
-                colour.stroke_width(1),
-            ));
+            rows.push((part.term.label().to_string(), &part.loads, *colour, 1));
         }
     }
     let (lo, hi) = padded(
         bounds(
             rows.iter()
-                .flat_map(|(_, t, _)| t.lift.iter().chain(&t.thrust).map(|v| wings * v)),
+                .flat_map(|(_, t, _, _)| t.lift.iter().chain(&t.thrust).map(|v| wings * v)),
         ),
         0.08,
     );
-    let legend_rows = rows.len().div_ceil(2) as u32;
-    let height = 460 + 22 * legend_rows;
-    render(file, (WIDTH, height), |root| {
+    let key: Vec<(String, Swatch)> = rows
+        .iter()
+        .map(|(name, t, colour, width)| {
+            (
+                format!(
+                    "{name}: mean lift {} N, thrust {} N",
+                    num(wings * t.mean.lift, 3),
+                    num(wings * t.mean.thrust, 3)
+                ),
+                Swatch::SolidDashed(*colour, (*width).max(2)),
+            )
+        })
+        .collect();
+    render(file, (WIDTH, 460 + key_height_px(&key)), |root| {
         let area = titled(
             root,
             title,
@@ -1293,71 +1588,58 @@ pub(super) fn lift_thrust(
                  (dashed) along it"
             ),
         )?;
-        let (plot, key) =
-            area.split_vertically(area.dim_in_pixel().1 as i32 - 22 * legend_rows as i32 - 10);
+        let (plot, band) = with_key_band(&area, &key);
         let mut chart = ChartBuilder::on(&plot)
             .x_label_area_size(X_LABEL_AREA)
             .y_label_area_size(Y_LABEL_AREA)
             .build_cartesian_2d(CrankAxis, lo..hi)?;
         mesh(&mut chart, "crank angle (deg)", "force (N)")?;
-        // Terms first, so the total is drawn over them.
-        for (_, t, style) in rows.iter().rev() {
-            draw_line(&mut chart, &[run(&t.lift)], *style, None)?;
-            draw_dashed(&mut chart, &[run(&t.thrust)], *style)?;
-        }
-        // The key: two columns of line samples with each row's cycle means.
-        let column = (WIDTH as i32 - 2 * MARGIN as i32) / 2;
-        for (i, (name, t, style)) in rows.iter().enumerate() {
-            let x = Y_LABEL_AREA as i32 + (i as i32 % 2) * column;
-            let y = 14 + 22 * (i as i32 / 2);
-            key.draw(&PathElement::new(vec![(x, y), (x + 22, y)], *style))?;
-            key.draw(&DashedPathElement::new(
-                vec![(x + 26, y), (x + 48, y)],
-                5,
-                3,
-                *style,
-            ))?;
-            key.draw(&Text::new(
-                format!(
-                    "{name}: mean lift {} N, thrust {} N",
-                    super::markdown::num(wings * t.mean.lift, 3),
-                    super::markdown::num(wings * t.mean.thrust, 3)
-                ),
-                (x + 56, y - 7),
-                font(13.0),
-            ))?;
-        }
-        Ok(())
+        let data = chart.plotting_area().strip_coord_spec();
+        group(&data, "data", || {
+            // Terms first, so the total is drawn over them.
+            for (_, t, colour, width) in rows.iter().rev() {
+                let style = colour.stroke_width(upx(*width) + FINE / 2);
+                draw_line(&mut chart, &[run(&t.lift)], style)?;
+                draw_dashed(&mut chart, &[run(&t.thrust)], style)?;
+            }
+            Ok(())
+        })?;
+        key_below(&band, &key)
     })
 }
 
-/// Labelled lines against crank angle over one turn, the y axis fitted to them.
+/// Labelled lines against crank angle over one turn, the y axis fitted to them, their key
+/// below the chart.
 fn lines_against_crank(
     file: &str,
     (title, subtitle): (&str, &str),
     y_label: &str,
-    series: &[(String, Run, ShapeStyle)],
+    series: &[(String, Run, RGBColor, u32)],
     height: u32,
 ) -> Result<String, ReportError> {
     let (lo, hi) = padded(
-        bounds(series.iter().flat_map(|(_, r, _)| r.iter().map(|p| p.1))),
+        bounds(series.iter().flat_map(|(_, r, _, _)| r.iter().map(|p| p.1))),
         0.08,
     );
-    render(file, (WIDTH, height), |root| {
+    let key: Vec<(String, Swatch)> = series
+        .iter()
+        .map(|(label, _, c, w)| (label.clone(), Swatch::Line(*c, *w)))
+        .collect();
+    render(file, (WIDTH, height + key_height_px(&key)), |root| {
         let area = titled(root, title, subtitle)?;
+        let (area, band) = with_key_band(&area, &key);
         let mut chart = ChartBuilder::on(&area)
             .x_label_area_size(X_LABEL_AREA)
             .y_label_area_size(Y_LABEL_AREA)
             .build_cartesian_2d(CrankAxis, lo..hi)?;
         mesh(&mut chart, "crank angle (deg)", y_label)?;
-        for (label, r, style) in series {
-            draw_line(
-                &mut chart,
-                std::slice::from_ref(r),
-                *style,
-                Some(label.clone()),
-            )?;
-        }
-        legend(&mut chart)
+        let data = chart.plotting_area().strip_coord_spec();
+        group(&data, "data", || {
+            for (_, r, c, w) in series {
+                draw_line(&mut chart, std::slice::from_ref(r), c.stroke_width(upx(*w)))?;
+            }
+            Ok(())
+        })?;
+        key_below(&band, &key)
     })
 }

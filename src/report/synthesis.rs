@@ -6,8 +6,8 @@
 use super::curves::{bounds, padded, Run};
 use super::markdown::num;
 use super::plot::{
-    annotate, draw_line, hpos_in, legend, mesh_with, render, titled, BEST, CRANK, GREY, WIDTH,
-    X_LABEL_AREA, Y_LABEL_AREA,
+    annotate, draw_line, group, hpos_in, key_below, key_height_px, mesh_with, render, titled, upx,
+    with_key_band, Swatch, BEST, CRANK, GREY, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
 };
 use super::{File, ReportError};
 use crate::linkage::fourbar::Circuit;
@@ -210,8 +210,14 @@ pub fn files(study: &Study) -> Result<Vec<File>, ReportError> {
         optional_deg(outcome.max_structural_error()),
         optional_deg(outcome.rms_structural_error())
     );
-    let svg = render(PLOT, (WIDTH, 480), |root| {
+    let mut key = Vec::new();
+    if sine {
+        key.push(("structural error".to_string(), Swatch::Line(BEST, 2)));
+    }
+    key.push(("precision pairs (numbered)".to_string(), Swatch::Dot(CRANK)));
+    let svg = render(PLOT, (WIDTH, 480 + key_height_px(&key)), |root| {
         let area = titled(root, &title, &subtitle)?;
+        let (area, band) = with_key_band(&area, &key);
         let mut chart = ChartBuilder::on(&area)
             .x_label_area_size(X_LABEL_AREA)
             .y_label_area_size(Y_LABEL_AREA)
@@ -224,15 +230,13 @@ pub fn files(study: &Study) -> Result<Vec<File>, ReportError> {
         )?;
         chart.draw_series(LineSeries::new(
             [(x.0, 0.0), (x.1, 0.0)],
-            GREY.stroke_width(1),
+            GREY.stroke_width(upx(1)),
         ))?;
         if sine {
-            draw_line(
-                &mut chart,
-                &runs,
-                BEST.stroke_width(2),
-                Some("structural error".into()),
-            )?;
+            let data = chart.plotting_area().strip_coord_spec();
+            group(&data, "data", || {
+                draw_line(&mut chart, &runs, BEST.stroke_width(upx(2)))
+            })?;
         }
         for (i, &mark) in marks.iter().enumerate() {
             let hpos = hpos_in(mark.0 - x.0, x.1 - x.0);
@@ -245,11 +249,7 @@ pub fn files(study: &Study) -> Result<Vec<File>, ReportError> {
                 hpos,
             )?;
         }
-        chart
-            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
-            .label("precision pairs (numbered)")
-            .legend(|(x, y)| Circle::new((x + 11, y), 5, CRANK.filled()));
-        legend(&mut chart)
+        key_below(&band, &key)
     })?;
     Ok(vec![(PLOT, svg)])
 }

@@ -629,3 +629,37 @@ fn write_sample_reports() {
         println!("{}", write_report(&study, &root).unwrap().display());
     }
 }
+
+/// A plot is drawn on a grid finer than the page (its viewBox ten times its size), so a curve
+/// keeps positions between whole pixels; its key is a marked group and its plot area a marked
+/// rectangle, with no marker text left behind; ticks and notes never read "-0".
+#[test]
+fn plots_are_finer_than_the_page_and_mark_their_keys() {
+    let key = vec![("a line".to_string(), plot::Swatch::Line(plot::BEST, 2))];
+    let svg = plot::render("t.svg", (300, 200), |root| {
+        let (area, band) = plot::with_key_band(root, &key);
+        let mut chart = plotters::prelude::ChartBuilder::on(&area)
+            .x_label_area_size(plot::X_LABEL_AREA)
+            .y_label_area_size(plot::Y_LABEL_AREA)
+            .build_cartesian_2d(plot::CrankAxis, -1.0..1.0)?;
+        plot::mesh(&mut chart, "x", "y")?;
+        plot::draw_line(
+            &mut chart,
+            &[vec![(0.0, -0.5), (100.0, 0.013), (360.0, 0.5)]],
+            plotters::style::Color::stroke_width(&plot::BEST, plot::upx(2)),
+        )?;
+        plot::key_below(&band, &key)
+    })
+    .unwrap();
+    assert!(svg.starts_with(r#"<svg width="300" height="200" viewBox="0 0 3000 2000""#));
+    assert_eq!(svg.matches(r#"<g class="legend">"#).count(), 1);
+    assert_eq!(svg.matches(r#"<rect class="plot-area""#).count(), 1);
+    assert!(!svg.contains("flapsynth-markup"));
+    // Tick labels: plotters would write "-0.0" for the zero of this axis.
+    let labels = texts(&svg);
+    assert!(labels.iter().any(|t| t == "0.0"), "{labels:?}");
+    assert!(!labels.iter().any(|t| t.starts_with("-0.0")), "{labels:?}");
+    assert_eq!(plot::unsigned_zero("-0.000".into()), "0.000");
+    assert_eq!(plot::unsigned_zero("-0.5".into()), "-0.5");
+    assert_eq!(plot::tick_label(&-1e-17), "0.0");
+}

@@ -10,9 +10,10 @@
 use super::curves::{bounds, padded, Run};
 use super::markdown::{num, plain};
 use super::plot::{
-    animate_element, clip, escape, font, hex, key_below, key_height, key_times, progress_bar,
-    render, svg_head, titled, Area, Chart, DrawResult, Swatch, BEST, CRANK, GREY, INK, LIGHT_GREY,
-    PATH_COLOURS, ROLE_COLOURS, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
+    animate_element, clip, escape, fine_mesh, font, hex, key_below, key_height_px, key_times,
+    mark_plot_area, progress_bar, px, render, svg_head, titled, upx, Area, Chart, DrawResult,
+    Swatch, BEST, CRANK, GREY, INK, LIGHT_GREY, PATH_COLOURS, ROLE_COLOURS, WIDTH, X_LABEL_AREA,
+    Y_LABEL_AREA,
 };
 use super::ReportError;
 use crate::dynamics::unfolding::{
@@ -134,12 +135,13 @@ where
     Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     let mut mesh = chart.configure_mesh();
+    fine_mesh(&mut mesh);
     mesh.x_label_formatter(x_tick)
         .y_label_formatter(y_tick)
         .label_style(font(13.0))
         .axis_desc_style(font(14.0))
-        .light_line_style(RGBColor(242, 242, 242))
-        .bold_line_style(RGBColor(225, 225, 225));
+        .light_line_style(RGBColor(242, 242, 242).stroke_width(upx(1)))
+        .bold_line_style(RGBColor(225, 225, 225).stroke_width(upx(1)));
     if !x_desc.is_empty() {
         mesh.x_desc(x_desc);
     }
@@ -147,7 +149,7 @@ where
         mesh.y_desc(y_desc);
     }
     mesh.draw()?;
-    Ok(())
+    mark_plot_area(chart)
 }
 
 /// A linear chart on `area` over `x` by `y`, its axes described by `labels` and ticked to
@@ -172,11 +174,8 @@ pub(super) fn linear_chart<'a, 'b>(
 
 /// The upper `height` px of `area` and the rest.
 fn split_at<'a>(area: &Area<'a>, height: u32) -> (Area<'a>, Area<'a>) {
-    area.split_vertically(height.min(area.dim_in_pixel().1) as i32)
+    area.split_vertically(upx(height).min(area.dim_in_pixel().1) as i32)
 }
-
-/// A blank swatch, drawn over afterwards.
-const BLANK: Swatch = Swatch::Line(WHITE, 1);
 
 /// `value` of every sample against wingbeats since release, non-finite points left out.
 fn against_beats(run: &UnfoldingRun, value: impl Fn(&UnfoldingSample) -> f64) -> Run {
@@ -215,9 +214,9 @@ where
 {
     chart.draw_series([DashedPathElement::new(
         vec![(x.0, y), (x.1, y)],
-        dash,
-        gap,
-        colour.stroke_width(2),
+        px(dash as i32),
+        px(gap as i32),
+        colour.stroke_width(upx(2)),
     )])?;
     Ok(())
 }
@@ -249,7 +248,7 @@ where
 {
     chart.draw_series([EmptyElement::at(at)
         + Rectangle::new(
-            [(-half - 2, -half - 2), (half + 2, half + 2)],
+            [(-half - px(2), -half - px(2)), (half + px(2), half + px(2))],
             WHITE.filled(),
         )
         + Rectangle::new([(-half, -half), (half, half)], colour.filled())])?;
@@ -320,10 +319,9 @@ pub fn fold_curves(
         _ => "stops".to_string(),
     };
     key.push((stop_text, Swatch::Dashed(INK)));
-    let dotted_at = key.len();
     key.push((
         format!("unfolded: within {}° of the stop", num(threshold, 0)),
-        BLANK,
+        Swatch::Dotted(GREY),
     ));
     if runs.iter().any(|(_, r)| r.unfold_wingbeats().is_some()) {
         key.push(("unfold time".to_string(), Swatch::Mark(GREY)));
@@ -331,7 +329,7 @@ pub fn fold_curves(
     if flap_once && runs.len() > 1 {
         key.push(("flap (all)".to_string(), Swatch::Line(INK, 2)));
     }
-    let key_h = key_height(&key);
+    let key_h = key_height_px(&key);
     let height = HEADER + FOLD_PANEL + FLAP_PANEL + key_h + 10;
     let subtitle = format!(
         "fold angle 0° straight out, 90° folded back along the body; released at rest at {}°",
@@ -353,7 +351,7 @@ pub fn fold_curves(
             &upper,
             (x, fold_y),
             ("", "fold angle (deg)"),
-            X_LABEL_AREA - 15,
+            X_LABEL_AREA - upx(15),
             tick,
         )?;
         for stop in &stops {
@@ -365,14 +363,14 @@ pub fn fold_curves(
         for (i, fold) in folds.iter().enumerate() {
             chart.draw_series([PathElement::new(
                 fold.clone(),
-                colour(i).stroke_width(width(i)),
+                colour(i).stroke_width(upx(width(i))),
             )])?;
         }
         for (i, (_, r)) in runs.iter().enumerate().rev() {
             if let Some(w) = r.unfold_wingbeats() {
                 let at = (w, (r.stop + UNFOLDED_WITHIN).to_degrees());
                 if at.0.is_finite() && at.1.is_finite() {
-                    square_mark(&mut chart, at, colour(i), 4)?;
+                    square_mark(&mut chart, at, colour(i), px(4))?;
                 }
             }
         }
@@ -387,21 +385,21 @@ pub fn fold_curves(
         if flap_y.0 < 0.0 && flap_y.1 > 0.0 {
             chart.draw_series([PathElement::new(
                 vec![(x.0, 0.0), (x.1, 0.0)],
-                GREY.stroke_width(1),
+                GREY.stroke_width(upx(1)),
             )])?;
         }
         if flap_once {
             let ink = if runs.len() > 1 { INK } else { colour(0) };
-            chart.draw_series([PathElement::new(flaps[0].clone(), ink.stroke_width(2))])?;
+            chart.draw_series([PathElement::new(flaps[0].clone(), ink.stroke_width(upx(2)))])?;
         } else {
             for (i, flap) in flaps.iter().enumerate() {
                 chart.draw_series([PathElement::new(
                     flap.clone(),
-                    colour(i).stroke_width(width(i)),
+                    colour(i).stroke_width(upx(width(i))),
                 )])?;
             }
         }
-        key_below(&band, &key, &[(dotted_at, GREY)])
+        key_below(&band, &key)
     })
 }
 
@@ -481,7 +479,7 @@ pub fn fold_terms(file: &str, title: &str, run: &UnfoldingRun) -> Result<String,
             Swatch::Dashed(GREY),
         ));
     }
-    let key_h = key_height(&key);
+    let key_h = key_height_px(&key);
     render(file, (WIDTH, HEADER + PANEL + key_h + 10), |root| {
         let area = titled(root, title, &subtitle)?;
         let (plot, band) = split_at(&area, PANEL);
@@ -494,26 +492,26 @@ pub fn fold_terms(file: &str, title: &str, run: &UnfoldingRun) -> Result<String,
         )?;
         chart.draw_series([PathElement::new(
             vec![(x.0, 0.0), (x.1, 0.0)],
-            GREY.stroke_width(1),
+            GREY.stroke_width(upx(1)),
         )])?;
         if let Some(w) = unfold {
             chart.draw_series([DashedPathElement::new(
                 vec![(w, y.0), (w, y.1)],
-                5,
-                3,
-                GREY.stroke_width(2),
+                px(5),
+                px(3),
+                GREY.stroke_width(upx(2)),
             )])?;
         }
         // The total first and bold: a term equal to it shows inside it.
         for piece in clip(&total, x, y) {
-            chart.draw_series([PathElement::new(piece, INK.stroke_width(4))])?;
+            chart.draw_series([PathElement::new(piece, INK.stroke_width(upx(4)))])?;
         }
         for (_, colour, r, _) in &shown {
             for piece in clip(r, x, y) {
-                chart.draw_series([PathElement::new(piece, colour.stroke_width(2))])?;
+                chart.draw_series([PathElement::new(piece, colour.stroke_width(upx(2)))])?;
             }
         }
-        key_below(&band, &key, &[])
+        key_below(&band, &key)
     })
 }
 
@@ -994,7 +992,9 @@ fn write_animation(
             num(key_y, 1),
             escape(text)
         )?;
-        at += 32.0 + f64::from(super::plot::text_width(text, 13.0 * 1.24)) + 24.0;
+        at += 32.0
+            + f64::from(super::plot::text_width(text, 13.0 * 1.24)) / f64::from(super::plot::FINE)
+            + 24.0;
     }
     writeln!(out, "</svg>")
 }
@@ -1071,7 +1071,7 @@ pub fn sweep_plot(
             Swatch::Dashed(ESTIMATE),
         ),
     ];
-    let key_h = key_height(&key);
+    let key_h = key_height_px(&key);
     render(file, (WIDTH, HEADER + PANEL + key_h + 10), |root| {
         let area = titled(root, title, &subtitle)?;
         let (plot, band) = split_at(&area, PANEL);
@@ -1085,23 +1085,26 @@ pub fn sweep_plot(
         for run in &estimate {
             chart.draw_series([DashedPathElement::new(
                 run.clone(),
-                7,
-                4,
-                ESTIMATE.stroke_width(2),
+                px(7),
+                px(4),
+                ESTIMATE.stroke_width(upx(2)),
             )])?;
             for &p in run {
-                square_mark(&mut chart, p, ESTIMATE, 3)?;
+                square_mark(&mut chart, p, ESTIMATE, px(3))?;
             }
         }
         for run in &simulated {
-            chart.draw_series([PathElement::new(run.clone(), SIMULATED.stroke_width(2))])?;
+            chart.draw_series([PathElement::new(
+                run.clone(),
+                SIMULATED.stroke_width(upx(2)),
+            )])?;
             chart.draw_series(run.iter().map(|&p| {
                 EmptyElement::at(p)
-                    + Circle::new((0, 0), 6, WHITE.filled())
-                    + Circle::new((0, 0), 4, SIMULATED.filled())
+                    + Circle::new((0, 0), upx(6), WHITE.filled())
+                    + Circle::new((0, 0), upx(4), SIMULATED.filled())
             }))?;
         }
-        key_below(&band, &key, &[])
+        key_below(&band, &key)
     })
 }
 
@@ -1213,12 +1216,12 @@ where
     )?;
     chart.draw_series([DashedPathElement::new(
         s.fit.clone(),
-        7,
-        4,
-        INK.stroke_width(2),
+        px(7),
+        px(4),
+        INK.stroke_width(upx(2)),
     )])?;
     for &(p, w, colour) in s.points {
-        square_mark_on(chart, (p, w), colour, 4)?;
+        square_mark_on(chart, (p, w), colour, px(4))?;
     }
     Ok(())
 }
@@ -1300,7 +1303,7 @@ pub fn dimensionless(
         labels.len(),
         if logarithmic { "logarithmic" } else { "linear" }
     );
-    let key_h = key_height(&key);
+    let key_h = key_height_px(&key);
     let scatter = Scatter {
         points: &coloured,
         fit: &fit,
@@ -1324,7 +1327,7 @@ pub fn dimensionless(
                 (&|v| tick(*v, x_span), &|v| tick(*v, y_span)),
             )?;
         }
-        key_below(&band, &key, &[])
+        key_below(&band, &key)
     })
 }
 
