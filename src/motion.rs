@@ -68,6 +68,7 @@ impl Motion {
         frequency_hz: f64,
         rates: bool,
     ) -> Result<Motion, MotionError> {
+        let frequency_hz = model.cycle_frequency_hz(frequency_hz);
         match &model.drive {
             Drive::SteadyCrank => Ok(Self::steady_crank(model, steps, frequency_hz, rates)?),
             Drive::SpringWing(wing) => {

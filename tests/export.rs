@@ -590,10 +590,10 @@ fn rocked_arm_points_csv_gives_phase_crank_angle_and_rates() {
         steps as i64,
         table["analysis"]["steps"].as_integer().unwrap()
     );
-    // The cycle's clock is the analysis's frequency (1 Hz where the file gives none); the
-    // hand's own simulation runs at the mechanism's flap_frequency_hz.
-    let analysis = table["analysis"].as_table().unwrap();
-    let f = num(analysis, "frequency_hz", Some(1.0));
+    // The cycle's clock is the arm's flap, the mechanism's flap_frequency_hz (14 Hz), whatever
+    // [analysis] says (it gives no frequency here: the default 1 Hz is not the clock).
+    let f = num(&m, "flap_frequency_hz", None);
+    assert_eq!(f, 14.0);
     let (phase, crank, t) = (
         column(&header, &rows, "cycle_phase_deg"),
         column(&header, &rows, "crank_angle_deg"),

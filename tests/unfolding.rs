@@ -223,3 +223,26 @@ fn a_fast_flap_meets_its_stop() {
     assert!(impacts >= 1.0, "{impacts}");
     assert!(depth > 0.0, "{depth}");
 }
+
+/// A flapped arm's cycle runs on the flap's own clock (14 Hz), not on `[analysis]`'s default
+/// 1 Hz: its time step is 1 / (14 steps) s, and the tip's speed at mid-stroke is the hand
+/// calculation `L A 2 pi f` of a sinusoid `offset + A sin(2 pi f t)` on a 200 mm arm.
+#[test]
+fn the_flapped_arm_runs_at_its_flap_frequency() {
+    let p = problem("seed002_unfolding.toml");
+    assert_eq!(
+        p.analysis.frequency_hz, 1.0,
+        "the file leaves [analysis] at its default"
+    );
+    let model = p.mechanism.build().unwrap();
+    let motion = flapsynth::Motion::sample(&model, 120, p.analysis.frequency_hz, true).unwrap();
+    assert_eq!(motion.frequency_hz(), 14.0);
+    assert!((motion.time(1) - 1.0 / (14.0 * 120.0)).abs() < 1e-15);
+    let tip = model.mechanism.id("T").unwrap();
+    let speed = motion.pose(0).unwrap().velocity[tip.0].norm() * motion.crank_speed();
+    let expected = 0.200 * 20.4f64.to_radians() * std::f64::consts::TAU * 14.0;
+    assert!(
+        (speed - expected).abs() < 1e-9 * expected,
+        "{speed} against {expected}"
+    );
+}

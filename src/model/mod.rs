@@ -186,6 +186,10 @@ pub struct Model {
     pub mechanism: Mechanism,
     /// How it moves.
     pub drive: Drive,
+    /// The cycle's frequency when the design itself fixes it (a flapped arm flaps at its
+    /// section's frequency), Hz; `None`: the analysis's frequency. A motion's time and rates
+    /// run on this clock.
+    pub clock_hz: Option<f64>,
     /// What is read off its motion.
     pub outputs: Outputs,
     /// The mechanism in a phrase, for reports: "a four-bar flapping linkage (crossed circuit)".
@@ -211,12 +215,18 @@ impl Model {
         Model {
             mechanism,
             drive: Drive::SteadyCrank,
+            clock_hz: None,
             outputs,
             description: description.into(),
             facts: Vec::new(),
             constants: Vec::new(),
             notes: Vec::new(),
         }
+    }
+
+    /// The frequency a motion of this model runs at, Hz: its own clock, else `analysis_hz`.
+    pub fn cycle_frequency_hz(&self, analysis_hz: f64) -> f64 {
+        self.clock_hz.unwrap_or(analysis_hz)
     }
 
     /// The model with a note for readers of its figures.

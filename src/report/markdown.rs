@@ -116,20 +116,22 @@ pub fn problem(out: &mut String, study: &Study, mechanism: &str) -> std::fmt::Re
         }
         paragraph.push(' ');
     }
-    let sampling = match &study.nominal.model.drive {
+    let model = &study.nominal.model;
+    let sampling = match &model.drive {
         crate::model::Drive::SpringWing(wing) => format!(
             "its stroke integrated and sampled at {} phases of the torque's cycle at {} Hz",
             problem.analysis.steps,
             plain(wing.frequency_hz)
         ),
         crate::model::Drive::Rocking { .. } => format!(
-            "its flap sampled at {} phases of a cycle",
-            problem.analysis.steps
+            "its flap sampled at {} phases of a cycle at {} Hz",
+            problem.analysis.steps,
+            plain(model.cycle_frequency_hz(problem.analysis.frequency_hz))
         ),
         _ => format!(
             "sampled at {} crank angles per turn at {} Hz",
             problem.analysis.steps,
-            plain(problem.analysis.frequency_hz)
+            plain(model.cycle_frequency_hz(problem.analysis.frequency_hz))
         ),
     };
     write!(

@@ -645,6 +645,8 @@ impl Kind for UnfoldingWingSpec {
             flap_from_wing: self.flap == FlapSource::Linkage,
             fold_ratio: self.fold_ratio,
         });
+        // The arm flaps at the section's frequency, whatever [analysis] says.
+        model.clock_hz = Some(self.flap_frequency_hz);
         let model = model
             .with_constant(Constant::new(
                 "hand_mass",
