@@ -45,6 +45,13 @@ pub enum Mode {
     Analyze,
     /// The nominal design, and the design search when the file has an `[optimize]` section.
     Run,
+    /// The reported design alone (the search's best when `search` and the file has an
+    /// `[optimize]` section, else the nominal one), without the report's sweeps, map and
+    /// free flight.
+    DesignOnly {
+        /// Whether to search.
+        search: bool,
+    },
 }
 
 /// Load the problem file at `path` and make its study.
@@ -68,6 +75,7 @@ pub fn study_of(
     let result = match mode {
         Mode::Analyze => Study::analyze(problem),
         Mode::Run => Study::run_with_progress(problem, progress),
+        Mode::DesignOnly { search } => Study::design_only(problem, search),
     };
     result.map_err(|e| CliError::Problem(nominal_error(path, text, &e)))
 }

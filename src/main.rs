@@ -300,7 +300,7 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
             use flapsynth::export::{self, Format, Options};
             let (problem, text) = Problem::load_with_source(&file)?;
             let mode = match design {
-                DesignChoice::Nominal => Mode::Analyze,
+                DesignChoice::Nominal => Mode::DesignOnly { search: false },
                 DesignChoice::Optimum if problem.optimize.is_none() => {
                     return Err(CliError::Usage(format!(
                         "--design optimum: {} has no [optimize] section to search: export its \
@@ -308,7 +308,7 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
                         file.display()
                     )));
                 }
-                DesignChoice::Optimum => Mode::Run,
+                DesignChoice::Optimum => Mode::DesignOnly { search: true },
             };
             // Before the work: an --out that cannot hold the files.
             export::check(&out, &[], overwrite).map_err(|e| cli::export_error(&file, &text, e))?;

@@ -251,18 +251,44 @@ impl Study {
         problem: &Problem,
         progress: Option<&dyn Fn(&Progress)>,
     ) -> Result<Study, StudyError> {
+        Study::make(problem, true, Extras::All, progress)
+    }
+
+    /// Only the nominal design (synthesised first, with a `[synthesis]` section).
+    pub fn analyze(problem: &Problem) -> Result<Study, StudyError> {
+        Study::make(problem, false, Extras::All, None)
+    }
+
+    /// The reported design alone: the nominal one and, when `search` is asked and the file
+    /// has an `[optimize]` section, the search's best, without the sweeps, map, unfolding
+    /// sweeps and free flight the report adds (what an export of the design needs).
+    pub fn design_only(problem: &Problem, search: bool) -> Result<Study, StudyError> {
+        Study::make(problem, search, Extras::None, None)
+    }
+
+    fn make(
+        problem: &Problem,
+        with_search: bool,
+        extras: Extras,
+        progress: Option<&dyn Fn(&Progress)>,
+    ) -> Result<Study, StudyError> {
         let (problem, synthesis) = synthesised(problem)?;
         let problem = problem.as_ref();
         let nominal = evaluate_in(&problem.mechanism, problem).map_err(StudyError::Nominal)?;
-        let search = problem
-            .optimize
-            .as_ref()
-            .map(|_| search(problem, &nominal, progress));
+        let search = match (&problem.optimize, with_search) {
+            (Some(_), true) => Some(search(problem, &nominal, progress)),
+            _ => None,
+        };
         let shown = search.as_ref().map_or(&nominal, |s| &s.best);
-        let sweep = sweep_of(problem, shown)?;
-        let map = map_of(problem, shown);
-        let unfold_sweeps = unfold_sweeps_of(problem, shown)?;
-        let flight = flight_of(problem, shown)?;
+        let (sweep, map, unfold_sweeps, flight) = match extras {
+            Extras::All => (
+                sweep_of(problem, shown)?,
+                map_of(problem, shown),
+                unfold_sweeps_of(problem, shown)?,
+                flight_of(problem, shown)?,
+            ),
+            Extras::None => (Vec::new(), None, Vec::new(), None),
+        };
         Ok(Study {
             problem: problem.clone(),
             nominal,
@@ -274,27 +300,13 @@ impl Study {
             synthesis,
         })
     }
+}
 
-    /// Only the nominal design (synthesised first, with a `[synthesis]` section).
-    pub fn analyze(problem: &Problem) -> Result<Study, StudyError> {
-        let (problem, synthesis) = synthesised(problem)?;
-        let problem = problem.as_ref();
-        let nominal = evaluate_in(&problem.mechanism, problem).map_err(StudyError::Nominal)?;
-        let sweep = sweep_of(problem, &nominal)?;
-        let map = map_of(problem, &nominal);
-        let unfold_sweeps = unfold_sweeps_of(problem, &nominal)?;
-        let flight = flight_of(problem, &nominal)?;
-        Ok(Study {
-            problem: problem.clone(),
-            nominal,
-            search: None,
-            sweep,
-            map,
-            unfold_sweeps,
-            flight,
-            synthesis,
-        })
-    }
+/// Whether a study adds the report's sweeps, map, unfolding sweeps and free flight.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Extras {
+    All,
+    None,
 }
 
 /// The problem's free flight of the design `shown`.
