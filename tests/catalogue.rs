@@ -198,6 +198,8 @@ fn cases() -> Vec<Case> {
             "error: unrecognized subcommand 'optimise' (see 'flapsynth --help')"),
         case("no command", Nothing, &[],
             "error: no command given: use analyze, run, compare, beside, export or init (see 'flapsynth --help')"),
+        case("a frequency the design does not read", Text("name = \"hand\"\n\n[mechanism]\nkind = \"unfolding_wing\"\n\n[analysis]\nsteps = 60\nfrequency_hz = 14\n"), ANALYZE,
+            "error: DIR/p.toml:8: analysis.frequency_hz: this design runs at its own frequency (14 Hz, from [mechanism]): leave this out"),
         case("a starter of an unknown kind", Nothing, &["init", "six_bar", "--out", "DIR"],
             "error: init: unknown kind \"six_bar\": use one of four_bar, fold_wing, bat_wing, linkage, spring_wing, unfolding_wing"),
         case("a starter over an existing file", Edit("", ""), &["init", "four_bar", "p", "--out", "DIR"],

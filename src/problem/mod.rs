@@ -294,7 +294,32 @@ impl Problem {
                 error(line, None, field, &message)
             })?;
         let at = |e: FieldError| ProblemError::at_field(file, text, e.field, e.message);
-        Problem::from_file(raw).map_err(at)
+        let problem = Problem::from_file(raw).map_err(at)?;
+        problem.idle_frequency(text).map_err(at)?;
+        Ok(problem)
+    }
+
+    /// A design that fixes its own cycle frequency (a flapped arm flaps at its section's
+    /// `flap_frequency_hz`) leaves `[analysis] frequency_hz` unread: the file may not write it,
+    /// so that no number it gives goes unused.
+    fn idle_frequency(&self, text: &str) -> Result<(), FieldError> {
+        let written = toml_edit::ImDocument::parse(text)
+            .ok()
+            .and_then(|doc| doc.get("analysis")?.get("frequency_hz").map(|_| ()))
+            .is_some();
+        match self.mechanism.build() {
+            Ok(model) if written => match model.clock_hz {
+                Some(clock) => Err(field(
+                    "analysis.frequency_hz",
+                    format!(
+                        "this design runs at its own frequency ({clock} Hz, from [mechanism]): \
+                         leave this out"
+                    ),
+                )),
+                None => Ok(()),
+            },
+            _ => Ok(()),
+        }
     }
 
     /// Validate the file as written and build its nominal model.
