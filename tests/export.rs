@@ -79,6 +79,12 @@ fn four_bar_links(file: &str) -> Links {
     );
     let wing = num(&m, "wing_length_mm", Some(rocker));
     let tip = polar(wing, num(&m, "spar_offset_deg", Some(0.0)));
+    four_bar_links_of(crank, coupler, rocker, ground, tip)
+}
+
+/// A four-bar's links from its four lengths and the tip T in the rocker's frame (O4 at the
+/// origin, B on +x).
+fn four_bar_links_of(crank: f64, coupler: f64, rocker: f64, ground: f64, tip: (f64, f64)) -> Links {
     vec![
         (
             "ground".into(),
@@ -730,24 +736,7 @@ fn optimum_is_the_design_the_run_reports() {
     );
     // The search moved the design: the nominal 64 mm coupler is not the optimum's.
     assert!((coupler - 64.0).abs() > 1e-3, "{coupler}");
-    let links: Links = vec![
-        (
-            "ground".into(),
-            all_pairs(&[("O2", (0.0, 0.0)), ("O4", (ground, 0.0))]),
-        ),
-        (
-            "crank".into(),
-            all_pairs(&[("O2", (0.0, 0.0)), ("A", (crank, 0.0))]),
-        ),
-        (
-            "coupler".into(),
-            all_pairs(&[("A", (0.0, 0.0)), ("B", (coupler, 0.0))]),
-        ),
-        (
-            "rocker".into(),
-            all_pairs(&[("O4", (0.0, 0.0)), ("B", (rocker, 0.0)), ("T", (wing, 0.0))]),
-        ),
-    ];
+    let links = four_bar_links_of(crank, coupler, rocker, ground, (wing, 0.0));
     let (_d, out, line) = export(&file, &["--design", "optimum", "--format", "dxf"]);
     assert!(line.contains("(optimum;"), "{line}");
     let d = load_dxf(&out.join("seed003_single_crank.dxf"));

@@ -571,24 +571,13 @@ fn poses_are_the_reports_samples_of_the_cycle() {
     }
 }
 
-/// The unit a key's suffix names, for the suffixes the committed files use.
+/// The unit a key's suffix names: the report's own table (the JSON must say what the
+/// report's tables say).
 fn unit_by_suffix(key: &str) -> Option<&'static str> {
-    [
-        ("_mm2_per_s", "mm²/s"),
-        ("_g_per_m2", "g/m²"),
-        ("_g_per_m", "g/m"),
-        ("_mm", "mm"),
-        ("_deg", "deg"),
-        ("_hz", "Hz"),
-        ("_kg_m2", "kg m²"),
-        ("_kg_m3", "kg/m³"),
-        ("_nm_s_per_rad", "N m s/rad"),
-        ("_nm_per_rad", "N m/rad"),
-        ("_nm", "N m"),
-    ]
-    .into_iter()
-    .find(|(suffix, _)| key.ends_with(suffix))
-    .map(|(_, unit)| unit)
+    flapsynth::report::markdown::KEY_UNITS
+        .into_iter()
+        .find(|(suffix, _)| key.ends_with(suffix))
+        .map(|(_, unit)| unit)
 }
 
 #[test]

@@ -294,36 +294,20 @@ impl Problem {
                 error(line, None, field, &message)
             })?;
         let at = |e: FieldError| ProblemError::at_field(file, text, e.field, e.message);
-        let problem = Problem::from_file(raw).map_err(at)?;
-        problem.idle_frequency(text).map_err(at)?;
-        Ok(problem)
-    }
-
-    /// A design that fixes its own cycle frequency (a flapped arm flaps at its section's
-    /// `flap_frequency_hz`) leaves `[analysis] frequency_hz` unread: the file may not write it,
-    /// so that no number it gives goes unused.
-    fn idle_frequency(&self, text: &str) -> Result<(), FieldError> {
-        let written = toml_edit::ImDocument::parse(text)
+        // Whether the file writes the analysis frequency, which a design with its own clock
+        // would leave unread.
+        let frequency_written = toml_edit::ImDocument::parse(text)
             .ok()
             .and_then(|doc| doc.get("analysis")?.get("frequency_hz").map(|_| ()))
             .is_some();
-        match self.mechanism.build() {
-            Ok(model) if written => match model.clock_hz {
-                Some(clock) => Err(field(
-                    "analysis.frequency_hz",
-                    format!(
-                        "this design runs at its own frequency ({clock} Hz, from [mechanism]): \
-                         leave this out"
-                    ),
-                )),
-                None => Ok(()),
-            },
-            _ => Ok(()),
-        }
+        Problem::from_file(raw, frequency_written).map_err(at)
     }
 
-    /// Validate the file as written and build its nominal model.
-    fn from_file(raw: ProblemFile) -> Result<Problem, FieldError> {
+    /// Validate the file as written and build its nominal model. A design that fixes its own
+    /// cycle frequency (a flapped arm flaps at its section's `flap_frequency_hz`) leaves
+    /// `[analysis] frequency_hz` unread, so a file that writes it (`frequency_written`) is
+    /// refused: no number a file gives goes unused.
+    fn from_file(raw: ProblemFile, frequency_written: bool) -> Result<Problem, FieldError> {
         let synthesis = raw
             .synthesis
             .as_ref()
@@ -362,6 +346,15 @@ impl Problem {
         };
         problem.validate_settings()?;
         let model = problem.mechanism.build()?;
+        if let (true, Some(clock)) = (frequency_written, model.clock_hz) {
+            return Err(field(
+                "analysis.frequency_hz",
+                format!(
+                    "this design runs at its own frequency ({clock} Hz, from [mechanism]): \
+                     leave this out"
+                ),
+            ));
+        }
         if let Some(simulation) = &problem.simulation {
             simulation.ornithopter(simulation::linkage_flap(simulation, &model)?)?;
         }

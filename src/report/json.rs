@@ -95,22 +95,7 @@ pub fn design_json(study: &Study) -> Value {
         ("active_constraints", Value::Array(active)),
         ("nominal", Value::Object(figures(&study.nominal, study))),
     ];
-    if !study.sweep.is_empty() {
-        object.insert(
-            "sweep".into(),
-            serde_json::to_value(&study.sweep).unwrap_or(Value::Null),
-        );
-    }
-    if let Some(map) = &study.map {
-        object.insert("map".into(), map.to_json());
-    }
-    if !study.unfold_sweeps.is_empty() {
-        object.insert(
-            "unfold_sweeps".into(),
-            crate::evaluate::unfold_sweep::sweeps_json(&study.unfold_sweeps),
-        );
-    }
-    crate::evaluate::free_flight::insert_json(&mut object, study.flight.as_ref());
+    insert_studies(&mut object, study);
     for (key, value) in extra {
         if value.is_null() && search.is_none() {
             crate::evaluate::json::null_reason(&mut object, key, "no design search");
@@ -126,12 +111,9 @@ pub fn design_json(study: &Study) -> Value {
     value
 }
 
-/// The JSON object `flapsynth analyze --json` prints: `schema_version`, the nominal design's
-/// figures with its `mechanism` and `poses` (as in [`design_json`], without a search's keys),
-/// and, where the problem asks for them, `sweep`, `map`, `unfold_sweeps` and the free
-/// flight's keys.
-pub fn analyze_json(study: &Study) -> Value {
-    let mut object = figures(&study.nominal, study);
+/// The study's work beyond the design, where the problem asks for it: `sweep`, `map`,
+/// `unfold_sweeps` and the free flight's keys.
+fn insert_studies(object: &mut Map<String, Value>, study: &Study) {
     if !study.sweep.is_empty() {
         object.insert(
             "sweep".into(),
@@ -147,7 +129,16 @@ pub fn analyze_json(study: &Study) -> Value {
             crate::evaluate::unfold_sweep::sweeps_json(&study.unfold_sweeps),
         );
     }
-    crate::evaluate::free_flight::insert_json(&mut object, study.flight.as_ref());
+    crate::evaluate::free_flight::insert_json(object, study.flight.as_ref());
+}
+
+/// The JSON object `flapsynth analyze --json` prints: `schema_version`, the nominal design's
+/// figures with its `mechanism` and `poses` (as in [`design_json`], without a search's keys),
+/// and, where the problem asks for them, `sweep`, `map`, `unfold_sweeps` and the free
+/// flight's keys.
+pub fn analyze_json(study: &Study) -> Value {
+    let mut object = figures(&study.nominal, study);
+    insert_studies(&mut object, study);
     object.insert("schema_version".into(), Value::from(SCHEMA_VERSION));
     let mut value = Value::Object(object);
     crate::evaluate::json::explain_nulls(&mut value);
