@@ -226,6 +226,9 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
                 .optimize
                 .as_ref()
                 .ok_or_else(|| compare_error(&file, &text, CompareError::NoSearch))?;
+            if spec.is_pareto() {
+                return Err(compare_error(&file, &text, CompareError::Pareto));
+            }
             let optimizers = compare::default_optimizers(spec);
             let budget: f64 = optimizers
                 .iter()

@@ -99,6 +99,13 @@ pub enum CompareError {
     /// The problem has no `[optimize]` section.
     #[error("the problem has no [optimize] section: there is nothing to search")]
     NoSearch,
+    /// The problem searches several objectives, which the comparison's single-objective
+    /// optimisers cannot.
+    #[error(
+        "the problem searches a Pareto front (optimize.objectives): compare ranks optimisers on \
+         one objective"
+    )]
+    Pareto,
     /// No optimiser is given.
     #[error("no optimiser to compare")]
     NoOptimizers,
@@ -127,6 +134,9 @@ pub fn compare(
     seeds: &[u64],
 ) -> Result<Comparison, CompareError> {
     let spec = problem.optimize.as_ref().ok_or(CompareError::NoSearch)?;
+    if spec.is_pareto() {
+        return Err(CompareError::Pareto);
+    }
     if optimizers.is_empty() {
         return Err(CompareError::NoOptimizers);
     }

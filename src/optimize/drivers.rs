@@ -47,7 +47,8 @@ impl<'a> Search<'a> {
         self.runs
     }
 
-    fn observer(&mut self) -> HistoryObserver {
+    /// A history observer for the next run (counted as one).
+    pub fn observer(&mut self) -> HistoryObserver {
         self.runs += 1;
         HistoryObserver {
             run: self.runs,

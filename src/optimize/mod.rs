@@ -1,14 +1,19 @@
 //! Design search: a problem's design variables are searched by the chosen optimiser over the
 //! penalised objective ([`merit`]); the best feasible design seen is then moved onto the
 //! boundary of any constraint it had to cross ([`Study::run`]), so active constraints hold
-//! exactly and an infeasible design is never reported as feasible.
+//! exactly and an infeasible design is never reported as feasible. With two or three
+//! objectives, NSGA-II finds their Pareto front instead ([`front`]), and the front's knee is
+//! the design reported.
 
 pub mod compare;
 pub mod drivers;
+pub mod front;
 pub mod gpso;
 pub mod history;
 pub mod landing;
 pub mod merit;
+pub mod nsga2;
+pub mod pareto;
 pub mod space;
 pub mod sqp;
 
@@ -161,6 +166,8 @@ pub struct SearchResult {
     pub history: Vec<HistoryPoint>,
     /// (evaluations, best feasible objective) at each improvement.
     pub feasible_progress: Vec<(usize, f64)>,
+    /// The Pareto front, for a search of several objectives (`best` is its chosen design).
+    pub pareto: Option<front::ParetoFront>,
 }
 
 /// A design variable's value at the optimum, in file units.
@@ -401,14 +408,89 @@ fn search(
             spec.seed,
             drivers::POLISH_ITERATIONS,
         ),
+        OptimizerSpec::Nsga2 {
+            population,
+            generations,
+            front_points,
+            polish,
+        } => {
+            let settings = front::FrontSettings {
+                population,
+                generations,
+                front_points,
+                refine: polish,
+                seed: spec.seed,
+            };
+            let pareto = front::pareto_search(&mut search, &spec.all_objectives(), settings);
+            return pareto_result(problem, spec, nominal, &space, search, pareto, started);
+        }
     }
     let best = landing::land(&search.merit);
     let merit = &search.merit;
     let record = merit.record.borrow();
     let evaluation = merit.shown(&best.unit).unwrap_or_else(|_| nominal.clone());
     let history = search.history.borrow().clone();
-    let values = space.values(&best.unit);
-    let variables = space
+    SearchResult {
+        objective: evaluation.objective(spec.objective),
+        feasible: best.feasible && evaluation.feasible(),
+        variables: variable_values(&space, &best.unit),
+        best: evaluation,
+        optimizer: spec.optimizer.name().to_string(),
+        seed: spec.seed,
+        runs: search.runs(),
+        evaluations: merit.evaluations.get(),
+        wall_time: started.elapsed(),
+        history,
+        feasible_progress: record.feasible_progress.clone(),
+        pareto: None,
+    }
+}
+
+/// The search result of a Pareto search: its chosen design shown (never reported feasible
+/// unless its evaluation is), the front beside it.
+fn pareto_result(
+    problem: &Problem,
+    spec: &crate::problem::OptimizeSpec,
+    nominal: &Evaluation,
+    space: &SearchSpace,
+    search: Search,
+    pareto: front::ParetoFront,
+    started: Instant,
+) -> SearchResult {
+    let merit = &search.merit;
+    let chosen = pareto.designs.get(pareto.chosen);
+    let unit = chosen.map_or_else(
+        || {
+            space
+                .nominal_unit(&problem.mechanism, problem.analysis.frequency_hz)
+                .unwrap_or_else(|| vec![0.5; space.dimension()])
+        },
+        |d| d.unit.clone(),
+    );
+    let evaluation = merit.shown(&unit).unwrap_or_else(|_| nominal.clone());
+    let feasible = chosen.is_some_and(|d| d.feasible) && evaluation.feasible();
+    let history = search.history.borrow().clone();
+    let progress = merit.record.borrow().feasible_progress.clone();
+    SearchResult {
+        objective: evaluation.objective(spec.objective),
+        feasible,
+        variables: variable_values(space, &unit),
+        best: evaluation,
+        optimizer: spec.optimizer.name().to_string(),
+        seed: spec.seed,
+        runs: search.runs(),
+        evaluations: merit.evaluations.get(),
+        wall_time: started.elapsed(),
+        history,
+        feasible_progress: progress,
+        pareto: Some(pareto),
+    }
+}
+
+/// The variables at `unit`, in file units, with the bound each sits on.
+fn variable_values(space: &SearchSpace, unit: &[f64]) -> Vec<VariableValue> {
+    let values = space.values(unit);
+    space
         .variables
         .iter()
         .zip(values)
@@ -429,20 +511,7 @@ fn search(
                 at_bound,
             }
         })
-        .collect();
-    SearchResult {
-        objective: evaluation.objective(spec.objective),
-        feasible: best.feasible && evaluation.feasible(),
-        best: evaluation,
-        variables,
-        optimizer: spec.optimizer.name().to_string(),
-        seed: spec.seed,
-        runs: search.runs(),
-        evaluations: merit.evaluations.get(),
-        wall_time: started.elapsed(),
-        history,
-        feasible_progress: record.feasible_progress.clone(),
-    }
+        .collect()
 }
 
 #[cfg(test)]

@@ -9,11 +9,14 @@
 //! subject to f_j + G_j d <= t,  m + J d + e >= 0,  e >= 0,  0 <= x + d <= 1,  |d_i| <= radius
 //! ```
 //!
-//! (the elastic `e` keeps the subproblem feasible far from the feasible set). Penalty
+//! (the elastic `e` keeps the subproblem feasible far from the feasible set). For a point of a
+//! Pareto front, [`refine_holding`] adds the other objectives as margins (each held at least
+//! as good as a given value): the epsilon-constraint form of the front. Penalty
 //! optimisers creep along a curved active boundary; this follows it, and converges onto the
 //! active constraints rather than near them.
 
 use super::merit::{Merit, PENALTY};
+use crate::problem::Objective;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
@@ -60,20 +63,34 @@ struct Linearisation {
     jacobian: DMatrix<f64>,
 }
 
-/// Values at `x`, `None` where the design cannot be built.
-fn values(merit: &Merit, x: &[f64]) -> Option<Values> {
+/// Values at `x`, `None` where the design cannot be built: the margins are the design's, then
+/// one per held objective (its value's distance on the good side of the bound, in its unit).
+fn values(merit: &Merit, held: &[(Objective, f64)], x: &[f64]) -> Option<Values> {
     let (_, evaluation) = merit.assess(x);
     let ev = evaluation?;
     let sense = merit.sense();
     let terms = ev.objective_terms(merit.objective);
+    let holds = held.iter().map(|&(o, bound)| {
+        let value = ev.objective(o);
+        if o.maximizes() {
+            value - bound
+        } else {
+            bound - value
+        }
+    });
+    let margins: Vec<f64> = ev.margins.iter().map(|m| m.margin).chain(holds).collect();
+    let unsound = !margins.iter().chain(&terms).all(|v| v.is_finite()) || terms.is_empty();
+    if !held.is_empty() && unsound {
+        return None;
+    }
     Some(Values {
         terms: DVector::from_iterator(terms.len(), terms.iter().map(|t| sense * t)),
-        margins: DVector::from_iterator(ev.margins.len(), ev.margins.iter().map(|m| m.margin)),
+        margins: DVector::from_vec(margins),
     })
 }
 
-fn linearise(merit: &Merit, x: &[f64]) -> Option<Linearisation> {
-    let at = values(merit, x)?;
+fn linearise(merit: &Merit, held: &[(Objective, f64)], x: &[f64]) -> Option<Linearisation> {
+    let at = values(merit, held, x)?;
     let n = x.len();
     let mut term_jacobian = DMatrix::zeros(at.terms.len(), n);
     let mut jacobian = DMatrix::zeros(at.margins.len(), n);
@@ -84,7 +101,7 @@ fn linearise(merit: &Merit, x: &[f64]) -> Option<Linearisation> {
         let probe = |v: f64| {
             let mut p = x.to_vec();
             p[j] = v;
-            values(merit, &p)
+            values(merit, held, &p)
         };
         let ((x_hi, hi), (x_lo, lo)) = match (probe(up), probe(down)) {
             (Some(h), Some(l)) => ((up, h), (down, l)),
@@ -254,7 +271,14 @@ fn correction(
 /// Refine from `start` (unit box); every point tried is recorded by `merit`. Returns the last
 /// accepted point.
 pub fn refine(merit: &Merit, start: &[f64]) -> Vec<f64> {
-    let Some(mut lin) = linearise(merit, start) else {
+    refine_holding(merit, start, &[])
+}
+
+/// [`refine`] with each objective of `held` kept at least as good as its value (maximised
+/// ones at or above it, minimised ones at or below): the merit's own objective is improved
+/// while the others hold.
+pub fn refine_holding(merit: &Merit, start: &[f64], held: &[(Objective, f64)]) -> Vec<f64> {
+    let Some(mut lin) = linearise(merit, held, start) else {
         return start.to_vec();
     };
     let n = start.len();
@@ -276,7 +300,7 @@ pub fn refine(merit: &Merit, start: &[f64]) -> Vec<f64> {
         if predicted <= 1e-15 * (1.0 + base.abs()) || d.amax() < MIN_RADIUS {
             break;
         }
-        let ratio_at = |x: &[f64]| values(merit, x).map(|v| ((base - v.l1()) / predicted, v));
+        let ratio_at = |x: &[f64]| values(merit, held, x).map(|v| ((base - v.l1()) / predicted, v));
         let x_new = shift(&lin.x, d);
         let mut best = ratio_at(&x_new).map(|(r, v)| (r, x_new.clone(), v));
         // Second-order correction: the linearised active margins hold at x + d, the real ones
@@ -294,7 +318,7 @@ pub fn refine(merit: &Merit, start: &[f64]) -> Vec<f64> {
         let accepted = best
             .filter(|(r, _, _)| *r >= 0.1)
             .map(|(r, x, _)| (r * predicted, x));
-        match accepted.and_then(|(actual, x)| linearise(merit, &x).map(|l| (actual, l))) {
+        match accepted.and_then(|(actual, x)| linearise(merit, held, &x).map(|l| (actual, l))) {
             Some((actual, next)) => {
                 let grad_lagrangian = |l: &Linearisation| {
                     l.term_jacobian.transpose() * &step.term_multipliers

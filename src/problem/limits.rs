@@ -31,6 +31,10 @@ pub const MAX_PARTICLES: usize = 10_000;
 pub const MAX_ITERATIONS: u64 = 100_000;
 /// Starts (runs) of a search, at most.
 pub const MAX_STARTS: usize = 1_000;
+/// Designs per NSGA-II generation, at most.
+pub const MAX_POPULATION: usize = 10_000;
+/// NSGA-II generations, at most.
+pub const MAX_GENERATIONS: u64 = 100_000;
 /// Grid values per variable, at most.
 pub const MAX_GRID_POINTS_PER_VARIABLE: usize = 10_000;
 /// Grid points of a whole grid search, at most.
@@ -51,6 +55,16 @@ pub const MAX_ANALYSIS_WORK: f64 = 1e9;
 pub fn evaluation_cost(steps: usize, points: usize, strips_times_wings: Option<usize>) -> f64 {
     let per_sample = points as f64 + strips_times_wings.map_or(0.0, |s| 4.0 * s as f64);
     steps as f64 * per_sample
+}
+
+/// The work of NSGA-II's bookkeeping, in sample-evaluations: each generation sorts parents and
+/// offspring together, `(2 population)^2` comparisons of `objectives` numbers each, counted as
+/// one sample-evaluation per comparison (the cost of one is of that order). Counted in a
+/// search's total work beside its evaluations, so a huge population of cheap designs is
+/// bounded too.
+pub fn sorting_work(population: usize, generations: u64, objectives: usize) -> f64 {
+    let pool = 2.0 * population as f64;
+    (generations as f64 + 1.0) * pool * pool * objectives as f64
 }
 
 /// `value` of the count at `at` lies in `min..=max`.

@@ -451,7 +451,15 @@ impl Problem {
     /// search).
     pub fn search_work(&self) -> f64 {
         self.optimize.as_ref().map_or(0.0, |opt| {
-            opt.optimizer.evaluation_budget(opt.variables.len()) * self.evaluation_cost()
+            let sorting = match opt.optimizer {
+                OptimizerSpec::Nsga2 {
+                    population,
+                    generations,
+                    ..
+                } => limits::sorting_work(population, generations, opt.all_objectives().len()),
+                _ => 0.0,
+            };
+            opt.optimizer.evaluation_budget(opt.variables.len()) * self.evaluation_cost() + sorting
         })
     }
 
@@ -519,18 +527,23 @@ impl Problem {
             }
         }
         if let Some(opt) = &self.optimize {
-            if opt.objective.needs_loads() && self.loads.is_none() {
-                return Err(field(
-                    "optimize.objective",
-                    "needs the loads: give [wing] and [flight] sections",
-                ));
-            }
-            if let Some(needs) = opt.objective.needs_drive_train() {
-                let train = self.loads.as_ref().and_then(|l| l.drive_train);
-                let needs_battery = needs.contains("[battery]");
-                if train.is_none() || (needs_battery && train.is_some_and(|d| d.battery.is_none()))
-                {
-                    return Err(field("optimize.objective", format!("needs {needs}")));
+            opt.validate_keys()?;
+            for (index, objective) in opt.all_objectives().into_iter().enumerate() {
+                let at = opt.objective_field(index);
+                if objective.needs_loads() && self.loads.is_none() {
+                    return Err(field(
+                        at,
+                        "needs the loads: give [wing] and [flight] sections",
+                    ));
+                }
+                if let Some(needs) = objective.needs_drive_train() {
+                    let train = self.loads.as_ref().and_then(|l| l.drive_train);
+                    let needs_battery = needs.contains("[battery]");
+                    if train.is_none()
+                        || (needs_battery && train.is_some_and(|d| d.battery.is_none()))
+                    {
+                        return Err(field(at, format!("needs {needs}")));
+                    }
                 }
             }
             opt.validate(&self.mechanism, model, figures)?;

@@ -1,5 +1,5 @@
-//! The `[optimize]` section: the objective, the design variables with their bounds, and the
-//! optimiser with its settings.
+//! The `[optimize]` section: the objective (or two or three objectives for a Pareto search),
+//! the design variables with their bounds, and the optimiser with its settings.
 
 use super::kinds::MechanismSpec;
 use super::{field, provision, FieldError, Provision};
@@ -9,10 +9,15 @@ use serde::{Deserialize, Serialize};
 
 /// The design search.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(from = "OptimizeFile")]
 pub struct OptimizeSpec {
-    /// What the search maximises or minimises.
+    /// What the search maximises or minimises; with `objectives`, the first of them (the one a
+    /// single-objective view of the search, such as the convergence record, follows).
     pub objective: Objective,
+    /// Two or three objectives searched together for their Pareto front (`objectives = [...]`
+    /// in the file); empty for a single objective.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub objectives: Vec<Objective>,
     /// The design variables and their bounds (at least one).
     pub variables: Vec<Variable>,
     /// The optimiser and its settings.
@@ -20,7 +25,56 @@ pub struct OptimizeSpec {
     /// Seed that every stochastic choice follows; default 0.
     #[serde(default)]
     pub seed: u64,
+    /// Which of `objective` and `objectives` the file wrote (checked by validation).
+    #[serde(skip)]
+    pub(crate) written: Written,
 }
+
+/// Which of the two objective keys a file wrote.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub(crate) struct Written {
+    objective: bool,
+    objectives: bool,
+}
+
+/// The `[optimize]` section as written: `objective` or `objectives`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OptimizeFile {
+    objective: Option<Objective>,
+    objectives: Option<Vec<Objective>>,
+    variables: Vec<Variable>,
+    optimizer: OptimizerSpec,
+    #[serde(default)]
+    seed: u64,
+}
+
+impl From<OptimizeFile> for OptimizeSpec {
+    fn from(file: OptimizeFile) -> Self {
+        let written = Written {
+            objective: file.objective.is_some(),
+            objectives: file.objectives.is_some(),
+        };
+        let objectives = file.objectives.unwrap_or_default();
+        // Validation refuses a file with neither key, or with both; the placeholder is never
+        // searched.
+        let objective = file
+            .objective
+            .or_else(|| objectives.first().copied())
+            .unwrap_or(Objective::MaximizeFlapRange);
+        OptimizeSpec {
+            objective,
+            objectives,
+            variables: file.variables,
+            optimizer: file.optimizer,
+            seed: file.seed,
+            written,
+        }
+    }
+}
+
+/// The most objectives a Pareto search takes.
+pub const MAX_OBJECTIVES: usize = 3;
 
 /// What the search maximises or minimises.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -246,6 +300,40 @@ pub enum OptimizerSpec {
         #[serde(default = "default_true")]
         polish: bool,
     },
+    /// NSGA-II (Deb et al. 2002) over two or three `objectives`: the Pareto front, with each
+    /// reported front design refined by an epsilon-constraint SQP step when `polish`.
+    Nsga2 {
+        /// Designs per generation (at least 4); default 40.
+        #[serde(default = "default_population")]
+        population: usize,
+        /// Generations after the first (at least 1); default 60.
+        #[serde(default = "default_generations")]
+        generations: u64,
+        /// Front designs reported, spread along the front (at least 2, at most the
+        /// population); default 9.
+        #[serde(default = "default_front_points")]
+        front_points: usize,
+        /// Whether each reported front design is refined; default true.
+        #[serde(default = "default_true")]
+        polish: bool,
+    },
+}
+
+/// NSGA-II's default population.
+pub const DEFAULT_POPULATION: usize = 40;
+/// NSGA-II's default generations.
+pub const DEFAULT_GENERATIONS: u64 = 60;
+/// The front designs reported (and polished) by default.
+pub const DEFAULT_FRONT_POINTS: usize = 9;
+
+fn default_population() -> usize {
+    DEFAULT_POPULATION
+}
+fn default_generations() -> u64 {
+    DEFAULT_GENERATIONS
+}
+fn default_front_points() -> usize {
+    DEFAULT_FRONT_POINTS
 }
 
 fn default_grid_points() -> usize {
@@ -292,6 +380,21 @@ impl OptimizerSpec {
                 swarm.starts as f64
                     * (swarm.particles as f64 * (swarm.iterations as f64 + 1.0) + polish)
             }
+            // Every generation's offspring, then each reported front design's refinement.
+            OptimizerSpec::Nsga2 {
+                population,
+                generations,
+                front_points,
+                polish: refine,
+            } => {
+                let search = population as f64 * (generations as f64 + 1.0);
+                let refinements = if refine {
+                    front_points as f64 * polish
+                } else {
+                    0.0
+                };
+                search + refinements + front_points as f64
+            }
         }
     }
 
@@ -327,11 +430,91 @@ impl OptimizerSpec {
             OptimizerSpec::NelderMead { .. } => "nelder_mead",
             OptimizerSpec::ParticleSwarm { .. } => "particle_swarm",
             OptimizerSpec::Gpso { .. } => "gpso",
+            OptimizerSpec::Nsga2 { .. } => "nsga2",
         }
     }
 }
 
 impl OptimizeSpec {
+    /// Every objective searched: `objectives`, or the one `objective`.
+    pub fn all_objectives(&self) -> Vec<Objective> {
+        if self.objectives.is_empty() {
+            vec![self.objective]
+        } else {
+            self.objectives.clone()
+        }
+    }
+
+    /// Whether the search is for a Pareto front of several objectives.
+    pub fn is_pareto(&self) -> bool {
+        self.objectives.len() > 1
+    }
+
+    /// The objective keys: exactly one of `objective` and `objectives`, two or three distinct
+    /// objectives in the list, and NSGA-II exactly when there is a list.
+    pub(super) fn validate_keys(&self) -> Result<(), FieldError> {
+        let Written {
+            objective,
+            objectives,
+        } = self.written;
+        if objective && objectives {
+            return Err(field(
+                "optimize.objectives",
+                "give either objective = \"...\" or objectives = [...], not both",
+            ));
+        }
+        if !objective && !objectives {
+            return Err(field(
+                "optimize",
+                "missing field `objective` (or `objectives = [...]` for a Pareto search)",
+            ));
+        }
+        if objectives {
+            let n = self.objectives.len();
+            if n < 2 {
+                return Err(field(
+                    "optimize.objectives",
+                    format!(
+                        "a Pareto search needs two or three objectives, got {n} (for one, write \
+                         objective = \"...\")"
+                    ),
+                ));
+            }
+            if n > MAX_OBJECTIVES {
+                return Err(field(
+                    "optimize.objectives",
+                    format!("a Pareto search takes at most {MAX_OBJECTIVES} objectives, got {n}"),
+                ));
+            }
+            for (i, o) in self.objectives.iter().enumerate() {
+                if self.objectives[..i].contains(o) {
+                    return Err(field(
+                        format!("optimize.objectives[{i}]"),
+                        format!("'{}' is listed twice", o.describe()),
+                    ));
+                }
+            }
+        }
+        let nsga2 = matches!(self.optimizer, OptimizerSpec::Nsga2 { .. });
+        if nsga2 && !objectives {
+            return Err(field(
+                "optimize.optimizer.kind",
+                "nsga2 searches two or three objectives: write objectives = [...] (for one \
+                 objective, use gpso, particle_swarm, nelder_mead or grid)",
+            ));
+        }
+        if objectives && !nsga2 {
+            return Err(field(
+                "optimize.optimizer.kind",
+                format!(
+                    "{} searches one objective: several objectives need kind = \"nsga2\"",
+                    self.optimizer.name()
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     pub(super) fn validate(
         &self,
         mechanism: &MechanismSpec,
@@ -344,24 +527,24 @@ impl OptimizeSpec {
             .crank_drives_wing()
             .err()
             .map_or(String::new(), |hint| format!(" ({hint})"));
-        let refused = |why: String| Err(field("optimize.objective", why));
-        if let Some(quantity) = self
-            .objective
-            .quantity()
-            .filter(|_| !self.objective.needs_loads())
-        {
-            match provision(model, figures, quantity) {
-                Provision::Yes => {}
-                Provision::Missing(hint) => {
-                    return refused(format!("'{}' needs {hint}", self.objective.describe()))
-                }
-                Provision::No => {
-                    return refused(format!("does not apply to a {kind} mechanism{prescribed}"))
+        self.validate_keys()?;
+        for (index, objective) in self.all_objectives().into_iter().enumerate() {
+            let at = self.objective_field(index);
+            let refused = |why: String| Err(field(at.clone(), why));
+            if let Some(quantity) = objective.quantity().filter(|_| !objective.needs_loads()) {
+                match provision(model, figures, quantity) {
+                    Provision::Yes => {}
+                    Provision::Missing(hint) => {
+                        return refused(format!("'{}' needs {hint}", objective.describe()))
+                    }
+                    Provision::No => {
+                        return refused(format!("does not apply to a {kind} mechanism{prescribed}"))
+                    }
                 }
             }
-        }
-        if self.objective.needs_crank() && !prescribed.is_empty() {
-            return refused(format!("does not apply to a {kind} mechanism{prescribed}"));
+            if objective.needs_crank() && !prescribed.is_empty() {
+                return refused(format!("does not apply to a {kind} mechanism{prescribed}"));
+            }
         }
         if self.variables.is_empty() {
             return Err(field(
@@ -462,7 +645,26 @@ impl OptimizeSpec {
                 )?;
                 count(&at("starts"), swarm.starts, 1, limits::MAX_STARTS)?;
             }
+            OptimizerSpec::Nsga2 {
+                population,
+                generations,
+                front_points,
+                ..
+            } => {
+                count(&at("population"), population, 4, limits::MAX_POPULATION)?;
+                count(&at("generations"), generations, 1, limits::MAX_GENERATIONS)?;
+                count(&at("front_points"), front_points, 2, population)?;
+            }
         }
         Ok(())
+    }
+
+    /// The file path of the objective at `index` of [`OptimizeSpec::all_objectives`].
+    pub fn objective_field(&self, index: usize) -> String {
+        if self.objectives.is_empty() {
+            "optimize.objective".to_string()
+        } else {
+            format!("optimize.objectives[{index}]")
+        }
     }
 }

@@ -319,6 +319,20 @@ fn budget(spec: &OptimizerSpec) -> String {
             starts(n),
             polished(polish)
         ),
+        OptimizerSpec::Nsga2 {
+            population,
+            generations,
+            front_points,
+            polish,
+        } => format!(
+            "NSGA-II: {population} designs x {generations} generations, {front_points} front \
+             designs reported{}",
+            if polish {
+                ", each refined by an epsilon-constraint SQP step"
+            } else {
+                ", not refined"
+            }
+        ),
     }
 }
 
