@@ -3,7 +3,8 @@
 //! ([`super::pareto`]) and spread by the crowding distance. Each generation draws parents by
 //! binary tournament on the crowded comparison, makes offspring by simulated binary crossover
 //! (SBX, distribution index [`CROSSOVER_INDEX`], probability [`CROSSOVER_PROBABILITY`], each
-//! variable exchanged with probability 1/2) and polynomial mutation (distribution index
+//! variable crossed with probability 1/2 and its two children given to either offspring at
+//! random) and polynomial mutation (distribution index
 //! [`MUTATION_INDEX`], each variable with probability 1/n), evaluates them in one bulk call,
 //! and keeps the best half of parents and offspring: whole fronts in order, the last one cut
 //! by crowding distance.
@@ -149,6 +150,7 @@ impl<R: Rng> Nsga2<R> {
             // draws does not depend on the values.
             let swap = self.rng.random::<f64>();
             let u = self.rng.random::<f64>();
+            let side = self.rng.random::<f64>();
             let (lo, hi) = (self.lower[i], self.upper[i]);
             let (y1, y2) = if p1[i] < p2[i] {
                 (p1[i], p2[i])
@@ -171,8 +173,9 @@ impl<R: Rng> Nsga2<R> {
             let low = 0.5 * ((y1 + y2) - spread(beta_low) * (y2 - y1));
             let high = 0.5 * ((y1 + y2) + spread(beta_high) * (y2 - y1));
             let (low, high) = (low.clamp(lo, hi), high.clamp(lo, hi));
-            // The children take the parents' sides.
-            if p1[i] < p2[i] {
+            // Each child takes either side, at random (so the children mix their parents'
+            // variables, as uniform crossover would).
+            if side < 0.5 {
                 c1[i] = low;
                 c2[i] = high;
             } else {

@@ -105,10 +105,79 @@ pub fn design_json(study: &Study) -> Value {
     if let Some(synthesis) = &study.synthesis {
         object.insert("synthesis".into(), super::synthesis::json(synthesis));
     }
+    if let Some(front) = search.and_then(|s| s.pareto.as_ref()) {
+        object.insert("pareto".into(), pareto_json(study, front));
+    }
     object.insert("schema_version".into(), Value::from(SCHEMA_VERSION));
     let mut value = Value::Object(object);
     crate::evaluate::json::explain_nulls(&mut value);
     value
+}
+
+/// `pareto`: the reported front designs, best first objective first, each with its
+/// `variables` (name -> value, file units), `objectives` (name, value, unit), `margins`
+/// (name, margin, unit, satisfied), `feasible`, `refined`, `chosen` (the knee, the design the
+/// rest of the document describes) and `best_of` (the objectives it is the front's best of).
+fn pareto_json(study: &Study, front: &crate::optimize::front::ParetoFront) -> Value {
+    let names: Vec<String> = study
+        .problem
+        .optimize
+        .as_ref()
+        .map(|o| o.variables.iter().map(|v| v.name.clone()).collect())
+        .unwrap_or_default();
+    let objective_name = |o: crate::problem::Objective| {
+        serde_json::to_value(o)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_default()
+    };
+    let designs: Vec<Value> = front
+        .designs
+        .iter()
+        .enumerate()
+        .map(|(i, d)| {
+            let variables: Map<String, Value> = names
+                .iter()
+                .zip(&d.variables)
+                .map(|(n, v)| (n.clone(), number(*v)))
+                .collect();
+            let objectives: Vec<Value> = front
+                .objectives
+                .iter()
+                .zip(&d.objectives)
+                .map(|(&o, v)| json!({"name": objective_name(o), "value": number(*v), "unit": o.unit()}))
+                .collect();
+            let margins: Vec<Value> = d
+                .margins
+                .iter()
+                .map(|m| {
+                    json!({
+                        "name": m.name,
+                        "margin": number(m.margin),
+                        "unit": m.unit,
+                        "satisfied": m.satisfied,
+                    })
+                })
+                .collect();
+            let best_of: Vec<Value> = front
+                .extremes
+                .iter()
+                .zip(&front.objectives)
+                .filter(|(&e, _)| e == i)
+                .map(|(_, &o)| Value::from(objective_name(o)))
+                .collect();
+            json!({
+                "variables": variables,
+                "objectives": objectives,
+                "margins": margins,
+                "feasible": d.feasible,
+                "refined": d.refined,
+                "chosen": i == front.chosen,
+                "best_of": best_of,
+            })
+        })
+        .collect();
+    Value::Array(designs)
 }
 
 /// The study's work beyond the design, where the problem asks for it: `sweep`, `map`,

@@ -145,6 +145,18 @@ pub fn problem(out: &mut String, study: &Study, mechanism: &str) -> std::fmt::Re
         },
     )?;
     match &problem.optimize {
+        Some(spec) if spec.is_pareto() => write!(
+            paragraph,
+            " The search finds the Pareto front of {} objectives ({}), over {} design variable{}.",
+            spec.objectives.len(),
+            spec.objectives
+                .iter()
+                .map(|o| o.describe())
+                .collect::<Vec<_>>()
+                .join("; "),
+            spec.variables.len(),
+            if spec.variables.len() == 1 { "" } else { "s" },
+        )?,
         Some(spec) => write!(
             paragraph,
             " The search's objective is to {}, over {} design variable{}.",
@@ -181,6 +193,33 @@ pub fn outcome(out: &mut String, study: &Study) -> std::fmt::Result {
         .iter()
         .map(|m| format!("`{}`", m.name))
         .collect();
+    if let Some(front) = &s.pareto {
+        let objectives: Vec<String> = front
+            .objectives
+            .iter()
+            .map(|&o| {
+                format!(
+                    "{}: {} {u} at the nominal design, {} {u} at the reported design",
+                    o.describe(),
+                    num(study.nominal.objective(o), 3),
+                    num(s.best.objective(o), 3),
+                    u = o.unit()
+                )
+            })
+            .collect();
+        return writeln!(
+            out,
+            "Objectives, searched together for their Pareto front: {}. The reported design is \
+             the {} knee of the front (see Pareto front). Active constraints: {}.\n",
+            objectives.join("; "),
+            if s.feasible { "feasible" } else { "infeasible" },
+            if active.is_empty() {
+                "none".to_string()
+            } else {
+                active.join(", ")
+            },
+        );
+    }
     writeln!(
         out,
         "Objective, to {}: {} {unit} at the nominal design, {} {unit} at the {} optimum. \
@@ -507,6 +546,7 @@ fn write_report(out: &mut String, study: &Study, plots_shown: &[(&str, &str)]) -
     );
     problem(out, study, &mechanism)?;
     outcome(out, study)?;
+    super::pareto::section(out, study)?;
     design(out, study)?;
     super::synthesis::section(out, study)?;
     points_and_links(out, &nominal.model.mechanism)?;
@@ -917,6 +957,9 @@ pub fn plot_list(study: &Study, shown: &Shown) -> Vec<(&'static str, &'static st
     v.push(("animation.svg", "Animation of one cycle"));
     if study.search.is_some() {
         v.push(("convergence.svg", "Convergence"));
+    }
+    if study.search.as_ref().is_some_and(|s| s.pareto.is_some()) {
+        v.push(("pareto.svg", "Pareto front"));
     }
     v
 }

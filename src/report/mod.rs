@@ -26,6 +26,7 @@ pub mod html;
 pub mod json;
 pub mod map_section;
 pub mod markdown;
+pub mod pareto;
 pub mod paths;
 pub mod plot;
 pub mod sources;
@@ -224,6 +225,9 @@ pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
     files.push(animation_file(study, front.eval));
     if let Some(file) = convergence(study)? {
         files.push(file);
+    }
+    if let Some(front) = study.search.as_ref().and_then(|s| s.pareto.as_ref()) {
+        files.push(("pareto.svg", pareto::svg(study, front)?));
     }
     if let Some(loads) = front.eval.loads.as_ref() {
         files.push((
@@ -483,7 +487,13 @@ fn convergence(study: &Study) -> Result<Option<File>, ReportError> {
             feasible_progress: &s.feasible_progress,
             runs,
             evaluations: s.evaluations,
-            optimum: s.objective,
+            // A Pareto search's best first objective is the front's extreme of it.
+            optimum: s.pareto.as_ref().map_or(s.objective, |p| {
+                p.extremes
+                    .first()
+                    .and_then(|&i| p.designs.get(i))
+                    .map_or(s.objective, |d| d.objectives[0])
+            }),
         },
     )?;
     Ok(Some(("convergence.svg", svg)))
