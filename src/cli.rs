@@ -101,7 +101,26 @@ pub fn figures_json(study: &Study) -> String {
 /// feasibility and number of evaluations.
 pub fn run_line(study: &Study, folder: &Path) -> String {
     let mut s = format!("wrote {}", folder.display());
-    if let (Some(r), Some(spec)) = (&study.search, &study.problem.optimize) {
+    if let (Some(r), Some(front)) = (
+        &study.search,
+        study.search.as_ref().and_then(|r| r.pareto.as_ref()),
+    ) {
+        let objectives: Vec<String> = front
+            .objectives
+            .iter()
+            .map(|&o| format!("{:.6} {}", r.best.objective(o), o.unit()))
+            .collect();
+        let _ = write!(
+            s,
+            ": Pareto front of {} designs, knee reported at {}, {}, {} evaluations ({}, {:.1} s)",
+            front.designs.len(),
+            objectives.join(", "),
+            if r.feasible { "feasible" } else { "INFEASIBLE" },
+            r.evaluations,
+            r.optimizer,
+            r.wall_time.as_secs_f64(),
+        );
+    } else if let (Some(r), Some(spec)) = (&study.search, &study.problem.optimize) {
         let _ = write!(
             s,
             ": best objective {:.6} ({}), {}, {} evaluations ({}, {} run(s), {:.1} s)",

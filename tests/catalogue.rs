@@ -72,6 +72,9 @@ struct Case {
 
 const ANALYZE: &[&str] = &["analyze", "FILE"];
 
+/// The objective and optimiser of `GOOD`, which the Pareto cases replace.
+const PARETO_FROM: &str = "objective = \"maximize_flap_range\"\n\n[optimize.optimizer]\nkind = \"particle_swarm\"\nparticles = 8\niterations = 5";
+
 fn cases() -> Vec<Case> {
     use Input::*;
     let case = |what, input, args, expected| Case {
@@ -170,7 +173,32 @@ fn cases() -> Vec<Case> {
         case("a search of years", Edit("iterations = 5", "iterations = 100000\nstarts = 1000"), ANALYZE,
             "error: DIR/p.toml:28: optimize.optimizer: this search may make 8.012e8 evaluations of 4.500e2 sample-evaluations each, 3.61e11 in all, more than the 1e11 one run may do: lower its particles, iterations, starts or grid points, or analysis.steps"),
         case("an unknown optimiser", Edit("\"particle_swarm\"", "\"pso\""), ANALYZE,
-            "error: DIR/p.toml:29: optimize.optimizer.kind: unknown variant `pso`, expected one of `grid`, `nelder_mead`, `particle_swarm`, `gpso`"),
+            "error: DIR/p.toml:29: optimize.optimizer.kind: unknown variant `pso`, expected one of `grid`, `nelder_mead`, `particle_swarm`, `gpso`, `nsga2`"),
+        // A Pareto search.
+        case("four objectives", Edit("objective = \"maximize_flap_range\"", "objectives = [\"maximize_flap_range\", \"minimize_transmission_deviation\", \"minimize_flap_amplitude\", \"minimize_peak_torque\"]"), ANALYZE,
+            "error: DIR/p.toml:26: optimize.objectives: a Pareto search takes at most 3 objectives, got 4"),
+        case("a Pareto search of one objective", Edit("objective = \"maximize_flap_range\"", "objectives = [\"maximize_flap_range\"]"), ANALYZE,
+            "error: DIR/p.toml:26: optimize.objectives: a Pareto search needs two or three objectives, got 1 (for one, write objective = \"...\")"),
+        case("objective and objectives both", Edit("objective = \"maximize_flap_range\"", "objective = \"maximize_flap_range\"\nobjectives = [\"maximize_flap_range\", \"minimize_transmission_deviation\"]"), ANALYZE,
+            "error: DIR/p.toml:27: optimize.objectives: give either objective = \"...\" or objectives = [...], not both"),
+        case("an objective listed twice", Edit("objective = \"maximize_flap_range\"", "objectives = [\"maximize_flap_range\", \"minimize_transmission_deviation\",\n  \"maximize_flap_range\"]"), ANALYZE,
+            "error: DIR/p.toml:27: optimize.objectives[2]: 'maximise the flap range (deg)' is listed twice"),
+        case("nsga2 for one objective", Edit("kind = \"particle_swarm\"\nparticles = 8\niterations = 5", "kind = \"nsga2\""), ANALYZE,
+            "error: DIR/p.toml:29: optimize.optimizer.kind: nsga2 searches two or three objectives: write objectives = [...] (for one objective, use gpso, particle_swarm, nelder_mead or grid)"),
+        case("two objectives for a swarm", Edit("objective = \"maximize_flap_range\"", "objectives = [\"maximize_flap_range\", \"minimize_transmission_deviation\"]"), ANALYZE,
+            "error: DIR/p.toml:29: optimize.optimizer.kind: particle_swarm searches one objective: several objectives need kind = \"nsga2\""),
+        case("a population of none", Edit(PARETO_FROM, "objectives = [\"maximize_flap_range\", \"minimize_transmission_deviation\"]\n\n[optimize.optimizer]\nkind = \"nsga2\"\npopulation = 0"), ANALYZE,
+            "error: DIR/p.toml:30: optimize.optimizer.population: must be between 4 and 10000, got 0"),
+        case("a population of a million", Edit(PARETO_FROM, "objectives = [\"maximize_flap_range\", \"minimize_transmission_deviation\"]\n\n[optimize.optimizer]\nkind = \"nsga2\"\npopulation = 1000000"), ANALYZE,
+            "error: DIR/p.toml:30: optimize.optimizer.population: must be between 4 and 10000, got 1000000"),
+        case("no generations", Edit(PARETO_FROM, "objectives = [\"maximize_flap_range\", \"minimize_transmission_deviation\"]\n\n[optimize.optimizer]\nkind = \"nsga2\"\ngenerations = 0"), ANALYZE,
+            "error: DIR/p.toml:30: optimize.optimizer.generations: must be between 1 and 100000, got 0"),
+        case("a million generations", Edit(PARETO_FROM, "objectives = [\"maximize_flap_range\", \"minimize_transmission_deviation\"]\n\n[optimize.optimizer]\nkind = \"nsga2\"\ngenerations = 1000000"), ANALYZE,
+            "error: DIR/p.toml:30: optimize.optimizer.generations: must be between 1 and 100000, got 1000000"),
+        case("more front designs than the population", Edit(PARETO_FROM, "objectives = [\"maximize_flap_range\", \"minimize_transmission_deviation\"]\n\n[optimize.optimizer]\nkind = \"nsga2\"\npopulation = 10\nfront_points = 11"), ANALYZE,
+            "error: DIR/p.toml:31: optimize.optimizer.front_points: must be between 2 and 10, got 11"),
+        case("a Pareto search of years", Edit(PARETO_FROM, "objectives = [\"maximize_flap_range\", \"minimize_transmission_deviation\"]\n\n[optimize.optimizer]\nkind = \"nsga2\"\npopulation = 10000\ngenerations = 100000"), ANALYZE,
+            "error: DIR/p.toml:28: optimize.optimizer: this search may make 1.000e9 evaluations of 4.500e2 sample-evaluations each and sort its generations, 8.05e13 in all, more than the 1e11 one run may do: lower its population or generations, or analysis.steps"),
         // Loads sections.
         case("a wing without a flight", Edit("[optimize]", "[wing]\nplanform = \"rectangular\"\nlength_mm = 100\nchord_mm = 30\n\n[optimize]"), ANALYZE,
             "error: DIR/p.toml:25: wing: a [wing] needs a [flight] section"),

@@ -264,6 +264,7 @@ committed_reports_are_fresh! {
     fresh_seed003_flight_example: "seed003_flight_example",
     fresh_seed003_flight_linkage: "seed003_flight_linkage",
     fresh_seed003_function_generation: "seed003_function_generation",
+    fresh_seed003_lift_vs_power: "seed003_lift_vs_power",
     fresh_seed003_linkage: "seed003_linkage",
     fresh_seed003_min_power: "seed003_min_power",
     fresh_seed003_min_power_thin_plate: "seed003_min_power_thin_plate",

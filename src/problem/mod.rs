@@ -549,17 +549,26 @@ impl Problem {
             opt.validate(&self.mechanism, model, figures)?;
             let work = self.search_work();
             if work > limits::MAX_WORK {
-                return Err(field(
-                    "optimize.optimizer",
-                    format!(
-                        "this search may make {:.3e} evaluations of {:.3e} sample-evaluations \
-                         each, {work:.2e} in all, more than the {:.0e} one run may do: lower \
-                         its particles, iterations, starts or grid points, or analysis.steps",
-                        opt.optimizer.evaluation_budget(opt.variables.len()),
+                let evaluations = opt.optimizer.evaluation_budget(opt.variables.len());
+                let message = match opt.optimizer {
+                    OptimizerSpec::Nsga2 { .. } => format!(
+                        "this search may make {evaluations:.3e} evaluations of {:.3e} \
+                         sample-evaluations each and sort its generations, {work:.2e} in all, \
+                         more than the {:.0e} one run may do: lower its population or \
+                         generations, or analysis.steps",
                         self.evaluation_cost(),
                         limits::MAX_WORK
                     ),
-                ));
+                    _ => format!(
+                        "this search may make {evaluations:.3e} evaluations of {:.3e} \
+                         sample-evaluations each, {work:.2e} in all, more than the {:.0e} one \
+                         run may do: lower its particles, iterations, starts or grid points, or \
+                         analysis.steps",
+                        self.evaluation_cost(),
+                        limits::MAX_WORK
+                    ),
+                };
+                return Err(field("optimize.optimizer", message));
             }
         }
         if let Some(map) = &self.map {

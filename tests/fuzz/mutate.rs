@@ -87,6 +87,9 @@ pub const BUDGET: &[(&str, u64)] = &[
     ("particles", 4),
     ("iterations", 3),
     ("points_per_variable", 3),
+    ("population", 4),
+    ("generations", 2),
+    ("front_points", 2),
 ];
 
 /// Names (as TOML values) that a report folder cannot or should not take.
@@ -807,7 +810,8 @@ pub fn shrink_budget(text: &str) -> String {
                 if key == "kind" {
                     polishes = value.contains("particle_swarm")
                         || value.contains("gpso")
-                        || value.contains("grid");
+                        || value.contains("grid")
+                        || value.contains("nsga2");
                 }
                 if key == "polish" {
                     has_polish = true;
