@@ -266,3 +266,69 @@ fn a_design_front_is_feasible_and_refinement_never_loses() {
     let other = again.search.unwrap().pareto.unwrap();
     assert_eq!(front.designs, other.designs);
 }
+
+/// Three objectives: the front's designs are mutually non-dominated in all three, the knee
+/// is the one farthest below the plane through the normalised unit points (computed here),
+/// and `pareto.svg` shows the three pairwise projections, each its own plot area.
+#[test]
+fn three_objectives_give_a_front_and_three_projections() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/problems/seed003_lift_vs_power.toml"
+    );
+    let text = std::fs::read_to_string(path).unwrap();
+    let text = text
+        .replace(
+            "objectives = [\"maximize_mean_lift\", \"minimize_electrical_power\"]",
+            "objectives = [\"maximize_mean_lift\", \"minimize_electrical_power\", \
+             \"minimize_peak_torque\"]",
+        )
+        .replace("population = 40", "population = 8")
+        .replace("generations = 60", "generations = 3")
+        .replace("front_points = 9", "front_points = 4")
+        .replace(
+            "[optimize.optimizer]",
+            "[optimize.optimizer]\npolish = false",
+        );
+    let problem = Problem::parse(&text, "three.toml").unwrap();
+    let study = Study::run(&problem).unwrap();
+    let front = study.search.as_ref().unwrap().pareto.as_ref().unwrap();
+    assert_eq!(front.objectives.len(), 3);
+    let key = |v: &[f64]| vec![-v[0], v[1], v[2]];
+    for d in &front.designs {
+        assert_eq!(d.objectives.len(), 3);
+        for e in &front.designs {
+            assert!(!dominates(&key(&e.objectives), &key(&d.objectives)));
+        }
+    }
+    // The knee by hand: each objective scaled over the front, then 1 - sum.
+    let keys: Vec<Vec<f64>> = front.designs.iter().map(|d| key(&d.objectives)).collect();
+    let depth: Vec<f64> = keys
+        .iter()
+        .map(|k| {
+            1.0 - (0..3)
+                .map(|j| {
+                    let lo = keys.iter().map(|q| q[j]).fold(f64::INFINITY, f64::min);
+                    let hi = keys.iter().map(|q| q[j]).fold(f64::NEG_INFINITY, f64::max);
+                    if hi > lo {
+                        (k[j] - lo) / (hi - lo)
+                    } else {
+                        0.0
+                    }
+                })
+                .sum::<f64>()
+        })
+        .collect();
+    let deepest = (0..depth.len())
+        .reduce(|b, i| if depth[i] > depth[b] { i } else { b })
+        .unwrap();
+    assert_eq!(front.chosen, deepest);
+    let files = flapsynth::report::render(&study).unwrap();
+    let svg = &files
+        .iter()
+        .find(|(name, _)| *name == "pareto.svg")
+        .unwrap()
+        .1;
+    assert_eq!(svg.matches(r#"<rect class="plot-area""#).count(), 3);
+    assert!(svg.contains(r#"<g class="legend">"#) && svg.contains(r#"<g class="data">"#));
+}

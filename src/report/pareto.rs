@@ -116,8 +116,13 @@ pub fn svg(study: &Study, front: &ParetoFront) -> Result<String, ReportError> {
     let height = 90 + panel_height * pairs.len() as u32 + key_height_px(&key);
     let title = format!("{}: Pareto front", study.problem.name);
     let subtitle = format!(
-        "{} evaluations of NSGA-II; the front's designs after refinement, the knee reported",
-        front.cloud.len()
+        "{} designs NSGA-II evaluated that assemble{}; the front's designs after refinement",
+        front.cloud.len(),
+        if front.cloud.len() >= crate::optimize::front::MAX_CLOUD {
+            " (the first ones)"
+        } else {
+            ""
+        }
     );
     plot::render("pareto.svg", (plot::WIDTH, height), |root| {
         let area = titled(root, &title, &subtitle)?;
