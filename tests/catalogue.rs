@@ -197,6 +197,8 @@ fn cases() -> Vec<Case> {
             "error: DIR/p.toml:30: optimize.optimizer.generations: must be between 1 and 100000, got 1000000"),
         case("more front designs than the population", Edit(PARETO_FROM, "objectives = [\"maximize_flap_range\", \"minimize_transmission_deviation\"]\n\n[optimize.optimizer]\nkind = \"nsga2\"\npopulation = 10\nfront_points = 11"), ANALYZE,
             "error: DIR/p.toml:31: optimize.optimizer.front_points: must be between 2 and 10, got 11"),
+        case("compare on a Pareto search", Edit(PARETO_FROM, "objectives = [\"maximize_flap_range\", \"minimize_transmission_deviation\"]\n\n[optimize.optimizer]\nkind = \"nsga2\""), &["compare", "FILE", "--out", "DIR/out"],
+            "error: DIR/p.toml:25: optimize: the problem searches a Pareto front (optimize.objectives): compare ranks optimisers on one objective"),
         case("a Pareto search of years", Edit(PARETO_FROM, "objectives = [\"maximize_flap_range\", \"minimize_transmission_deviation\"]\n\n[optimize.optimizer]\nkind = \"nsga2\"\npopulation = 10000\ngenerations = 100000"), ANALYZE,
             "error: DIR/p.toml:28: optimize.optimizer: this search may make 1.000e9 evaluations of 4.500e2 sample-evaluations each and sort its generations, 8.05e13 in all, more than the 1e11 one run may do: lower its population or generations, or analysis.steps"),
         // Loads sections.

@@ -487,13 +487,13 @@ fn convergence(study: &Study) -> Result<Option<File>, ReportError> {
             feasible_progress: &s.feasible_progress,
             runs,
             evaluations: s.evaluations,
-            // A Pareto search's best first objective is the front's extreme of it.
-            optimum: s.pareto.as_ref().map_or(s.objective, |p| {
-                p.extremes
-                    .first()
-                    .and_then(|&i| p.designs.get(i))
-                    .map_or(s.objective, |d| d.objectives[0])
-            }),
+            // A Pareto search reports the front's knee, no optimum of its first objective:
+            // no optimum is marked.
+            optimum: if s.pareto.is_some() {
+                f64::NAN
+            } else {
+                s.objective
+            },
         },
     )?;
     Ok(Some(("convergence.svg", svg)))

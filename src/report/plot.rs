@@ -1343,7 +1343,7 @@ pub struct Convergence<'a> {
     pub runs: Vec<Run>,
     /// Evaluations spent in total (the x-axis extent).
     pub evaluations: usize,
-    /// The reported optimum.
+    /// The reported optimum (NaN: none is marked).
     pub optimum: f64,
 }
 
