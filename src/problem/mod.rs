@@ -451,7 +451,15 @@ impl Problem {
     /// search).
     pub fn search_work(&self) -> f64 {
         self.optimize.as_ref().map_or(0.0, |opt| {
-            opt.optimizer.evaluation_budget(opt.variables.len()) * self.evaluation_cost()
+            let sorting = match opt.optimizer {
+                OptimizerSpec::Nsga2 {
+                    population,
+                    generations,
+                    ..
+                } => limits::sorting_work(population, generations, opt.all_objectives().len()),
+                _ => 0.0,
+            };
+            opt.optimizer.evaluation_budget(opt.variables.len()) * self.evaluation_cost() + sorting
         })
     }
 
@@ -519,34 +527,48 @@ impl Problem {
             }
         }
         if let Some(opt) = &self.optimize {
-            if opt.objective.needs_loads() && self.loads.is_none() {
-                return Err(field(
-                    "optimize.objective",
-                    "needs the loads: give [wing] and [flight] sections",
-                ));
-            }
-            if let Some(needs) = opt.objective.needs_drive_train() {
-                let train = self.loads.as_ref().and_then(|l| l.drive_train);
-                let needs_battery = needs.contains("[battery]");
-                if train.is_none() || (needs_battery && train.is_some_and(|d| d.battery.is_none()))
-                {
-                    return Err(field("optimize.objective", format!("needs {needs}")));
+            opt.validate_keys()?;
+            for (index, objective) in opt.all_objectives().into_iter().enumerate() {
+                let at = opt.objective_field(index);
+                if objective.needs_loads() && self.loads.is_none() {
+                    return Err(field(
+                        at,
+                        "needs the loads: give [wing] and [flight] sections",
+                    ));
+                }
+                if let Some(needs) = objective.needs_drive_train() {
+                    let train = self.loads.as_ref().and_then(|l| l.drive_train);
+                    let needs_battery = needs.contains("[battery]");
+                    if train.is_none()
+                        || (needs_battery && train.is_some_and(|d| d.battery.is_none()))
+                    {
+                        return Err(field(at, format!("needs {needs}")));
+                    }
                 }
             }
             opt.validate(&self.mechanism, model, figures)?;
             let work = self.search_work();
             if work > limits::MAX_WORK {
-                return Err(field(
-                    "optimize.optimizer",
-                    format!(
-                        "this search may make {:.3e} evaluations of {:.3e} sample-evaluations \
-                         each, {work:.2e} in all, more than the {:.0e} one run may do: lower \
-                         its particles, iterations, starts or grid points, or analysis.steps",
-                        opt.optimizer.evaluation_budget(opt.variables.len()),
+                let evaluations = opt.optimizer.evaluation_budget(opt.variables.len());
+                let message = match opt.optimizer {
+                    OptimizerSpec::Nsga2 { .. } => format!(
+                        "this search may make {evaluations:.3e} evaluations of {:.3e} \
+                         sample-evaluations each and sort its generations, {work:.2e} in all, \
+                         more than the {:.0e} one run may do: lower its population or \
+                         generations, or analysis.steps",
                         self.evaluation_cost(),
                         limits::MAX_WORK
                     ),
-                ));
+                    _ => format!(
+                        "this search may make {evaluations:.3e} evaluations of {:.3e} \
+                         sample-evaluations each, {work:.2e} in all, more than the {:.0e} one \
+                         run may do: lower its particles, iterations, starts or grid points, or \
+                         analysis.steps",
+                        self.evaluation_cost(),
+                        limits::MAX_WORK
+                    ),
+                };
+                return Err(field("optimize.optimizer", message));
             }
         }
         if let Some(map) = &self.map {
