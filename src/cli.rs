@@ -1,4 +1,5 @@
-//! The command line's work behind `flapsynth analyze`, `run`, `compare`, `export` and `init`:
+//! The command line's work behind `flapsynth analyze`, `run`, `compare`, `export`, `tolerance`
+//! and `init`:
 //! loading a problem file into a study, the JSON of `analyze --json`, the line printed after a
 //! run, writing a report without leaving anything behind when that fails, and failures as
 //! one-line messages (the file, the line where known, the field, what is wrong). The summary
@@ -351,6 +352,86 @@ pub fn export_line(
     }
     s.push(')');
     s
+}
+
+/// The files `flapsynth tolerance` writes.
+pub const TOLERANCE_FILES: [&str; 2] = ["tolerance.md", "tolerance.json"];
+
+/// A tolerance analysis of `samples` builds of `problem` within the work one run may do.
+pub fn tolerance_work(problem: &Problem, samples: usize) -> Result<(), CliError> {
+    use flapsynth::problem::limits;
+    let work = samples as f64 * problem.evaluation_cost();
+    if work > limits::MAX_WORK {
+        return Err(CliError::Usage(format!(
+            "--samples {samples}: the builds are {work:.2e} sample-evaluations, more than the \
+             {:.0e} one run may do: draw fewer",
+            limits::MAX_WORK
+        )));
+    }
+    Ok(())
+}
+
+/// Before any work: the files `names` can be written in `out`.
+pub fn tolerance_check(
+    path: &Path,
+    text: &str,
+    out: &Path,
+    names: &[&str],
+    overwrite: bool,
+) -> Result<(), CliError> {
+    let files: Vec<flapsynth::export::ExportFile> = names
+        .iter()
+        .map(|n| flapsynth::export::ExportFile {
+            name: n.to_string(),
+            contents: Vec::new(),
+            note: None,
+        })
+        .collect();
+    flapsynth::export::check(out, &files, overwrite).map_err(|e| export_error(path, text, e))
+}
+
+/// The tolerance analysis of the study's design with `samples` builds, its failure an error of
+/// the file's `tolerance` section.
+pub fn tolerance_of(
+    study: &Study,
+    samples: usize,
+    path: &Path,
+    text: &str,
+) -> Result<flapsynth::evaluate::tolerance::ToleranceAnalysis, CliError> {
+    match study.tolerance_analysis(Some(samples)) {
+        Some(Ok(analysis)) => Ok(analysis),
+        Some(Err(e)) => Err(CliError::Problem(nominal_error(
+            path,
+            text,
+            &StudyError::Nominal(e),
+        ))),
+        None => Err(CliError::Usage(format!(
+            "tolerance: {} has no [tolerance] section",
+            path.display()
+        ))),
+    }
+}
+
+/// `tolerance.md` and `tolerance.json` of `analysis`, in memory.
+pub fn tolerance_files(
+    study: &Study,
+    analysis: &flapsynth::evaluate::tolerance::ToleranceAnalysis,
+) -> Vec<flapsynth::export::ExportFile> {
+    let markdown = report::tolerance::document(&study.problem.name, analysis);
+    let mut json = report::tolerance::json(study, analysis);
+    json.push('\n');
+    vec![
+        flapsynth::export::ExportFile {
+            name: TOLERANCE_FILES[0].into(),
+            contents: markdown.into_bytes(),
+            note: None,
+        },
+        flapsynth::export::ExportFile {
+            name: TOLERANCE_FILES[1].into(),
+            contents: json.into_bytes(),
+            note: None,
+        },
+    ]
 }
 
 #[cfg(test)]

@@ -113,6 +113,31 @@ enum Command {
         #[arg(long)]
         overwrite: bool,
     },
+    /// Draw builds of one design within its [tolerance] section's tolerances, and write how
+    /// each figure spreads and how often each constraint margin breaks.
+    ///
+    /// Writes `tolerance.md` and `tolerance.json` in --out (all or nothing; no file replaced
+    /// without --overwrite) and prints a summary (or, with --json, the JSON).
+    Tolerance {
+        /// Problem file (TOML) with a [tolerance] section.
+        file: PathBuf,
+        /// Builds to draw (default: the section's samples).
+        #[arg(long, value_name = "N",
+              value_parser = clap::value_parser!(u64).range(1..=limits::MAX_TOLERANCE_SAMPLES as u64))]
+        samples: Option<u64>,
+        /// Which design: the file's own, or the optimum its [optimize] search finds.
+        #[arg(long, value_enum, default_value_t = DesignChoice::Nominal)]
+        design: DesignChoice,
+        /// Folder to write the files in, made when missing.
+        #[arg(long, value_name = "DIR", default_value = ".")]
+        out: PathBuf,
+        /// Print the analysis as one JSON object instead of a summary.
+        #[arg(long)]
+        json: bool,
+        /// Replace files of the same names already in the folder.
+        #[arg(long)]
+        overwrite: bool,
+    },
 }
 
 /// Which design `export` writes.
@@ -148,7 +173,7 @@ fn main() -> ExitCode {
             eprintln!(
                 "error: {}",
                 cli::usage_error_line(
-                    "error: no command given: use analyze, run, compare, beside, export or init"
+                    "error: no command given: use analyze, run, compare, beside, export, tolerance or init"
                 )
             );
             return ExitCode::from(EXIT_BAD_INPUT);
@@ -338,6 +363,58 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
                 "{}",
                 cli::export_line(e, label, &files, &written, &options)
             )?;
+        }
+        Command::Tolerance {
+            file,
+            samples,
+            design,
+            out,
+            json,
+            overwrite,
+        } => {
+            let (problem, text) = Problem::load_with_source(&file)?;
+            let Some(section) = &problem.tolerance else {
+                return Err(CliError::Usage(format!(
+                    "tolerance: {} has no [tolerance] section: add one with the dimensions' \
+                     tolerances",
+                    file.display()
+                )));
+            };
+            let search = match design {
+                DesignChoice::Nominal => false,
+                DesignChoice::Optimum if problem.optimize.is_none() => {
+                    return Err(CliError::Usage(format!(
+                        "--design optimum: {} has no [optimize] section to search: analyse its \
+                         nominal design (--design nominal, the default) or add one",
+                        file.display()
+                    )));
+                }
+                DesignChoice::Optimum => true,
+            };
+            let samples = samples.map_or(section.samples, |n| n as usize);
+            cli::tolerance_work(&problem, samples)?;
+            let names = cli::TOLERANCE_FILES;
+            cli::tolerance_check(&file, &text, &out, &names, overwrite)?;
+            let study = cli::study_of(&problem, &file, &text, Mode::DesignOnly { search }, None)?;
+            let analysis = cli::tolerance_of(&study, samples, &file, &text)?;
+            let files = cli::tolerance_files(&study, &analysis);
+            let written = flapsynth::export::write(&out, &files, overwrite)
+                .map_err(|e| cli::export_error(&file, &text, e))?;
+            if json {
+                writeln!(
+                    stdout,
+                    "{}",
+                    String::from_utf8_lossy(&files[1].contents).trim_end()
+                )?;
+            } else {
+                write!(
+                    stdout,
+                    "{}",
+                    flapsynth::report::tolerance::summary(&study.problem.name, &analysis)
+                )?;
+                let paths: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+                writeln!(stdout, "wrote {}", paths.join(", "))?;
+            }
         }
     }
     stdout.flush()?;

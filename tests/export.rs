@@ -915,7 +915,7 @@ fn a_pin_out_of_bounds_is_a_usage_error() {
 #[test]
 fn no_command_names_export() {
     let line = failure_line(&flapsynth(&[]), "no command");
-    assert!(line.contains("beside, export or init"), "{line}");
+    assert!(line.contains("beside, export, tolerance or init"), "{line}");
 }
 
 #[test]

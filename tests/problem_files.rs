@@ -271,6 +271,7 @@ committed_reports_are_fresh! {
     fresh_seed002_fold_ratios: "seed002_fold_ratios",
     fresh_seed002_unfolding: "seed002_unfolding",
     fresh_seed003_single_crank: "seed003_single_crank",
+    fresh_seed003_single_crank_robust: "seed003_single_crank_robust",
     fresh_seed004_spring_wing: "seed004_spring_wing",
     fresh_seed004_spring_wing_drag_tenth: "seed004_spring_wing_drag_tenth",
     fresh_seed004_spring_wing_lift_per_power: "seed004_spring_wing_lift_per_power",

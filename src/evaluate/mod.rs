@@ -7,6 +7,7 @@ pub mod json;
 pub mod loads;
 pub mod map;
 pub mod sweep;
+pub mod tolerance;
 pub mod unfold_sweep;
 
 use crate::analysis::{analyze, Analysis, AnalysisError, GrashofClass, GrashofTerms, Shapes};

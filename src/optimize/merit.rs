@@ -101,9 +101,19 @@ impl<'a> Merit<'a> {
         self.design_with(unit, self.shapes)
     }
 
-    /// [`Merit::design`] with every traced path's shape: the design a report shows.
+    /// [`Merit::design`] with every traced path's shape and its margins as they are (not
+    /// held at `robust_k` standard deviations): the design a report shows.
     pub fn shown(&self, unit: &[f64]) -> Result<Evaluation, crate::evaluate::EvaluationError> {
-        self.design_with(unit, Shapes::All)
+        let inside = self.space.clamp(unit);
+        let spec = self.space.spec(&self.problem.mechanism, &inside);
+        let settings = self.space.settings(&self.problem.analysis, &inside);
+        evaluate_with_loads(
+            &spec,
+            &self.problem.constraints,
+            &settings,
+            self.problem.loads.as_ref(),
+            Shapes::All,
+        )
     }
 
     fn design_with(
@@ -118,19 +128,33 @@ impl<'a> Merit<'a> {
     }
 
     /// One design at one sampling (frequency), under the problem's constraints and loads.
+    /// With `[tolerance] robust_k`, each margin is held at that many linearised standard
+    /// deviations ([`crate::evaluate::tolerance::robust_margins`]).
     fn evaluate(
         &self,
         spec: &crate::problem::MechanismSpec,
         settings: &crate::problem::AnalysisSettings,
         shapes: Shapes,
     ) -> Result<Evaluation, crate::evaluate::EvaluationError> {
-        evaluate_with_loads(
+        let mut ev = evaluate_with_loads(
             spec,
             &self.problem.constraints,
             settings,
             self.problem.loads.as_ref(),
             shapes,
-        )
+        )?;
+        if let Some(tolerance) = &self.problem.tolerance {
+            if let Some(k) = tolerance.robust_k {
+                use crate::evaluate::tolerance::{robust_margins, Setting};
+                let setting = Setting {
+                    problem: self.problem,
+                    settings,
+                    shapes,
+                };
+                ev.margins = robust_margins(&setting, spec, tolerance, &ev.margins, k);
+            }
+        }
+        Ok(ev)
     }
 
     /// Evaluate and record one point.

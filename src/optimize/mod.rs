@@ -51,6 +51,8 @@ pub struct Study {
     /// The four-bar synthesised from the problem's `[synthesis]` section: it is the nominal
     /// design (and `problem.mechanism` carries its lengths and circuit).
     pub synthesis: Option<SynthesisOutcome>,
+    /// The reported design's manufacturing tolerance, when the problem has a `[tolerance]`.
+    pub tolerance: Option<crate::evaluate::tolerance::ToleranceAnalysis>,
 }
 
 /// Crank-angle samples of the structural error over a target's input range.
@@ -289,7 +291,7 @@ impl Study {
             ),
             Extras::None => (Vec::new(), None, Vec::new(), None),
         };
-        Ok(Study {
+        let mut study = Study {
             problem: problem.clone(),
             nominal,
             search,
@@ -298,7 +300,47 @@ impl Study {
             unfold_sweeps,
             flight,
             synthesis,
-        })
+            tolerance: None,
+        };
+        // A run's report shows it; `analyze` (no search asked) does not draw builds.
+        if extras == Extras::All && with_search {
+            study.tolerance = study
+                .tolerance_analysis(None)
+                .transpose()
+                .map_err(StudyError::Nominal)?;
+        }
+        Ok(study)
+    }
+
+    /// The manufacturing tolerance of the reported design (the search's best, else the
+    /// nominal one) with `samples` builds (the section's without), or `None` without a
+    /// `[tolerance]` section.
+    pub fn tolerance_analysis(
+        &self,
+        samples: Option<usize>,
+    ) -> Option<Result<crate::evaluate::tolerance::ToleranceAnalysis, EvaluationError>> {
+        use crate::evaluate::tolerance::{analyse, Setting};
+        let tolerance = self.problem.tolerance.as_ref()?;
+        let mut settings = self.problem.analysis.clone();
+        let (spec, design) = match &self.search {
+            Some(search) => {
+                for v in &search.variables {
+                    if v.name == crate::problem::FREQUENCY_VARIABLE {
+                        settings.frequency_hz = v.value;
+                    }
+                }
+                (&search.best.spec, "optimum")
+            }
+            None => (&self.nominal.spec, "nominal design"),
+        };
+        let setting = Setting::of(&self.problem, &settings);
+        Some(analyse(
+            &setting,
+            spec,
+            tolerance,
+            samples.unwrap_or(tolerance.samples),
+            design,
+        ))
     }
 }
 

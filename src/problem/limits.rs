@@ -33,6 +33,8 @@ pub const MAX_ITERATIONS: u64 = 100_000;
 pub const MAX_STARTS: usize = 1_000;
 /// Grid values per variable, at most.
 pub const MAX_GRID_POINTS_PER_VARIABLE: usize = 10_000;
+/// Builds a tolerance analysis draws (`[tolerance] samples`, `--samples`), at most.
+pub const MAX_TOLERANCE_SAMPLES: usize = 1_000_000;
 /// Grid points of a whole grid search, at most.
 pub const MAX_GRID_POINTS: f64 = 5e7;
 

@@ -13,6 +13,7 @@ pub mod search;
 pub mod simulation;
 pub mod synthesis;
 pub mod templates;
+pub mod tolerance;
 pub mod unfold_sweep;
 
 pub use flight::{FlightSpec, LoadSpec, SpringSpec, StripTheorySpec, SweepSpec, WingSpec};
@@ -58,6 +59,8 @@ pub struct Problem {
     pub unfold_sweeps: Vec<unfold_sweep::UnfoldSweepSpec>,
     /// The whole ornithopter flown freely, with its trim and safe-zone chart.
     pub simulation: Option<simulation::SimulationSpec>,
+    /// Manufacturing tolerances of the design's dimensions (`[tolerance]`).
+    pub tolerance: Option<tolerance::ToleranceSpec>,
 }
 
 /// The file as written.
@@ -85,6 +88,7 @@ struct ProblemFile {
     #[serde(default, rename = "unfold_sweep")]
     unfold_sweeps: Vec<unfold_sweep::UnfoldSweepSpec>,
     simulation: Option<simulation::SimulationSpec>,
+    tolerance: Option<tolerance::ToleranceFile>,
 }
 
 /// How the cycle is sampled.
@@ -343,8 +347,14 @@ impl Problem {
             map: raw.map,
             unfold_sweeps: raw.unfold_sweeps,
             simulation: raw.simulation,
+            tolerance: None,
         };
         problem.validate_settings()?;
+        problem.tolerance = raw
+            .tolerance
+            .as_ref()
+            .map(|t| tolerance::tolerance_spec(t, &problem.mechanism, problem.optimize.is_some()))
+            .transpose()?;
         let model = problem.mechanism.build()?;
         if let (true, Some(clock)) = (frequency_written, model.clock_hz) {
             return Err(field(
@@ -451,8 +461,19 @@ impl Problem {
     /// search).
     pub fn search_work(&self) -> f64 {
         self.optimize.as_ref().map_or(0.0, |opt| {
-            opt.optimizer.evaluation_budget(opt.variables.len()) * self.evaluation_cost()
+            opt.optimizer.evaluation_budget(opt.variables.len())
+                * self.evaluation_cost()
+                * self.robust_factor()
         })
+    }
+
+    /// Evaluations one design of the search costs: 1, or with `[tolerance] robust_k` 1 plus
+    /// the two of each toleranced dimension's central difference.
+    pub fn robust_factor(&self) -> f64 {
+        match &self.tolerance {
+            Some(t) if t.robust_k.is_some() => 1.0 + 2.0 * t.dimensions.len() as f64,
+            _ => 1.0,
+        }
     }
 
     /// What the problem asks of its model: every constraint and the objective read figures
@@ -579,6 +600,23 @@ impl Problem {
                     limits::MAX_ANALYSIS_WORK
                 ),
             ));
+        }
+        if let Some(t) = &self.tolerance {
+            // The builds, and the two central differences of each dimension.
+            let evaluations = (t.samples + 1 + 2 * t.dimensions.len()) as f64;
+            let work = evaluations * self.evaluation_cost();
+            if work > limits::MAX_WORK {
+                return Err(field(
+                    "tolerance.samples",
+                    format!(
+                        "{} builds of {:.3e} sample-evaluations each are {work:.2e} in all, \
+                         more than the {:.0e} one run may do: draw fewer",
+                        t.samples,
+                        self.evaluation_cost(),
+                        limits::MAX_WORK
+                    ),
+                ));
+            }
         }
         if let Some(sweep) = &self.sweep {
             if self.loads.is_none() {

@@ -105,6 +105,12 @@ pub fn design_json(study: &Study) -> Value {
     if let Some(synthesis) = &study.synthesis {
         object.insert("synthesis".into(), super::synthesis::json(synthesis));
     }
+    if let Some(tolerance) = &study.tolerance {
+        object.insert(
+            "tolerance".into(),
+            crate::evaluate::tolerance::to_json(tolerance),
+        );
+    }
     object.insert("schema_version".into(), Value::from(SCHEMA_VERSION));
     let mut value = Value::Object(object);
     crate::evaluate::json::explain_nulls(&mut value);

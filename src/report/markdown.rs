@@ -517,6 +517,7 @@ fn write_report(out: &mut String, study: &Study, plots_shown: &[(&str, &str)]) -
     super::unfolding_section::section(out, study)?;
     super::flight_section::section(out, study)?;
     constraints(out, study)?;
+    super::tolerance::section(out, study)?;
     search(out, study)?;
     plots(out, plots_shown)
 }

@@ -31,6 +31,7 @@ pub mod plot;
 pub mod sources;
 pub mod summary;
 pub mod synthesis;
+pub mod tolerance;
 pub mod unfolding_plots;
 pub mod unfolding_section;
 
