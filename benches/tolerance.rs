@@ -17,21 +17,18 @@ fn tolerance(c: &mut Criterion) {
     let problem = Problem::load(&path).expect("the committed problem loads");
     let study = Study::design_only(&problem, true).expect("the search runs");
     let optimum = &study.search.as_ref().expect("the file searches").best.spec;
-    let tolerance = problem.tolerance.as_ref().expect("the file has [tolerance]");
+    let tolerance = problem
+        .tolerance
+        .as_ref()
+        .expect("the file has [tolerance]");
     let setting = Setting::of(&problem, &problem.analysis);
     let mut group = c.benchmark_group("tolerance");
     group.sample_size(10);
     group.measurement_time(Duration::from_secs(10));
     group.bench_function("single_crank_optimum_10000_builds", |b| {
         b.iter(|| {
-            analyse(
-                &setting,
-                black_box(optimum),
-                tolerance,
-                10_000,
-                "optimum",
-            )
-            .expect("the optimum is evaluated")
+            analyse(&setting, black_box(optimum), tolerance, 10_000, "optimum")
+                .expect("the optimum is evaluated")
         })
     });
     group.finish();

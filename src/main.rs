@@ -256,7 +256,7 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
                 .iter()
                 .map(|o| o.evaluation_budget(spec.variables.len()))
                 .sum();
-            let work = seeds as f64 * budget * problem.evaluation_cost();
+            let work = seeds as f64 * budget * problem.evaluation_cost() * problem.robust_factor();
             if work > limits::MAX_WORK {
                 return Err(CliError::Usage(format!(
                     "--seeds {seeds}: the comparison may do {work:.2e} sample-evaluations, more \

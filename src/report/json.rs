@@ -31,8 +31,9 @@ pub const SCHEMA_VERSION: &str = "1.0";
 /// (1 without a search), `seed`, `optimizer` and `wall_time_s` (null without a search),
 /// `active_constraints` (names of margins within [`ACTIVE_TOLERANCE`] of zero), `nominal`
 /// (the nominal design's figures, mechanism and poses), with a `[sweep]`, `sweep` (the
-/// reported design's loads at each operating point) and, with a `[synthesis]`, `synthesis`
-/// ([`super::synthesis::json`]).
+/// reported design's loads at each operating point), with a `[synthesis]`, `synthesis`
+/// ([`super::synthesis::json`]) and, with a `[tolerance]`, `tolerance` (the reported design's
+/// manufacturing tolerance, [`crate::evaluate::tolerance::to_json`]).
 pub fn design_json(study: &Study) -> Value {
     let best = study
         .search
