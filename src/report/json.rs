@@ -31,8 +31,9 @@ pub const SCHEMA_VERSION: &str = "1.0";
 /// (1 without a search), `seed`, `optimizer` and `wall_time_s` (null without a search),
 /// `active_constraints` (names of margins within [`ACTIVE_TOLERANCE`] of zero), `nominal`
 /// (the nominal design's figures, mechanism and poses), with a `[sweep]`, `sweep` (the
-/// reported design's loads at each operating point) and, with a `[synthesis]`, `synthesis`
-/// ([`super::synthesis::json`]).
+/// reported design's loads at each operating point), with a `[synthesis]`, `synthesis`
+/// ([`super::synthesis::json`]) and, with a `[tolerance]`, `tolerance` (the reported design's
+/// manufacturing tolerance, [`crate::evaluate::tolerance::to_json`]).
 pub fn design_json(study: &Study) -> Value {
     let best = study
         .search
@@ -107,6 +108,12 @@ pub fn design_json(study: &Study) -> Value {
     }
     if let Some(front) = search.and_then(|s| s.pareto.as_ref()) {
         object.insert("pareto".into(), pareto_json(study, front));
+    }
+    if let Some(tolerance) = &study.tolerance {
+        object.insert(
+            "tolerance".into(),
+            crate::evaluate::tolerance::to_json(tolerance),
+        );
     }
     object.insert("schema_version".into(), Value::from(SCHEMA_VERSION));
     let mut value = Value::Object(object);
