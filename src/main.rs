@@ -404,11 +404,11 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
             let written = flapsynth::export::write(&out, &files, overwrite)
                 .map_err(|e| cli::export_error(&file, &text, e))?;
             if json {
-                writeln!(
-                    stdout,
-                    "{}",
-                    String::from_utf8_lossy(&files[1].contents).trim_end()
-                )?;
+                let document = files
+                    .iter()
+                    .find(|f| f.name == cli::TOLERANCE_FILES[1])
+                    .map_or(&[][..], |f| &f.contents[..]);
+                writeln!(stdout, "{}", String::from_utf8_lossy(document).trim_end())?;
             } else {
                 write!(
                     stdout,

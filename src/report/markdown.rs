@@ -431,6 +431,16 @@ pub fn search(out: &mut String, study: &Study) -> std::fmt::Result {
     writeln!(out, "| seed | {} |", s.seed)?;
     writeln!(out, "| runs | {} |", s.runs)?;
     writeln!(out, "| evaluations | {} |", s.evaluations)?;
+    let per_design = study.problem.robust_factor();
+    if per_design > 1.0 {
+        writeln!(
+            out,
+            "| builds solved | {} ({} per design: the design and both sides of each toleranced \
+             dimension's central difference, for its margins' robust spread) |",
+            s.evaluations as f64 * per_design,
+            per_design
+        )?;
+    }
     writeln!(
         out,
         "| wall time | {} s |",
