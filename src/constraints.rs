@@ -189,6 +189,16 @@ pub enum Constraint {
     /// voltage the motor needs at every instant within what the battery gives under load
     /// (margin: the smallest headroom, V).
     MotorVoltage,
+    /// With a `[target_path]`: the traced path within `max_mm` of the target points, RMS (a
+    /// positional match; margin in mm), or within a shape error of `max` (a shape match);
+    /// the targets of an ordered positional match also passed in their order (margin
+    /// `path_order`: 1 minus the turns the matched crank angles make, 0 in order).
+    PathError {
+        /// The largest RMS distance of the target points to the path (mm); position only.
+        max_mm: Option<f64>,
+        /// The largest shape error; shape only.
+        max: Option<f64>,
+    },
 }
 
 fn default_lobe_fraction() -> f64 {
@@ -297,6 +307,11 @@ impl Constraint {
             }
             Constraint::BatteryCurrent => "peak battery current within its rating".into(),
             Constraint::MotorVoltage => "motor voltage within the battery's under load".into(),
+            Constraint::PathError { max_mm, max } => match (max_mm, max) {
+                (Some(mm), _) => format!("target path within {mm} mm RMS"),
+                (None, Some(e)) => format!("target path's shape error at most {e}"),
+                (None, None) => "target path error".into(),
+            },
         }
     }
 
@@ -329,6 +344,13 @@ impl Constraint {
             Constraint::FoldDownstroke { .. } => vec!["fold_downstroke"],
             Constraint::FigureEight { .. } => vec!["figure_eight"],
             Constraint::SideClearance { .. } => vec!["side_gap_min"],
+            Constraint::PathError { max_mm, .. } => {
+                if max_mm.is_some() {
+                    vec!["path_error_rms"]
+                } else {
+                    vec!["shape_error"]
+                }
+            }
             Constraint::LiftSupportsWeight
             | Constraint::ThrustOvercomesDrag
             | Constraint::MotorCurrentPeak
@@ -536,6 +558,26 @@ impl Constraint {
             Constraint::MotorVoltage => {
                 vec![Margin::new("motor_voltage", si("voltage_headroom"), "V")]
             }
+            Constraint::PathError { max_mm, max } => {
+                let mut v = Vec::new();
+                if let Some(limit) = max_mm {
+                    v.push(Margin::new(
+                        "path_error",
+                        limit - si("path_error_rms") * MM,
+                        "mm",
+                    ));
+                } else if let Some(limit) = max {
+                    v.push(Margin::new(
+                        "shape_error",
+                        limit - si("shape_error"),
+                        "ratio",
+                    ));
+                }
+                if let Some(turns) = figures.si("path_order_turns") {
+                    v.push(Margin::new("path_order", -(turns - 1.0).abs(), "turns"));
+                }
+                v
+            }
         }
     }
 
@@ -643,6 +685,19 @@ impl Constraint {
                     })
                 }
             }
+            Constraint::PathError { max_mm, max } => match (max_mm, max) {
+                (Some(_), Some(_)) | (None, None) => Err(PathBound),
+                (Some(value), None) | (None, Some(value)) => {
+                    if value.is_finite() && value >= 0.0 {
+                        Ok(())
+                    } else {
+                        Err(Negative {
+                            key: if max_mm.is_some() { "max_mm" } else { "max" },
+                            value,
+                        })
+                    }
+                }
+            },
             Constraint::Grashof { .. }
             | Constraint::ShortestLink { .. }
             | Constraint::LongestLink { .. }
@@ -714,6 +769,11 @@ pub enum InvalidConstraint {
     /// A lobe fraction outside (0, 1).
     #[error("min_lobe_fraction must be in (0, 1), got {0}")]
     LobeFraction(f64),
+    /// A path-error bound other than exactly one of `max_mm` and `max`.
+    #[error(
+        "give max_mm (a positional match's RMS distance) or max (a shape match's error), not both"
+    )]
+    PathBound,
 }
 
 /// How far a closed path is from being a figure-eight whose smaller lobe covers

@@ -4,11 +4,13 @@
 //! loop's Grashof class), with the mobility count. Extremes are located on the samples and
 //! refined between them with the linkage's analytic rates ([`extrema`]).
 
+pub mod efd;
 pub mod extrema;
 pub mod figure_eight;
 pub mod figures;
 pub mod grashof;
 mod outputs;
+pub mod path_match;
 pub mod unfolding;
 
 pub use crate::linkage::mobility;
@@ -53,6 +55,8 @@ pub struct Analysis {
     pub mobility: Mobility,
     /// The simulated unfolding of a passive hand wing.
     pub unfolding: Option<std::sync::Arc<crate::dynamics::unfolding::UnfoldingRun>>,
+    /// The traced path against the problem's `[target_path]`, when it has one.
+    pub target: Option<path_match::PathMatch>,
 }
 
 /// A traced point's path over the cycle and its shape.
@@ -166,6 +170,31 @@ pub fn analyze_cycle(model: &Model, steps: usize) -> Result<(Motion, Analysis), 
     let motion = Motion::sample(model, steps, 1.0, false)?;
     let analysis = analyze(model, &motion, Shapes::All)?;
     Ok((motion, analysis))
+}
+
+/// Match the traced path `target` applies to against it ([`path_match`]), its figures added to
+/// `analysis`; with `check`, the match's independent check too. `None` where the model traces
+/// no such point.
+pub fn match_target(
+    model: &Model,
+    motion: &Motion,
+    analysis: &mut Analysis,
+    target: &path_match::TargetPath,
+    check: bool,
+) -> Option<()> {
+    let mechanism = &model.mechanism;
+    let point = path_match::traced_point(mechanism, &model.outputs.traces, target)?;
+    let m = path_match::match_path(
+        mechanism,
+        point,
+        motion.angles(),
+        &motion.path(point),
+        target,
+        check,
+    );
+    analysis.figures.extend(m.figures());
+    analysis.target = Some(m);
+    Some(())
 }
 
 /// A figure of `value`, missing (without a hint) when the value is not finite.
@@ -342,6 +371,7 @@ pub fn analyze(model: &Model, motion: &Motion, shapes: Shapes) -> Result<Analysi
         traces,
         mobility,
         unfolding,
+        target: None,
     })
 }
 

@@ -98,6 +98,15 @@ pub fn evaluate_with_loads(
         load_spec.is_some(),
     )?;
     let mut analysis = analyze(&model, &motion, shapes)?;
+    if let Some(target) = &settings.target_path {
+        crate::analysis::match_target(
+            &model,
+            &motion,
+            &mut analysis,
+            target,
+            shapes == Shapes::All,
+        );
+    }
     let loads = load_spec
         .map(|l| loads::loads(&model, &motion, &analysis.figures, l))
         .transpose()?;
@@ -184,6 +193,13 @@ impl Evaluation {
     /// its kink.
     pub fn objective_terms(&self, objective: Objective) -> Vec<f64> {
         let figures = &self.analysis.figures;
+        if objective == Objective::MinimizePathError {
+            let value = ["path_error_rms", "shape_error"]
+                .iter()
+                .find_map(|q| figures.get(q))
+                .map_or(f64::NAN, |f| f.shown().unwrap_or(f64::NAN));
+            return vec![value];
+        }
         match objective.quantity() {
             Some(quantity) => {
                 let value = figures.get(quantity).and_then(|f| f.shown());

@@ -8,6 +8,7 @@ pub mod drivers;
 pub mod gpso;
 pub mod history;
 pub mod landing;
+pub mod least_squares;
 pub mod merit;
 pub mod space;
 pub mod sqp;
@@ -402,6 +403,9 @@ fn search(
             drivers::POLISH_ITERATIONS,
         ),
     }
+    // A positional path match is a least-squares problem: its residuals are polished before
+    // landing.
+    least_squares::polish(&search.merit);
     let best = landing::land(&search.merit);
     let merit = &search.merit;
     let record = merit.record.borrow();

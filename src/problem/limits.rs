@@ -33,6 +33,10 @@ pub const MAX_ITERATIONS: u64 = 100_000;
 pub const MAX_STARTS: usize = 1_000;
 /// Grid values per variable, at most.
 pub const MAX_GRID_POINTS_PER_VARIABLE: usize = 10_000;
+/// Points of a target path, at most.
+pub const MAX_TARGET_POINTS: usize = 1000;
+/// Fourier harmonics a shape match compares, at most.
+pub const MAX_HARMONICS: usize = 100;
 /// Grid points of a whole grid search, at most.
 pub const MAX_GRID_POINTS: f64 = 5e7;
 

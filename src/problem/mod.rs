@@ -12,6 +12,7 @@ pub mod map;
 pub mod search;
 pub mod simulation;
 pub mod synthesis;
+pub mod target_path;
 pub mod templates;
 pub mod unfold_sweep;
 
@@ -58,6 +59,9 @@ pub struct Problem {
     pub unfold_sweeps: Vec<unfold_sweep::UnfoldSweepSpec>,
     /// The whole ornithopter flown freely, with its trim and safe-zone chart.
     pub simulation: Option<simulation::SimulationSpec>,
+    /// The wanted path of a traced point, as written (its SI form is
+    /// `analysis.target_path`).
+    pub target_path: Option<target_path::TargetPathSpec>,
 }
 
 /// The file as written.
@@ -85,6 +89,7 @@ struct ProblemFile {
     #[serde(default, rename = "unfold_sweep")]
     unfold_sweeps: Vec<unfold_sweep::UnfoldSweepSpec>,
     simulation: Option<simulation::SimulationSpec>,
+    target_path: Option<target_path::TargetPathSpec>,
 }
 
 /// How the cycle is sampled.
@@ -97,6 +102,10 @@ pub struct AnalysisSettings {
     /// Crank turns per second, for time axes and rates.
     #[serde(default = "default_frequency")]
     pub frequency_hz: f64,
+    /// The wanted path of a traced point, from the file's `[target_path]`: every evaluation
+    /// matches the path against it.
+    #[serde(skip)]
+    pub target_path: Option<std::sync::Arc<crate::analysis::path_match::TargetPath>>,
 }
 
 /// The most samples a cycle may have.
@@ -115,6 +124,7 @@ impl Default for AnalysisSettings {
         AnalysisSettings {
             steps: default_steps(),
             frequency_hz: default_frequency(),
+            target_path: None,
         }
     }
 }
@@ -343,6 +353,7 @@ impl Problem {
             map: raw.map,
             unfold_sweeps: raw.unfold_sweeps,
             simulation: raw.simulation,
+            target_path: raw.target_path,
         };
         problem.validate_settings()?;
         let model = problem.mechanism.build()?;
@@ -398,8 +409,15 @@ impl Problem {
             (Some(_), None) => return Err(field("wing", "a [wing] needs a [flight] section")),
             (None, Some(_)) => return Err(field("flight", "a [flight] needs a [wing] section")),
         };
-        let (_, nominal) = analyze_cycle(&model, problem.analysis.steps)
+        if let Some(spec) = &problem.target_path {
+            problem.analysis.target_path =
+                Some(std::sync::Arc::new(target_path_of(spec, &problem, &model)?));
+        }
+        let (motion, mut nominal) = analyze_cycle(&model, problem.analysis.steps)
             .map_err(|e| field("mechanism", format!("nominal design: {e}")))?;
+        if let Some(target) = &problem.analysis.target_path {
+            crate::analysis::match_target(&model, &motion, &mut nominal, target, false);
+        }
         problem.validate_against(&model, &nominal.figures)?;
         Ok(problem)
     }
@@ -501,6 +519,11 @@ impl Problem {
                 let needs_battery = needs.contains("[battery]");
                 if !has_motor || (needs_battery && !has_battery) {
                     return Err(field(at, format!("'{}' needs {needs}", c.label())));
+                }
+            }
+            if let Constraint::PathError { max_mm, .. } = c {
+                if let Some(why) = path_error_mismatch(self, max_mm.is_some()) {
+                    return Err(field(at, format!("'{}' {why}", c.label())));
                 }
             }
             for quantity in c.quantities() {
@@ -667,6 +690,64 @@ pub(crate) enum Provision {
     Missing(&'static str),
     /// Not a quantity of this mechanism.
     No,
+}
+
+/// Why a path-error bound (on the RMS distance when `position`, else on the shape error) does
+/// not fit `problem`'s `[target_path]`, or `None`.
+pub(crate) fn path_error_mismatch(problem: &Problem, position: bool) -> Option<String> {
+    let Some(target) = &problem.target_path else {
+        return Some("needs a [target_path] section".into());
+    };
+    match (target.mode, position) {
+        (target_path::MatchKind::Position, false) => Some(
+            "bounds a shape error with max, but the [target_path] matches position: use max_mm"
+                .into(),
+        ),
+        (target_path::MatchKind::Shape, true) => Some(
+            "bounds an RMS distance with max_mm, but the [target_path] matches shape: use max"
+                .into(),
+        ),
+        _ => None,
+    }
+}
+
+/// The SI target of `spec` for `problem`'s design `model`: a crank that turns steadily (the
+/// match solves the linkage at any crank angle over one turn), and the traced point it names.
+fn target_path_of(
+    spec: &target_path::TargetPathSpec,
+    problem: &Problem,
+    model: &Model,
+) -> Result<crate::analysis::path_match::TargetPath, FieldError> {
+    let target = spec.target(problem.analysis.steps)?;
+    if !matches!(model.drive, crate::model::Drive::SteadyCrank) {
+        return Err(field(
+            "target_path",
+            format!(
+                "a target path is matched over one turn of a steadily turning crank; a {} \
+                 design's cycle is not one",
+                problem.mechanism.kind()
+            ),
+        ));
+    }
+    let traces = &model.outputs.traces;
+    if crate::analysis::path_match::traced_point(&model.mechanism, traces, &target).is_none() {
+        let names: Vec<&str> = traces.iter().map(|&p| model.mechanism.name(p)).collect();
+        let why = match (&spec.point, names.is_empty()) {
+            (_, true) => format!("a {} design traces no point", problem.mechanism.kind()),
+            (Some(name), false) => format!(
+                "'{name}' is not a traced point (traced: {})",
+                names.join(", ")
+            ),
+            (None, false) => "the design has no traced point to match".to_string(),
+        };
+        let at = if spec.point.is_some() {
+            "target_path.point"
+        } else {
+            "target_path"
+        };
+        return Err(field(at, why));
+    }
+    Ok(target)
 }
 
 /// Whether the design of `model`, whose figures are `figures`, gives figures of `quantity`:

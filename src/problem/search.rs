@@ -49,6 +49,10 @@ pub enum Objective {
     MinimizeFlapAmplitude,
     /// Wrist spring toward the unfolded stop, N m/rad (minimised; a passive hand wing).
     MinimizeWristSpring,
+    /// The traced path's error against the `[target_path]`: the RMS distance of the target
+    /// points to it, mm, for a positional match; the shape error for a shape match
+    /// (minimised).
+    MinimizePathError,
 }
 
 impl Objective {
@@ -98,6 +102,7 @@ impl Objective {
             Objective::MaximizeLiftPerPower => Some("lift_per_power"),
             Objective::MinimizeFlapAmplitude => Some("flap_amplitude"),
             Objective::MinimizeWristSpring => Some("wrist_spring"),
+            Objective::MinimizePathError => None,
         }
     }
 
@@ -125,6 +130,7 @@ impl Objective {
             Objective::MaximizeLiftPerPower => "N/W",
             Objective::MinimizeFlapAmplitude => "deg",
             Objective::MinimizeWristSpring => "N m/rad",
+            Objective::MinimizePathError => "mm, or 1 for a shape match",
         }
     }
 
@@ -152,6 +158,9 @@ impl Objective {
             Objective::MinimizeFlapAmplitude => "minimise the flap amplitude (deg)",
             Objective::MinimizeWristSpring => {
                 "minimise the wrist spring toward the unfolded stop (N m/rad)"
+            }
+            Objective::MinimizePathError => {
+                "minimise the traced path's error against the target path (RMS mm, or the shape error)"
             }
         }
     }
@@ -359,6 +368,15 @@ impl OptimizeSpec {
                     return refused(format!("does not apply to a {kind} mechanism{prescribed}"))
                 }
             }
+        }
+        if self.objective == Objective::MinimizePathError
+            && figures.get("path_error_rms").is_none()
+            && figures.get("shape_error").is_none()
+        {
+            return refused(format!(
+                "'{}' needs a [target_path] section",
+                self.objective.describe()
+            ));
         }
         if self.objective.needs_crank() && !prescribed.is_empty() {
             return refused(format!("does not apply to a {kind} mechanism{prescribed}"));

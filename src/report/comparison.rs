@@ -36,6 +36,7 @@ fn quantity(objective: Objective) -> (&'static str, &'static str, &'static str, 
         Objective::MaximizeLiftPerPower => "lift per input power",
         Objective::MinimizeFlapAmplitude => "flap amplitude",
         Objective::MinimizeWristSpring => "wrist spring",
+        Objective::MinimizePathError => "target path error",
     };
     let (more, less) = if objective.maximizes() {
         ("larger", "smaller")

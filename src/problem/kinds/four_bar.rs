@@ -102,6 +102,11 @@ impl FourBarSpec {
         }
     }
 
+    /// The keys a design variable may set on the first coupler point, when there is one: its
+    /// offsets along the coupler line A -> B and to its left, mm.
+    pub const COUPLER_POINT_PARAMETERS: [&'static str; 2] =
+        ["coupler_point_along_mm", "coupler_point_across_mm"];
+
     /// The four link lengths with their keys.
     pub fn lengths(&self) -> [(&'static str, f64); 4] {
         [
@@ -141,11 +146,22 @@ impl FourBarSpec {
 
 impl DesignParameters for FourBarSpec {
     fn parameter_keys(&self) -> Vec<String> {
-        Self::PARAMETERS.iter().map(|k| k.to_string()).collect()
+        let point = if self.coupler_points.is_empty() {
+            &[][..]
+        } else {
+            &Self::COUPLER_POINT_PARAMETERS[..]
+        };
+        Self::PARAMETERS
+            .iter()
+            .chain(point)
+            .map(|k| k.to_string())
+            .collect()
     }
 
     fn parameter(&self, name: &str) -> Option<f64> {
         Some(match name {
+            "coupler_point_along_mm" => self.coupler_points.first()?.along_mm,
+            "coupler_point_across_mm" => self.coupler_points.first()?.across_mm,
             "crank_mm" => self.crank_mm,
             "coupler_mm" => self.coupler_mm,
             "rocker_mm" => self.rocker_mm,
@@ -159,6 +175,8 @@ impl DesignParameters for FourBarSpec {
 
     fn parameter_mut(&mut self, name: &str) -> Option<&mut f64> {
         Some(match name {
+            "coupler_point_along_mm" => &mut self.coupler_points.first_mut()?.along_mm,
+            "coupler_point_across_mm" => &mut self.coupler_points.first_mut()?.across_mm,
             "crank_mm" => &mut self.crank_mm,
             "coupler_mm" => &mut self.coupler_mm,
             "rocker_mm" => &mut self.rocker_mm,
