@@ -3,10 +3,13 @@
 //! fall on its crossings (every crossing a degenerate contact), the lemniscate started at its
 //! crossing, and an ellipse; and on 360 samples of a rocker point's arc travelled out and back
 //! (the path of a four-bar's spar tip, the costliest shape per sample: its two passes lie on one
-//! arc).
+//! arc). And the shape match of a 360-sample path against a 72-point lemniscate target
+//! (normalised elliptic Fourier descriptors of 8 harmonics, both directions), as a search makes
+//! it at every evaluation.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use flapsynth::analysis::figure_eight::analyze_path;
+use flapsynth::analysis::path_match::{MatchMode, TargetPath};
 use flapsynth::linkage::Vec2;
 use std::f64::consts::{FRAC_PI_2, TAU};
 use std::hint::black_box;
@@ -61,5 +64,18 @@ fn paths(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, paths);
+fn shape_match(c: &mut Criterion) {
+    let target = sample(72, 0.0, lemniscate(0.05));
+    let target = TargetPath::new(None, target, false, MatchMode::Shape { harmonics: 8 })
+        .expect("a lemniscate has a normal form");
+    let path = sample(360, 0.3, |t| {
+        Vec2::new(0.06 * t.cos(), 0.02 * (2.0 * t).sin() + 0.004 * t.sin())
+    });
+    let mut scratch = Vec::new();
+    c.bench_function("shape_match_360", |b| {
+        b.iter(|| black_box(target.shape_error_with(black_box(&path), &mut scratch)))
+    });
+}
+
+criterion_group!(benches, paths, shape_match);
 criterion_main!(benches);

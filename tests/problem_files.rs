@@ -256,6 +256,8 @@ macro_rules! committed_reports_are_fresh {
 
 committed_reports_are_fresh! {
     fresh_figure_eight_fold: "figure_eight_fold",
+    fresh_figure_eight_path: "figure_eight_path",
+    fresh_fourbar_coupler_path: "fourbar_coupler_path",
     fresh_seed000_bat_lift: "seed000_bat_lift",
     fresh_seed000_bat_wing: "seed000_bat_wing",
     fresh_seed001_fold_lift: "seed001_fold_lift",

@@ -179,6 +179,9 @@ pub enum Check {
         scale: f64,
         /// Its rotation onto the target, rad.
         rotation: f64,
+        /// The translation after scaling and turning, m: a path point `p` lies at
+        /// `scale R(rotation) p + offset` aligned.
+        offset: Vec2,
     },
 }
 
@@ -404,22 +407,30 @@ fn nearest(
         .collect();
     minima.sort_by(|&a, &b| segments[a].1.total_cmp(&segments[b].1));
     minima.truncate(CANDIDATES);
-    let mut best: Option<(f64, Vec2, f64)> = None;
-    let mut keep = |c: (f64, Vec2, f64)| {
-        if best.as_ref().is_none_or(|b| c.2 < b.2) {
-            best = Some(c);
-        }
+    // The polygon's chords can pass nearer a point than the curve does (inside a bend), so
+    // its distances serve only where no refinement succeeds.
+    let better = |best: &Option<(f64, Vec2, f64)>, c: &(f64, Vec2, f64)| {
+        best.as_ref().is_none_or(|b| c.2 < b.2)
     };
+    let (mut best, mut polyline) = (None, None);
     for &k in &minima {
         let (s, d2) = segments[k];
         let theta = angles[k] + s * gap(k);
-        let polyline = samples[k] + (samples[(k + 1) % n] - samples[k]) * s;
-        keep((theta, polyline, d2.sqrt()));
+        let on_chord = (
+            theta,
+            samples[k] + (samples[(k + 1) % n] - samples[k]) * s,
+            d2.sqrt(),
+        );
+        if better(&polyline, &on_chord) {
+            polyline = Some(on_chord);
+        }
         if let Some(refined) = refine(mechanism, point, q, theta, gap(k).max(1e-9), pose) {
-            keep(refined);
+            if better(&best, &refined) {
+                best = Some(refined);
+            }
         }
     }
-    best.map_or(
+    best.or(polyline).map_or(
         (f64::NAN, Vec2::new(f64::NAN, f64::NAN), f64::NAN),
         |(t, p, d)| (t.rem_euclid(TAU), p, d),
     )
@@ -566,7 +577,9 @@ pub fn procrustes(targets: &[Vec2], path: &[Vec2], ordered: bool) -> Option<(Vec
             .zip(targets)
             .map(|(a, q)| (a - q).norm_squared())
             .sum();
-        Some((ss, aligned, sr.hypot(si), si.atan2(sr)))
+        // aligned = s (p - mean) + centre = s p + (centre - s mean).
+        let offset = centre - Vec2::new(sr * mean.x - si * mean.y, si * mean.x + sr * mean.y);
+        Some((ss, aligned, sr.hypot(si), si.atan2(sr), offset))
     };
     let signs: &[f64] = if ordered { &[1.0] } else { &[1.0, -1.0] };
     let mut best: Option<(f64, f64, f64)> = None;
@@ -604,7 +617,7 @@ pub fn procrustes(targets: &[Vec2], path: &[Vec2], ordered: bool) -> Option<(Vec
     if f1.min(f2) < cost(shift) {
         shift = if f1 <= f2 { x1 } else { x2 };
     }
-    let (_, aligned, scale, rotation) = fit(shift, sign)?;
+    let (_, aligned, scale, rotation, offset) = fit(shift, sign)?;
     let errors: Vec<f64> = aligned
         .iter()
         .zip(targets)
@@ -615,6 +628,7 @@ pub fn procrustes(targets: &[Vec2], path: &[Vec2], ordered: bool) -> Option<(Vec
         max: errors.iter().copied().fold(0.0, f64::max),
         scale,
         rotation,
+        offset,
     };
     Some((aligned, check))
 }

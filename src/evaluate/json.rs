@@ -103,6 +103,91 @@ fn value(figure: &Figure) -> Value {
     }
 }
 
+/// The `target_path` object of a design: the traced point, the match mode, the targets and
+/// what they were matched to (mm), the crank angles of a positional match (deg), each target's
+/// error (mm), their RMS and largest, the order's turns or the shape error, and the
+/// independent check.
+pub fn target_json(m: &crate::analysis::path_match::PathMatch) -> Value {
+    use crate::analysis::path_match::{Check, MatchMode};
+    let mm = |v: &[crate::linkage::Vec2]| -> Value {
+        v.iter()
+            .map(|p| json!([number(p.x * 1e3), number(p.y * 1e3)]))
+            .collect()
+    };
+    let mut object = Map::new();
+    object.insert("point".into(), Value::from(m.name.clone()));
+    let (mode, harmonics) = match m.mode {
+        MatchMode::Position => ("position", None),
+        MatchMode::Shape { harmonics } => ("shape", Some(harmonics)),
+    };
+    object.insert("match".into(), Value::from(mode));
+    if let Some(h) = harmonics {
+        object.insert("harmonics".into(), json!(h));
+    }
+    object.insert("ordered".into(), Value::Bool(m.ordered));
+    object.insert("targets_mm".into(), mm(&m.targets));
+    object.insert("matched_mm".into(), mm(&m.matched));
+    if m.mode == MatchMode::Position {
+        object.insert(
+            "matched_crank_angle_deg".into(),
+            m.angles.iter().map(|a| number(a.to_degrees())).collect(),
+        );
+    }
+    object.insert(
+        "errors_mm".into(),
+        m.errors.iter().map(|e| number(e * 1e3)).collect(),
+    );
+    if !m.errors.is_empty() {
+        object.insert("rms_mm".into(), number(m.rms() * 1e3));
+        object.insert("max_mm".into(), number(m.max().0 * 1e3));
+    }
+    if let Some(turns) = m.turns {
+        object.insert("order_turns".into(), json!(turns));
+    }
+    if let Some(e) = m.shape_error {
+        object.insert("shape_error".into(), number(e));
+    }
+    match &m.check {
+        Some(Check::DensePolyline {
+            samples,
+            rms,
+            max,
+            largest_difference,
+        }) => {
+            object.insert(
+                "check".into(),
+                json!({
+                    "kind": "dense_polyline",
+                    "samples": samples,
+                    "rms_mm": number(rms * 1e3),
+                    "max_mm": number(max * 1e3),
+                    "largest_difference_mm": number(largest_difference * 1e3),
+                }),
+            );
+        }
+        Some(Check::Procrustes {
+            rms,
+            max,
+            scale,
+            rotation,
+            ..
+        }) => {
+            object.insert(
+                "check".into(),
+                json!({
+                    "kind": "procrustes",
+                    "rms_mm": number(rms * 1e3),
+                    "max_mm": number(max * 1e3),
+                    "scale": number(*scale),
+                    "rotation_deg": number(rotation.to_degrees()),
+                }),
+            );
+        }
+        None => {}
+    }
+    Value::Object(object)
+}
+
 /// The JSON object of one design.
 pub fn figures(e: &Evaluation) -> Value {
     let mut object = Map::new();
@@ -181,6 +266,9 @@ pub fn figures(e: &Evaluation) -> Value {
         object.insert("figure_eight".into(), shape_json(first));
     }
     object.insert("traces".into(), Value::Array(shapes));
+    if let Some(m) = &e.analysis.target {
+        object.insert("target_path".into(), target_json(m));
+    }
     let m = &e.model.mechanism;
     object.insert("points".into(), json!(m.names()));
     for area in &e.model.outputs.areas {

@@ -24,8 +24,8 @@ const STEP: f64 = 1e-6;
 /// Stop once the sum of squares (mm^2) is below this.
 const DONE: f64 = 1e-26;
 
-/// The residuals (mm) of the target points at crank angles `theta` for the design at `unit`,
-/// and with `jacobian`, their derivatives in the angles (per radian) too.
+/// The residuals (mm) of the target points at crank angles `theta` for the design at `unit`;
+/// with `velocities`, their derivatives in the angles (mm per radian) written there too.
 fn residuals(
     merit: &Merit,
     unit: &[f64],

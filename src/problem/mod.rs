@@ -450,6 +450,20 @@ impl Problem {
         Ok(())
     }
 
+    /// The unit of `objective` in this problem: its own, but none for the path error of a
+    /// shape match (a plain number).
+    pub fn objective_unit(&self, objective: Objective) -> &'static str {
+        let shape = self
+            .target_path
+            .as_ref()
+            .is_some_and(|t| t.mode == target_path::MatchKind::Shape);
+        if objective == Objective::MinimizePathError && shape {
+            ""
+        } else {
+            objective.unit()
+        }
+    }
+
     /// The cost of evaluating one design of this problem ([`limits::evaluation_cost`]).
     pub fn evaluation_cost(&self) -> f64 {
         let model = self.mechanism.build().ok();

@@ -130,7 +130,9 @@ impl Objective {
             Objective::MaximizeLiftPerPower => "N/W",
             Objective::MinimizeFlapAmplitude => "deg",
             Objective::MinimizeWristSpring => "N m/rad",
-            Objective::MinimizePathError => "mm, or 1 for a shape match",
+            // A positional match's; a shape match's error has no unit
+            // (`Problem::objective_unit`).
+            Objective::MinimizePathError => "mm",
         }
     }
 

@@ -112,7 +112,7 @@ fn write_markdown(out: &mut String, a: &Study, b: &Study) -> std::fmt::Result {
                 },
                 spec.objective.describe(),
                 num(s.objective, 3),
-                spec.objective.unit()
+                study.problem.objective_unit(spec.objective)
             ),
             _ => "its nominal design".to_string(),
         };

@@ -22,7 +22,10 @@ use std::path::{Path, PathBuf};
 const DECIMALS: usize = 6;
 
 /// What an objective measures: (noun, unit, "better" comparative, "worse" comparative).
-fn quantity(objective: Objective) -> (&'static str, &'static str, &'static str, &'static str) {
+fn quantity(
+    objective: Objective,
+    problem: &crate::problem::Problem,
+) -> (&'static str, &'static str, &'static str, &'static str) {
     let noun = match objective {
         Objective::MaximizeFlapRange => "flap range",
         Objective::MinimizeTransmissionDeviation => {
@@ -43,7 +46,7 @@ fn quantity(objective: Objective) -> (&'static str, &'static str, &'static str, 
     } else {
         ("smaller", "larger")
     };
-    (noun, objective.unit(), more, less)
+    (noun, problem.objective_unit(objective), more, less)
 }
 
 /// The folder a comparison of the problem `name` is written to: `<name>_optimizers`.
@@ -81,7 +84,7 @@ pub fn write(c: &Comparison, out_root: &Path) -> Result<PathBuf, ReportError> {
 /// The lines printed after a comparison: the folder written, each optimiser's median final
 /// objective and the verdict.
 pub fn summary_line(c: &Comparison, folder: &Path) -> String {
-    let (noun, unit, _, _) = quantity(c.objective);
+    let (noun, unit, _, _) = quantity(c.objective, &c.problem);
     let medians: Vec<String> = c
         .optimizers
         .iter()
@@ -124,7 +127,7 @@ pub fn markdown(c: &Comparison) -> String {
 
 fn write_markdown(out: &mut String, c: &Comparison) -> std::fmt::Result {
     let p = &c.problem;
-    let (noun, unit, _, _) = quantity(c.objective);
+    let (noun, unit, _, _) = quantity(c.objective, &c.problem);
     writeln!(out, "# Optimiser comparison: {}\n", p.name)?;
     writeln!(out, "## Problem\n")?;
     let description = p.description.split_whitespace().collect::<Vec<_>>();
@@ -328,7 +331,7 @@ fn budget(spec: &OptimizerSpec) -> String {
 /// their mean evaluations only where those differ by at least 0.5 % (a percentage that rounds
 /// to a whole one): otherwise they are tied, and the sentence says so.
 pub fn verdict(c: &Comparison) -> String {
-    let (noun, unit, more, less) = quantity(c.objective);
+    let (noun, unit, more, less) = quantity(c.objective, &c.problem);
     let Some(v) = c.verdict() else {
         return "No optimiser found a feasible design on this problem.".to_string();
     };
@@ -489,7 +492,7 @@ pub fn steps(r: &RunRecord) -> Run {
 /// `comparison.svg`: every run over the whole search (above) and close to the final values
 /// (below).
 pub fn svg(c: &Comparison) -> Result<String, ReportError> {
-    let (noun, unit, _, _) = quantity(c.objective);
+    let (noun, unit, _, _) = quantity(c.objective, &c.problem);
     let lines: Vec<(usize, &OptimizerRuns, Vec<Run>)> = c
         .optimizers
         .iter()

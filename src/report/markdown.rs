@@ -175,7 +175,7 @@ pub fn outcome(out: &mut String, study: &Study) -> std::fmt::Result {
              least one constraint (marked VIOLATED).\n"
         )?;
     }
-    let unit = spec.objective.unit();
+    let unit = study.problem.objective_unit(spec.objective);
     let active: Vec<String> = s
         .active_constraints()
         .iter()
@@ -406,7 +406,7 @@ pub fn search(out: &mut String, study: &Study) -> std::fmt::Result {
         .problem
         .optimize
         .as_ref()
-        .map_or("", |o| o.objective.unit());
+        .map_or("", |o| study.problem.objective_unit(o.objective));
     writeln!(out, "| objective | {} {unit} |", num(s.objective, 3))?;
     writeln!(out)
 }
@@ -512,6 +512,7 @@ fn write_report(out: &mut String, study: &Study, plots_shown: &[(&str, &str)]) -
     points_and_links(out, &nominal.model.mechanism)?;
     figures(out, study)?;
     paths(out, study)?;
+    super::target_path::section(out, study)?;
     loads(out, study)?;
     super::map_section::section(out, study)?;
     super::unfolding_section::section(out, study)?;

@@ -31,6 +31,7 @@ pub mod plot;
 pub mod sources;
 pub mod summary;
 pub mod synthesis;
+pub mod target_path;
 pub mod unfolding_plots;
 pub mod unfolding_section;
 
@@ -269,6 +270,7 @@ pub fn render(study: &Study) -> Result<Vec<File>, ReportError> {
         files.extend(map_files(study, front.eval, map)?);
     }
     files.extend(synthesis::files(study)?);
+    files.extend(target_path::files(study)?);
     files.extend(unfolding_section::files(study)?);
     files.extend(flight_section::files(study)?);
     let json =
@@ -474,7 +476,10 @@ fn convergence(study: &Study) -> Result<Option<File>, ReportError> {
     runs.retain(|r| !r.is_empty());
     let runs: Vec<curves::Run> = runs.iter().map(|r| curves::steps_only(r)).collect();
     let title = format!("{}: convergence ({})", study.problem.name, s.optimizer);
-    let objective_label = format!("best objective ({})", spec.objective.unit());
+    let objective_label = match study.problem.objective_unit(spec.objective) {
+        "" => "best objective".to_string(),
+        unit => format!("best objective ({unit})"),
+    };
     let svg = plot::convergence(
         "convergence.svg",
         &plot::Convergence {
