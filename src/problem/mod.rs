@@ -464,7 +464,8 @@ impl Problem {
         }
     }
 
-    /// The cost of evaluating one design of this problem ([`limits::evaluation_cost`]).
+    /// The cost of evaluating one design of this problem ([`limits::evaluation_cost`], with the
+    /// target path's matching).
     pub fn evaluation_cost(&self) -> f64 {
         let model = self.mechanism.build().ok();
         let points = model.as_ref().map_or(0, |m| m.mechanism.point_count());
@@ -476,7 +477,16 @@ impl Problem {
                     .as_ref()
                     .map_or(0.0, |h| h.wing.work())
         });
-        limits::evaluation_cost(self.analysis.steps, points, strips) + integrated
+        // A positional match measures every target against every side of the sampled path;
+        // a shape match takes one descriptor step per sample.
+        let matching = self.analysis.target_path.as_ref().map_or(0.0, |t| {
+            let steps = self.analysis.steps as f64;
+            match t.mode {
+                crate::analysis::path_match::MatchMode::Position => steps * t.points.len() as f64,
+                crate::analysis::path_match::MatchMode::Shape { .. } => steps,
+            }
+        });
+        limits::evaluation_cost(self.analysis.steps, points, strips) + integrated + matching
     }
 
     /// The most work the problem's design search may do, in sample-evaluations (0 without a
