@@ -64,6 +64,8 @@ impl FrontDesign {
 pub struct ParetoFront {
     /// The objectives, in the problem's order.
     pub objectives: Vec<Objective>,
+    /// Each objective's unit in this problem ([`crate::Problem::objective_unit`]).
+    pub units: Vec<&'static str>,
     /// The reported designs, best first objective first; feasible unless no design was.
     pub designs: Vec<FrontDesign>,
     /// The index in `designs` of the one the report shows (the knee).
@@ -239,6 +241,10 @@ pub fn pareto_search(
     };
     ParetoFront {
         objectives: objectives.to_vec(),
+        units: objectives
+            .iter()
+            .map(|&o| search.merit.problem.objective_unit(o))
+            .collect(),
         designs,
         chosen,
         extremes,

@@ -11,6 +11,7 @@ pub mod front;
 pub mod gpso;
 pub mod history;
 pub mod landing;
+pub mod least_squares;
 pub mod merit;
 pub mod nsga2;
 pub mod pareto;
@@ -467,6 +468,9 @@ fn search(
             return pareto_result(problem, spec, nominal, &space, search, pareto, started);
         }
     }
+    // A positional path match is a least-squares problem: its residuals are polished before
+    // landing.
+    least_squares::polish(&search.merit);
     let best = landing::land(&search.merit);
     let merit = &search.merit;
     let record = merit.record.borrow();

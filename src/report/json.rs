@@ -151,8 +151,9 @@ fn pareto_json(study: &Study, front: &crate::optimize::front::ParetoFront) -> Va
             let objectives: Vec<Value> = front
                 .objectives
                 .iter()
+                .zip(&front.units)
                 .zip(&d.objectives)
-                .map(|(&o, v)| json!({"name": objective_name(o), "value": number(*v), "unit": o.unit()}))
+                .map(|((&o, unit), v)| json!({"name": objective_name(o), "value": number(*v), "unit": unit}))
                 .collect();
             let margins: Vec<Value> = d
                 .margins

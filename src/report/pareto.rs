@@ -44,6 +44,7 @@ pub fn noun(objective: Objective) -> &'static str {
         Objective::MaximizeLiftPerPower => "lift per power",
         Objective::MinimizeFlapAmplitude => "flap amplitude",
         Objective::MinimizeWristSpring => "wrist spring",
+        Objective::MinimizePathError => "path error",
     }
 }
 
@@ -60,10 +61,10 @@ fn best_of(objective: Objective) -> String {
 /// The objectives of a design in words: "2.56 N, 9.4 W".
 fn values(front: &ParetoFront, values: &[f64]) -> String {
     front
-        .objectives
+        .units
         .iter()
         .zip(values)
-        .map(|(o, v)| format!("{} {}", num(*v, 3), o.unit()))
+        .map(|(unit, v)| format!("{} {unit}", num(*v, 3)))
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -162,13 +163,7 @@ pub fn svg(study: &Study, front: &ParetoFront) -> Result<String, ReportError> {
                 .x_label_area_size(plot::X_LABEL_AREA)
                 .y_label_area_size(plot::Y_LABEL_AREA)
                 .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
-            let label = |i: usize| {
-                format!(
-                    "{} ({})",
-                    noun(front.objectives[i]),
-                    front.objectives[i].unit()
-                )
-            };
+            let label = |i: usize| format!("{} ({})", noun(front.objectives[i]), front.units[i]);
             plot::mesh_xy(
                 &mut chart,
                 (&label(xi), &label(yi)),
@@ -302,8 +297,8 @@ pub fn section(out: &mut String, study: &Study) -> std::fmt::Result {
     }
     let variables = &spec.variables;
     write!(out, "| design |")?;
-    for o in &front.objectives {
-        write!(out, " {} ({}) |", cell(noun(*o)), cell(o.unit()))?;
+    for (o, unit) in front.objectives.iter().zip(&front.units) {
+        write!(out, " {} ({}) |", cell(noun(*o)), cell(unit))?;
     }
     for v in variables {
         write!(out, " `{}` |", cell(&v.name))?;
