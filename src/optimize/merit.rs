@@ -178,11 +178,23 @@ impl<'a> Merit<'a> {
             Ok(ev) => {
                 let objective = ev.objective(self.objective);
                 let violation: f64 = ev.margins.iter().map(|m| (-m.margin).max(0.0)).sum();
-                let trial = Trial {
-                    unit: inside,
-                    merit: self.sense() * objective + PENALTY * (violation + outside),
-                    objective: Some(objective),
-                    feasible: ev.feasible(),
+                let trial = if objective.is_finite() && violation.is_finite() {
+                    Trial {
+                        unit: inside,
+                        merit: self.sense() * objective + PENALTY * (violation + outside),
+                        objective: Some(objective),
+                        feasible: ev.feasible(),
+                    }
+                } else {
+                    // It closes, but its objective or a margin cannot be found (a figure
+                    // missing at this design, a margin's spread unknown): never feasible,
+                    // never best, and worse than any design that can be judged.
+                    Trial {
+                        unit: inside,
+                        merit: UNASSEMBLED + PENALTY * outside,
+                        objective: None,
+                        feasible: false,
+                    }
                 };
                 (trial, Some(ev))
             }

@@ -19,7 +19,7 @@ use serde_json::{json, Map, Value};
 /// The version of the JSON contract, in every document's `schema_version`: "MAJOR.MINOR".
 /// A MINOR step only adds keys (a reader of the earlier version keeps working); a MAJOR step
 /// may rename or remove keys, or change what one holds.
-pub const SCHEMA_VERSION: &str = "1.0";
+pub const SCHEMA_VERSION: &str = "1.1";
 
 /// The JSON object written to `design.json`.
 ///
