@@ -113,6 +113,19 @@ pub fn normalise(d: &[[f64; 4]]) -> Option<Descriptors> {
     normalise_in_place(&mut out).then_some(out)
 }
 
+/// How far the first harmonic's ellipse is from a circle: the difference of its axes'
+/// squared lengths over their sum, (a^2 - b^2) / (a^2 + b^2) for semi-axes a >= b (0 for a
+/// circle, 1 for a line; NaN for a point).
+pub fn axis_spread(first: &[f64; 4]) -> f64 {
+    let [a1, b1, c1, d1] = *first;
+    let major2 = a1 * a1 + c1 * c1;
+    let minor2 = b1 * b1 + d1 * d1;
+    let cross = a1 * b1 + c1 * d1;
+    // The axes' squared lengths are the eigenvalues of [[A, C], [C, B]]: they differ by
+    // sqrt((A - B)^2 + 4 C^2).
+    ((major2 - minor2).powi(2) + 4.0 * cross * cross).sqrt() / (major2 + minor2)
+}
+
 /// [`normalise`] in place; `false` (and `d` unspecified) where the normal form is undefined.
 pub fn normalise_in_place(d: &mut [[f64; 4]]) -> bool {
     let Some(&[a1, b1, c1, d1]) = d.first() else {
@@ -121,11 +134,8 @@ pub fn normalise_in_place(d: &mut [[f64; 4]]) -> bool {
     let major2 = a1 * a1 + c1 * c1;
     let minor2 = b1 * b1 + d1 * d1;
     let cross = a1 * b1 + c1 * d1;
-    // The axes' squared lengths are the eigenvalues of [[A, C], [C, B]]: they differ by
-    // sqrt((A - B)^2 + 4 C^2), relative to their sum.
-    let spread = ((major2 - minor2).powi(2) + 4.0 * cross * cross).sqrt();
-    let sum = major2 + minor2;
-    if !(sum > 0.0 && spread > ROUND * sum) {
+    let spread = axis_spread(&[a1, b1, c1, d1]);
+    if spread.is_nan() || spread <= ROUND {
         return false;
     }
     let theta = 0.5 * (2.0 * cross).atan2(major2 - minor2);

@@ -34,6 +34,12 @@ use std::f64::consts::TAU;
 pub const CANDIDATES: usize = 3;
 /// A positional match's dense check samples the path this many times as often as the cycle.
 pub const DENSE_FACTOR: usize = 64;
+/// A shape target's first-harmonic ellipse must be at least this far from a circle
+/// ([`efd::axis_spread`], (a^2 - b^2) / (a^2 + b^2)): semi-axes of 10 and 10.1 mm are refused
+/// (0.0099), 10 and 10.2 mm accepted (0.0198).
+pub const TARGET_ROUNDNESS: f64 = 1e-2;
+/// Samples of that polyline, at most (its check costs samples times target points).
+pub const MAX_DENSE_SAMPLES: usize = 65_536;
 /// Starting shifts tried by the Procrustes check, per direction.
 const SHIFTS: usize = 720;
 
@@ -87,8 +93,9 @@ pub enum TargetError {
     NoLength,
     /// The first harmonic is a circle.
     #[error(
-        "the target's first harmonic is a circle, whose start and orientation are undefined: \
-         its shape cannot be normalised (match its position instead)"
+        "the target's first harmonic is a circle or within 1 % of one, whose start and \
+         orientation are undefined or swing with the smallest change: its shape cannot be \
+         normalised (match its position instead)"
     )]
     Round,
 }
@@ -113,6 +120,14 @@ impl TargetPath {
                 });
             }
             let (d, _) = efd::descriptors(&points, harmonics).ok_or(TargetError::NoLength)?;
+            // Near a circle the normal form's start and orientation swing with the smallest
+            // change of the path, and the shape error with them.
+            if !d
+                .first()
+                .is_some_and(|first| efd::axis_spread(first) >= TARGET_ROUNDNESS)
+            {
+                return Err(TargetError::Round);
+            }
             let directions = if ordered {
                 vec![d]
             } else {
@@ -481,9 +496,10 @@ fn refine(
     Some((t, p, d2.sqrt()))
 }
 
-/// The positional match measured again on a polyline of `DENSE_FACTOR * steps` samples.
+/// The positional match measured again on a polyline of `DENSE_FACTOR * steps` samples (at
+/// most [`MAX_DENSE_SAMPLES`]).
 fn dense_check(mechanism: &Mechanism, point: PointId, steps: usize, m: &PathMatch) -> Check {
-    let samples = DENSE_FACTOR * steps.max(1);
+    let samples = (DENSE_FACTOR * steps.max(1)).min(MAX_DENSE_SAMPLES);
     let mut position = vec![Vec2::zeros(); mechanism.point_count()];
     let path: Vec<Vec2> = (0..samples)
         .filter_map(|k| {
@@ -636,6 +652,25 @@ pub fn procrustes(targets: &[Vec2], path: &[Vec2], ordered: bool) -> Option<(Vec
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An ellipse 0.5 % from a circle is refused as a shape target, one 3 % from it is not:
+    /// by hand, (a^2 - b^2) / (a^2 + b^2) is 0.0050 for 10.05 and 10 mm, 0.0296 for 10.3 and
+    /// 10 mm, either side of the 1 % bound.
+    #[test]
+    fn a_shape_target_near_a_circle_is_refused() {
+        let ellipse = |a: f64| -> Vec<Vec2> {
+            (0..72)
+                .map(|k| {
+                    let t = TAU * k as f64 / 72.0;
+                    Vec2::new(a * t.cos(), 10.0 * t.sin())
+                })
+                .collect()
+        };
+        let shape = MatchMode::Shape { harmonics: 8 };
+        let near = TargetPath::new(None, ellipse(10.05), true, shape);
+        assert!(matches!(near, Err(TargetError::Round)), "{near:?}");
+        assert!(TargetPath::new(None, ellipse(10.3), true, shape).is_ok());
+    }
 
     #[test]
     fn turns_count_the_order() {

@@ -119,10 +119,11 @@ impl CostFunction for ParetoProblem<'_, '_> {
         }
         Ok(Assessment {
             objectives: minimised(self.objectives, &values),
+            // A margin that cannot be found ranks the design with those that do not close.
             violation: if violation.is_finite() {
                 violation
             } else {
-                f64::MAX
+                UNASSEMBLED
             },
         })
     }
@@ -199,18 +200,31 @@ pub fn pareto_search(
             designs.push(d);
         }
     }
-    // Refinement may have moved one reported design past another: keep the non-dominated
-    // ones (among feasible designs; all of them when none is feasible), without repeats.
+    // Refinement may have moved one reported design past another, and the last generation
+    // may have lost a design that beats one of its own: keep the non-dominated ones (among
+    // feasible designs; all of them when none is feasible), judged against each other, the
+    // whole last front and every feasible design NSGA-II evaluated, without repeats.
     let any_feasible = designs.iter().any(|d| d.feasible);
     designs.retain(|d| d.feasible || !any_feasible);
     let keys: Vec<Vec<f64>> = designs
         .iter()
         .map(|d| minimised(objectives, &d.objectives))
         .collect();
+    let rivals: Vec<Vec<f64>> = front
+        .iter()
+        .filter(|m| m.assessment.feasible())
+        .map(|m| m.assessment.objectives.clone())
+        .chain(
+            cloud
+                .iter()
+                .filter(|c| c.feasible)
+                .map(|c| minimised(objectives, &c.objectives)),
+        )
+        .collect();
     let mut kept: Vec<FrontDesign> = Vec::new();
     let mut kept_keys: Vec<Vec<f64>> = Vec::new();
     for (d, k) in designs.into_iter().zip(&keys) {
-        let beaten = keys.iter().any(|other| dominates(other, k));
+        let beaten = keys.iter().chain(&rivals).any(|other| dominates(other, k));
         if (!any_feasible || !beaten) && !kept_keys.contains(k) {
             kept_keys.push(k.clone());
             kept.push(d);
@@ -354,7 +368,18 @@ fn front_design(
         let old_key = minimised(objectives, &values);
         let new_key = minimised(objectives, &new);
         let sound = new.iter().all(|v| v.is_finite());
-        if sound && ev.feasible() && new_key != old_key && !dominates(&old_key, &new_key) {
+        // The refinement improves the first objective with the others held: a held one may
+        // not come back worse than the SQP's margin tolerance allows.
+        let held_kept = new_key[1..]
+            .iter()
+            .zip(&old_key[1..])
+            .all(|(n, o)| *n <= o + super::ACTIVE_TOLERANCE * o.abs().max(1.0));
+        if sound
+            && held_kept
+            && ev.feasible()
+            && new_key != old_key
+            && !dominates(&old_key, &new_key)
+        {
             design.unit = x.clone();
             design.variables = merit.space.values(&x);
             design.objectives = new;

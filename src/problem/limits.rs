@@ -31,8 +31,9 @@ pub const MAX_PARTICLES: usize = 10_000;
 pub const MAX_ITERATIONS: u64 = 100_000;
 /// Starts (runs) of a search, at most.
 pub const MAX_STARTS: usize = 1_000;
-/// Designs per NSGA-II generation, at most.
-pub const MAX_POPULATION: usize = 10_000;
+/// Designs per NSGA-II generation, at most (its non-dominated sort keeps every pair of
+/// parents and offspring that one dominates: 4 million at this bound).
+pub const MAX_POPULATION: usize = 1_000;
 /// NSGA-II generations, at most.
 pub const MAX_GENERATIONS: u64 = 100_000;
 /// Grid values per variable, at most.

@@ -364,7 +364,14 @@ impl Problem {
         problem.tolerance = raw
             .tolerance
             .as_ref()
-            .map(|t| tolerance::tolerance_spec(t, &problem.mechanism, problem.optimize.is_some()))
+            .map(|t| {
+                tolerance::tolerance_spec(
+                    t,
+                    &problem.mechanism,
+                    problem.optimize.is_some(),
+                    problem.optimize.as_ref().map_or(&[], |o| &o.variables[..]),
+                )
+            })
             .transpose()?;
         let model = problem.mechanism.build()?;
         if let (true, Some(clock)) = (frequency_written, model.clock_hz) {

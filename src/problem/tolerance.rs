@@ -155,11 +155,14 @@ pub fn key_unit(key: &str) -> &'static str {
 }
 
 /// Validate the section against the nominal mechanism; `searched` tells whether the problem
-/// has an `[optimize]` section (which `robust_k` needs).
+/// has an `[optimize]` section (which `robust_k` needs), and `variables` are its design
+/// variables: a searched key's tolerance must be small beside the smallest size its bounds
+/// allow, since the design analysed may be any of them.
 pub fn tolerance_spec(
     file: &ToleranceFile,
     mechanism: &MechanismSpec,
     searched: bool,
+    variables: &[super::search::Variable],
 ) -> Result<ToleranceSpec, FieldError> {
     let keys = mechanism.parameter_keys();
     for key in file.keys.keys() {
@@ -193,7 +196,16 @@ pub fn tolerance_spec(
             },
         };
         positive_tolerance(&at, t)?;
-        let value = mechanism.parameter(key).unwrap_or(0.0);
+        let nominal = mechanism.parameter(key).unwrap_or(0.0);
+        let bounds = variables
+            .iter()
+            .find(|v| &v.name == key)
+            .map(|v| (v.min, v.max));
+        let value = match bounds {
+            Some((min, max)) if min <= 0.0 && max >= 0.0 => 0.0,
+            Some((min, max)) => min.abs().min(max.abs()),
+            None => nominal,
+        };
         let most = match key_unit(key) {
             "deg" => MAX_ANGLE_TOLERANCE_DEG,
             "mm" => (MAX_RELATIVE_TOLERANCE * value.abs()).max(MAX_LENGTH_TOLERANCE_MM),
@@ -206,8 +218,13 @@ pub fn tolerance_spec(
             return Err(field(
                 at,
                 format!(
-                    "a tolerance of {t} {unit} on {key} ({value} {unit}) is not small beside \
-                     it: at most {most} {unit} ({} % of the dimension{})",
+                    "a tolerance of {t} {unit} on {key} ({value} {unit}{}) is not small \
+                     beside it: at most {most} {unit} ({} % of the dimension{})",
+                    if bounds.is_some() {
+                        " at the smallest its search allows"
+                    } else {
+                        ""
+                    },
                     MAX_RELATIVE_TOLERANCE * 100.0,
                     match unit {
                         "deg" =>
@@ -286,12 +303,34 @@ mod tests {
         toml::from_str(text).unwrap()
     }
 
+    /// The 13 mm crank takes 1.3 mm (10 %); searched down to 5 mm it takes only 1 mm (the
+    /// larger of 10 % of 5 mm and 1 mm).
+    #[test]
+    fn a_searched_key_is_held_at_the_smallest_size_its_bounds_allow() {
+        let section = file("[keys]\ncrank_mm = 1.2\n");
+        assert!(tolerance_spec(&section, &four_bar(), false, &[]).is_ok());
+        let crank = crate::problem::search::Variable {
+            name: "crank_mm".into(),
+            min: 5.0,
+            max: 20.0,
+        };
+        let e = tolerance_spec(&section, &four_bar(), true, &[crank]).unwrap_err();
+        assert!(
+            e.message
+                .contains("(5 mm at the smallest its search allows)")
+                && e.message.contains("at most 1 mm"),
+            "{}",
+            e.message
+        );
+    }
+
     #[test]
     fn lengths_and_angles_cover_their_keys_and_keys_override() {
         let spec = tolerance_spec(
             &file("lengths_mm = 0.1\nangles_deg = 0.5\n[keys]\ncoupler_mm = 0.05\n"),
             &four_bar(),
             false,
+            &[],
         )
         .unwrap();
         let got: Vec<(&str, f64)> = spec
@@ -331,11 +370,16 @@ mod tests {
             ("seed = 1", "tolerance"),
         ];
         for (text, at) in cases {
-            let e = tolerance_spec(&file(text), &four_bar(), false).unwrap_err();
+            let e = tolerance_spec(&file(text), &four_bar(), false, &[]).unwrap_err();
             assert_eq!(e.field, at, "{text}: {e}");
         }
-        let e =
-            tolerance_spec(&file("lengths_mm = 0.1\nrobust_k = 0"), &four_bar(), true).unwrap_err();
+        let e = tolerance_spec(
+            &file("lengths_mm = 0.1\nrobust_k = 0"),
+            &four_bar(),
+            true,
+            &[],
+        )
+        .unwrap_err();
         assert_eq!(e.field, "tolerance.robust_k");
     }
 }

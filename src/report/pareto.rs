@@ -48,6 +48,15 @@ pub fn noun(objective: Objective) -> &'static str {
     }
 }
 
+/// How the reported design is marked: the knee of a feasible front, else the first design.
+fn chosen_mark(front: &ParetoFront) -> &'static str {
+    if front.designs.iter().any(|d| d.feasible) {
+        "knee, reported"
+    } else {
+        "reported (no feasible design: the first)"
+    }
+}
+
 /// "most mean lift" / "least electrical power".
 fn best_of(objective: Objective) -> String {
     let word = if objective.maximizes() {
@@ -109,7 +118,7 @@ pub fn svg(study: &Study, front: &ParetoFront) -> Result<String, ReportError> {
     }
     if let Some(d) = front.designs.get(front.chosen) {
         key.push((
-            format!("knee, reported: {}", values(front, &d.objectives)),
+            format!("{}: {}", chosen_mark(front), values(front, &d.objectives)),
             Swatch::Dot(CHOSEN),
         ));
     }
@@ -283,7 +292,9 @@ pub fn section(out: &mut String, study: &Study) -> std::fmt::Result {
         if refine {
             "; each was then refined by SQP, improving the first objective with the others \
              held at the design's values as constraints, and the refinement kept only where \
-             the refined design is feasible and not dominated by where it started"
+             the refined design is feasible, no held objective came back worse and it is not \
+             dominated by where it started; a reported design is never dominated by another, \
+             by the last front or by any feasible design NSGA-II evaluated"
         } else {
             ""
         },
@@ -292,7 +303,7 @@ pub fn section(out: &mut String, study: &Study) -> std::fmt::Result {
         writeln!(
             out,
             "> **No feasible design was found.** The designs below violate at least one \
-             constraint.\n"
+             constraint, and the one reported is the least first objective's, not a knee.\n"
         )?;
     }
     let variables = &spec.variables;
@@ -318,7 +329,7 @@ pub fn section(out: &mut String, study: &Study) -> std::fmt::Result {
             .map(|(k, _)| best_of(front.objectives[k]))
             .collect();
         if i == front.chosen {
-            marks.push("knee, reported".to_string());
+            marks.push(chosen_mark(front).to_string());
         }
         let name = if marks.is_empty() {
             format!("{}", i + 1)
@@ -362,7 +373,9 @@ fn bound(out: &mut String, study: &Study, front: &ParetoFront) -> std::fmt::Resu
     let (Some(li), Some(pi), Some(loads)) = (lift, power, study.problem.loads.as_ref()) else {
         return Ok(());
     };
-    let span = loads.wings as f64 * loads.wing.length;
+    // One wing each side of the body, whatever the crank drives: wings on one side share
+    // the disk their side sweeps.
+    let span = 2.0 * loads.wing.length;
     let area = std::f64::consts::PI * span * span / 4.0;
     let density = loads.flow.density;
     let speed = loads.flow.freestream;

@@ -124,7 +124,7 @@ pub fn section(out: &mut String, study: &Study) -> std::fmt::Result {
                 )?;
                 writeln!(
                     out,
-                    "| check: largest difference, polyline minus refined (mm) | {} |",
+                    "| check: largest absolute difference, polyline against refined (mm) | {} |",
                     small_mm(*largest_difference)
                 )?;
             }

@@ -141,7 +141,7 @@ pub fn body(out: &mut String, a: &ToleranceAnalysis, level: &str) -> std::fmt::R
     }
     write!(
         out,
-        "| any margin | | | | | | | {} | {} | |",
+        "| any margin | | | | | | | {} | | {} | |",
         fraction_cells(&a.any_broken),
         a.linear_any_broken.map_or("n/a".into(), |(lo, hi)| format!(
             "{} to {}",
