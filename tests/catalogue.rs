@@ -200,7 +200,7 @@ fn cases() -> Vec<Case> {
         case("compare on a Pareto search", Edit(PARETO_FROM, "objectives = [\"maximize_flap_range\", \"minimize_transmission_deviation\"]\n\n[optimize.optimizer]\nkind = \"nsga2\""), &["compare", "FILE", "--out", "DIR/out"],
             "error: DIR/p.toml:25: optimize: the problem searches a Pareto front (optimize.objectives): compare ranks optimisers on one objective"),
         case("a Pareto search of years", Edit(PARETO_FROM, "objectives = [\"maximize_flap_range\", \"minimize_transmission_deviation\"]\n\n[optimize.optimizer]\nkind = \"nsga2\"\npopulation = 1000\ngenerations = 100000"), ANALYZE,
-            "error: DIR/p.toml:28: optimize.optimizer: this search may make 1.000e9 evaluations of 4.500e2 sample-evaluations each and sort its generations, 8.05e13 in all, more than the 1e11 one run may do: lower its population or generations, or analysis.steps"),
+            "error: DIR/p.toml:28: optimize.optimizer: this search may make 1.000e8 evaluations of 4.500e2 sample-evaluations each and sort its generations, 8.45e11 in all, more than the 1e11 one run may do: lower its population or generations, or analysis.steps"),
         // Loads sections.
         case("a wing without a flight", Edit("[optimize]", "[wing]\nplanform = \"rectangular\"\nlength_mm = 100\nchord_mm = 30\n\n[optimize]"), ANALYZE,
             "error: DIR/p.toml:25: wing: a [wing] needs a [flight] section"),
