@@ -25,6 +25,8 @@ pub const MAX_CLOUD: usize = 20_000;
 /// One evaluated design as the plot shows it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CloudPoint {
+    /// Its position in the unit box.
+    pub unit: Vec<f64>,
     /// Its objectives, in their units.
     pub objectives: Vec<f64>,
     /// Whether it satisfies every constraint.
@@ -113,6 +115,7 @@ impl CostFunction for ParetoProblem<'_, '_> {
         let mut cloud = self.cloud.borrow_mut();
         if cloud.len() < MAX_CLOUD {
             cloud.push(CloudPoint {
+                unit: unit.clone(),
                 objectives: values.clone(),
                 feasible: ev.feasible(),
             });
@@ -206,6 +209,29 @@ pub fn pareto_search(
     // whole last front and every feasible design NSGA-II evaluated, without repeats.
     let any_feasible = designs.iter().any(|d| d.feasible);
     designs.retain(|d| d.feasible || !any_feasible);
+    if any_feasible {
+        // A design that an evaluated feasible one beats gives its place to the best of those
+        // (by the first objective), as that design stands.
+        let feasible_cloud: Vec<(&CloudPoint, Vec<f64>)> = cloud
+            .iter()
+            .filter(|c| c.feasible)
+            .map(|c| (c, minimised(objectives, &c.objectives)))
+            .collect();
+        let mut replacements = Vec::new();
+        for d in &designs {
+            let key = minimised(objectives, &d.objectives);
+            let better = feasible_cloud
+                .iter()
+                .filter(|(_, k)| dominates(k, &key))
+                .min_by(|(_, a), (_, b)| a[0].total_cmp(&b[0]));
+            if let Some(r) =
+                better.and_then(|(c, _)| front_design(merit, objectives, &c.unit, false))
+            {
+                replacements.push(r);
+            }
+        }
+        designs.extend(replacements.into_iter().filter(|r| r.feasible));
+    }
     let keys: Vec<Vec<f64>> = designs
         .iter()
         .map(|d| minimised(objectives, &d.objectives))
