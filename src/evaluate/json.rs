@@ -275,19 +275,7 @@ pub fn figures(e: &Evaluation) -> Value {
         let names: Vec<&str> = area.outline.iter().map(|&p| m.name(p)).collect();
         object.insert(area.outline_key.clone(), json!(names));
     }
-    let margins: Vec<Value> = e
-        .margins
-        .iter()
-        .map(|m| {
-            json!({
-                "name": m.name,
-                "margin": number(m.margin),
-                "unit": m.unit,
-                "satisfied": m.satisfied,
-            })
-        })
-        .collect();
-    object.insert("constraints".into(), Value::Array(margins));
+    object.insert("constraints".into(), margins_json(&e.margins));
     if let Some(loads) = &e.loads {
         let mut cycle = loads.cycle_json();
         if let Value::Object(map) = &mut cycle {
@@ -328,4 +316,19 @@ pub fn shape_json(p: &PathShape) -> Value {
         "width_mm": number(p.width * 1e3),
         "height_mm": number(p.height * 1e3),
     })
+}
+
+/// Margins as JSON: each one's name, value (finite or null), unit and whether it holds.
+pub fn margins_json(margins: &[crate::constraints::Margin]) -> Value {
+    margins
+        .iter()
+        .map(|m| {
+            json!({
+                "name": m.name,
+                "margin": number(m.margin),
+                "unit": m.unit,
+                "satisfied": m.satisfied,
+            })
+        })
+        .collect()
 }

@@ -155,18 +155,7 @@ fn pareto_json(study: &Study, front: &crate::optimize::front::ParetoFront) -> Va
                 .zip(&d.objectives)
                 .map(|((&o, unit), v)| json!({"name": objective_name(o), "value": number(*v), "unit": unit}))
                 .collect();
-            let margins: Vec<Value> = d
-                .margins
-                .iter()
-                .map(|m| {
-                    json!({
-                        "name": m.name,
-                        "margin": number(m.margin),
-                        "unit": m.unit,
-                        "satisfied": m.satisfied,
-                    })
-                })
-                .collect();
+            let margins = crate::evaluate::json::margins_json(&d.margins);
             let best_of: Vec<Value> = front
                 .extremes
                 .iter()
