@@ -6,9 +6,8 @@
 use super::curves::{bounds, mm, padded};
 use super::drawing::path_colours;
 use super::plot::{
-    draw_key, equal_height, equal_scale, font, key_rows, mm_mesh, page, px, render, text_width,
-    titled, upx, Swatch, CRANK, FINE, FULL_WIDTH, GREY, KEY_ROW, MARGIN, TEXT_HEIGHT, WIDTH,
-    X_LABEL_AREA, Y_LABEL_AREA,
+    equal_height, font, key_rows, mm_drawing, page, px, render, text_width, upx, Swatch, CRANK,
+    FINE, FULL_WIDTH, GREY, KEY_ROW, MARGIN, TEXT_HEIGHT, WIDTH, X_LABEL_AREA,
 };
 use super::ReportError;
 use crate::analysis::figure_eight::{Lobe, PathShape, PathSpan, Sense};
@@ -178,17 +177,13 @@ pub fn tip_path(file: &str, title: &str, e: &Evaluation) -> Result<Option<String
         first.name
     );
     render(file, (WIDTH, height), |root| {
-        let area = titled(root, title, &subtitle)?;
-        let (_, h) = area.dim_in_pixel();
-        let (area, band) = area.split_vertically(h.saturating_sub(key_height).max(1));
-        let (_, band) = band.split_vertically(px(4));
-        draw_key(&band, &key)?;
-        let ((x0, x1), (y0, y1), _) = equal_scale(area.dim_in_pixel(), (x0, x1), (y0, y1));
-        let mut chart = ChartBuilder::on(&area)
-            .x_label_area_size(X_LABEL_AREA)
-            .y_label_area_size(Y_LABEL_AREA)
-            .build_cartesian_2d(x0..x1, y0..y1)?;
-        mm_mesh(&mut chart)?;
+        let chart = mm_drawing(
+            root,
+            (title, &subtitle),
+            &key,
+            key_height,
+            ((x0, x1), (y0, y1)),
+        )?;
         let plot = chart.plotting_area();
         for t in &traced {
             for (polygon, sense) in &t.lobes {

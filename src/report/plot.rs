@@ -757,6 +757,29 @@ pub(super) fn mm_mesh(chart: &mut Chart<RangedCoordf64>) -> DrawResult {
     mark_plot_area(chart)
 }
 
+/// A titled drawing in mm: the key in a band `key_height` high below it, the window `x` by
+/// `y` widened to one scale on both axes, its grid and axis titles drawn.
+pub(super) fn mm_drawing<'b>(
+    root: &Area<'b>,
+    (title, subtitle): (&str, &str),
+    key: &[(String, Swatch)],
+    key_height: u32,
+    (x, y): Window,
+) -> Result<Chart<'b, 'b, RangedCoordf64>, Box<dyn std::error::Error>> {
+    let area = titled(root, title, subtitle)?;
+    let (_, h) = area.dim_in_pixel();
+    let (area, band) = area.split_vertically(h.saturating_sub(key_height).max(1));
+    let (_, band) = band.split_vertically(px(4));
+    draw_key(&band, key)?;
+    let ((x0, x1), (y0, y1), _) = equal_scale(area.dim_in_pixel(), x, y);
+    let mut chart = ChartBuilder::on(&area)
+        .x_label_area_size(X_LABEL_AREA)
+        .y_label_area_size(Y_LABEL_AREA)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    mm_mesh(&mut chart)?;
+    Ok(chart)
+}
+
 /// The ranges `x` by `y` (mm) a drawing is cut to.
 pub(super) type Window = ((f64, f64), (f64, f64));
 

@@ -8,9 +8,9 @@
 use super::curves::{bounds, mm, padded};
 use super::markdown::num;
 use super::plot::{
-    draw_key, equal_height, equal_scale, fine_mesh, font, group, key_rows, mark_plot_area, mm_mesh,
-    page, px, render, tick_label, titled, upx, with_key_band, Swatch, BEST, CRANK, FULL_WIDTH,
-    KEY_ROW, MARGIN, WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
+    equal_height, fine_mesh, font, group, key_rows, mark_plot_area, mm_drawing, page, px, render,
+    tick_label, titled, upx, with_key_band, Swatch, BEST, CRANK, FULL_WIDTH, KEY_ROW, MARGIN,
+    WIDTH, X_LABEL_AREA, Y_LABEL_AREA,
 };
 use super::{File, ReportError};
 use crate::analysis::path_match::{Check, MatchMode, PathMatch};
@@ -298,17 +298,13 @@ fn overlay(study: &Study, e: &Evaluation, m: &PathMatch) -> Result<String, Repor
         ),
     };
     render(OVERLAY, (WIDTH, height), |root| {
-        let area = titled(root, &title, &subtitle)?;
-        let (_, h) = area.dim_in_pixel();
-        let (area, band) = area.split_vertically(h.saturating_sub(key_height).max(1));
-        let (_, band) = band.split_vertically(px(4));
-        draw_key(&band, &key)?;
-        let ((x0, x1), (y0, y1), _) = equal_scale(area.dim_in_pixel(), (x0, x1), (y0, y1));
-        let mut chart = ChartBuilder::on(&area)
-            .x_label_area_size(X_LABEL_AREA)
-            .y_label_area_size(Y_LABEL_AREA)
-            .build_cartesian_2d(x0..x1, y0..y1)?;
-        mm_mesh(&mut chart)?;
+        let chart = mm_drawing(
+            root,
+            (&title, &subtitle),
+            &key,
+            key_height,
+            ((x0, x1), (y0, y1)),
+        )?;
         let plot = chart.plotting_area();
         group(&plot.strip_coord_spec(), "data", || {
             plot.draw(&PathElement::new(
