@@ -15,6 +15,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
 use flapsynth::evaluate::{evaluate, evaluate_with_loads};
+use flapsynth::linkage::cycle::{CrankTable, CycleArrays, Rates};
 use flapsynth::linkage::fourbar::{Circuit, FourBar, FourBarMechanism};
 use flapsynth::linkage::mechanism::CrankState;
 use flapsynth::linkage::signals::dyad_transmission;
@@ -60,7 +61,23 @@ fn cycle(c: &mut Criterion) {
         .throughput(Throughput::Elements(STEPS as u64))
         .measurement_time(Duration::from_secs(10));
 
+    // Every point over the turn at once on the shared crank table, and the transmission
+    // angle's cosine at every sample (its extremes need no arccosine per sample).
+    let table = CrankTable::new(STEPS);
+    let mut arrays = CycleArrays::default();
+    let mut cosines = Vec::with_capacity(STEPS);
     group.bench_function("four_bar_cycle_360", |b| {
+        b.iter(|| {
+            mechanism
+                .sweep_arrays(black_box(&table), Rates::None, &mut arrays)
+                .expect("the seed design turns fully");
+            arrays.transmission_cosines(mechanism, linkage.b, &mut cosines);
+            black_box((&arrays, &cosines));
+        })
+    });
+    // The point-by-point solver, an arccosine per sample: the reference the arrays are held
+    // to.
+    group.bench_function("four_bar_cycle_360_point_by_point", |b| {
         b.iter(|| {
             mechanism
                 .sweep_positions(STEPS, |_, _, position| {
@@ -90,14 +107,24 @@ fn cycle(c: &mut Criterion) {
     let speed = TAU * 5.0;
     group.bench_function("fold_wing_cycle_360_positions_velocities", |b| {
         b.iter(|| {
-            for k in 0..STEPS {
-                let angle = TAU * k as f64 / STEPS as f64;
-                fold.solve_velocities(CrankState::steady(angle, speed), &mut pose)
-                    .expect("the seed fold wing turns fully");
-                black_box(&pose);
-            }
+            fold.sweep_arrays(black_box(&table), Rates::Velocities, &mut arrays)
+                .expect("the seed fold wing turns fully");
+            black_box(&arrays);
         })
     });
+    group.bench_function(
+        "fold_wing_cycle_360_positions_velocities_point_by_point",
+        |b| {
+            b.iter(|| {
+                for k in 0..STEPS {
+                    let angle = TAU * k as f64 / STEPS as f64;
+                    fold.solve_velocities(CrankState::steady(angle, speed), &mut pose)
+                        .expect("the seed fold wing turns fully");
+                    black_box(&pose);
+                }
+            })
+        },
+    );
     group.finish();
 }
 

@@ -6,11 +6,51 @@
 //! its samples' angles are phases of the cycle (`omega t`), its rates per radian of phase.
 
 use crate::dynamics::spring_wing::{SpringCycle, SteadyStateError};
+use crate::linkage::cycle::{CrankTable, CycleArrays, Rates};
 use crate::linkage::mechanism::CrankState;
 use crate::linkage::{Pose, Unassembled, Vec2};
 use crate::model::{Drive, Model};
+use std::cell::RefCell;
 use std::f64::consts::TAU;
 use std::sync::Arc;
+
+thread_local! {
+    /// Working arrays of the sweeps of this thread.
+    static SCRATCH: RefCell<CycleArrays> = RefCell::new(CycleArrays::default());
+}
+
+/// Sample-major positions (and rates) from a sweep's point-major arrays.
+type Interleaved = (Vec<Vec2>, Option<(Vec<Vec2>, Vec<Vec2>)>);
+
+fn interleave(arrays: &CycleArrays, points: usize) -> Interleaved {
+    let steps = arrays.steps();
+    let gather = |x: &[f64], y: &[f64]| {
+        let n = steps * points;
+        let mut out = Vec::with_capacity(n);
+        let spare = &mut out.spare_capacity_mut()[..n];
+        for i in 0..points {
+            let (x, y) = (
+                &x[i * steps..(i + 1) * steps],
+                &y[i * steps..(i + 1) * steps],
+            );
+            for k in 0..steps {
+                spare[k * points + i].write(Vec2::new(x[k], y[k]));
+            }
+        }
+        // SAFETY: the loops above wrote every one of the first `n` elements (each sample k
+        // and point i once, at k * points + i < n).
+        unsafe { out.set_len(n) };
+        out
+    };
+    let position = gather(&arrays.x, &arrays.y);
+    let rates = (!arrays.vx.is_empty()).then(|| {
+        (
+            gather(&arrays.vx, &arrays.vy),
+            gather(&arrays.ax, &arrays.ay),
+        )
+    });
+    (position, rates)
+}
 
 /// Why a cycle could not be sampled.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -159,12 +199,12 @@ impl Motion {
         self.integrated.as_deref()
     }
 
-    /// A crank turning steadily: `steps` equally spaced crank angles from 0. Positions alone
-    /// are swept by a fixed rotation of the crank directions ([`Mechanism::sweep_positions`],
-    /// the fast path a search takes); with rates every sample is solved in full at its exact
-    /// crank angle.
+    /// A crank turning steadily: `steps` equally spaced crank angles from 0, every point
+    /// placed over the whole turn at once ([`Mechanism::sweep_arrays`], over the crank table
+    /// shared by every design of this sample count), with its rates per radian when asked.
+    /// Where that fails, the point-by-point solver names the failing sample and lock.
     ///
-    /// [`Mechanism::sweep_positions`]: crate::linkage::Mechanism::sweep_positions
+    /// [`Mechanism::sweep_arrays`]: crate::linkage::Mechanism::sweep_arrays
     fn steady_crank(
         model: &Model,
         steps: usize,
@@ -173,52 +213,51 @@ impl Motion {
     ) -> Result<Motion, Unassembled> {
         let mechanism = &model.mechanism;
         let points = mechanism.point_count();
-        let mut angles = Vec::with_capacity(steps);
-        let mut position = Vec::with_capacity(steps * points);
-        if !rates {
+        let table = CrankTable::shared(steps);
+        let wanted = if rates {
+            Rates::Accelerations
+        } else {
+            Rates::None
+        };
+        let swept = SCRATCH.with(|scratch| {
+            let mut arrays = scratch.borrow_mut();
             mechanism
-                .sweep_positions(steps, |_, angle, x| {
-                    angles.push(angle);
-                    position.extend_from_slice(x);
-                })
-                .map_err(|lock| mechanism.lock_error(&lock))?;
-            return Ok(Motion {
-                angles,
-                frequency_hz,
-                points,
-                position,
-                rates: None,
-                integrated: None,
-                phases: false,
-            });
-        }
-        let mut velocity = Vec::with_capacity(steps * points);
-        let mut acceleration = Vec::with_capacity(steps * points);
-        let mut pose = Pose::default();
-        for k in 0..steps {
-            let angle = TAU * k as f64 / steps as f64;
-            let crank = CrankState::per_radian(angle);
-            if let Err(e) = mechanism.solve(crank, &mut pose) {
-                // Name the lock position as a sweep would, when the failure is a reach.
-                return Err(match mechanism.sweep_positions(steps, |_, _, _| {}) {
-                    Err(lock) => mechanism.lock_error(&lock),
-                    Ok(()) => mechanism.unassembled(&e, angle),
-                });
-            }
-            angles.push(angle);
-            position.extend_from_slice(&pose.position);
-            velocity.extend_from_slice(&pose.velocity);
-            acceleration.extend_from_slice(&pose.acceleration);
-        }
+                .sweep_arrays(&table, wanted, &mut arrays)
+                .ok()
+                .map(|()| interleave(&arrays, points))
+        });
+        let Some((position, rates)) = swept else {
+            return Self::sample_by_sample(model, steps, frequency_hz, rates);
+        };
         Ok(Motion {
-            angles,
+            angles: table.angles().to_vec(),
             frequency_hz,
             points,
             position,
-            rates: Some((velocity, acceleration)),
+            rates,
             integrated: None,
             phases: false,
         })
+    }
+
+    /// A steady crank's cycle solved sample by sample, where the sweep failed: the first
+    /// sample that cannot be placed (with the lock position a sweep brackets) or that sits at
+    /// a toggle is named; a design the sweep refused only by rounding at its tolerances is
+    /// sampled this way.
+    fn sample_by_sample(
+        model: &Model,
+        steps: usize,
+        frequency_hz: f64,
+        rates: bool,
+    ) -> Result<Motion, Unassembled> {
+        let mechanism = &model.mechanism;
+        if let Err(lock) = mechanism.sweep_positions(steps, |_, _, _| {}) {
+            return Err(mechanism.lock_error(&lock));
+        }
+        let cranks = (0..steps).map(|k| CrankState::per_radian(TAU * k as f64 / steps as f64));
+        let mut motion = Self::placed(model, cranks, steps, frequency_hz, rates)?;
+        motion.phases = false;
+        Ok(motion)
     }
 
     /// Samples in the cycle.

@@ -1,8 +1,10 @@
 //! One analysis for every model: it reads the sampled motion and fills the figure table from
 //! the model's outputs (wing lines, joint angles, extents, areas, coordinates, mirror gaps,
 //! traced paths) and loops (every dyad's transmission angle and toggle clearance, every crank
-//! loop's Grashof class), with the mobility count. Extremes are located on the samples and
-//! refined between them with the linkage's analytic rates ([`extrema`]).
+//! loop's Grashof class), with the mobility count. A crank loop's transmission extremes and a
+//! crank-rocker's flap limits come in closed form ([`crate::linkage::crank_loop`]); every other
+//! extreme is located on the samples and refined between them with the linkage's analytic
+//! rates ([`extrema`]).
 
 pub mod efd;
 pub mod extrema;
@@ -18,11 +20,12 @@ pub use crate::linkage::mobility;
 pub use figures::{Figure, Figures, Group, Origin, Value};
 pub use grashof::{GrashofClass, GrashofTerms};
 
+use crate::linkage::crank_loop::CrankLoop;
 use crate::linkage::signals::{dyad_transmission_key, dyad_transmission_signal, dyads};
 use crate::linkage::{angle_of, Mechanism, PointId, Unassembled};
 use crate::model::{crank_loop, Model, Unit};
 use crate::motion::Motion;
-use extrema::{periodic_range, Range};
+use extrema::{periodic_range, Extremum, Range};
 use figure_eight::PathShape;
 use mobility::Mobility;
 use std::f64::consts::{PI, TAU};
@@ -388,15 +391,32 @@ fn loops(
     let mut extremes: Option<Range> = None;
     let mut grashof = None;
     for &p in &loops {
-        let keys: Vec<f64> = motion
-            .samples()
-            .map(|x| dyad_transmission_key(mechanism, p, x))
-            .collect();
-        let range = periodic_range(angles, &keys, |a| {
-            reading
-                .at(a, |pose| dyad_transmission_signal(mechanism, p, pose))
-                .flatten()
-        });
+        // A crank loop (whose crank turns fully: checked before) in closed form, any other
+        // loop located on the samples and refined.
+        let closed = CrankLoop::of(mechanism, p).and_then(|l| l.transmission_extremes());
+        let range = match closed {
+            Some([least, largest]) => Range {
+                min: Extremum {
+                    angle: least.0,
+                    value: least.1,
+                },
+                max: Extremum {
+                    angle: largest.0,
+                    value: largest.1,
+                },
+            },
+            None => {
+                let keys: Vec<f64> = motion
+                    .samples()
+                    .map(|x| dyad_transmission_key(mechanism, p, x))
+                    .collect();
+                periodic_range(angles, &keys, |a| {
+                    reading
+                        .at(a, |pose| dyad_transmission_signal(mechanism, p, pose))
+                        .flatten()
+                })
+            }
+        };
         let name = mechanism.name(p).to_string();
         let group = Group::Loop(name.clone());
         let of_loop = |f: Figure| f.in_group(group.clone());

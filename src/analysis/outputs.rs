@@ -3,10 +3,13 @@
 //! each stroke, an extent's reach (a largest-of-several, refined piece by piece), an area, a
 //! coordinate, their values at a prescribed beat's phases, a mirror gap, a mirror error.
 
-use super::extrema::{local_extremum, periodic_range, Extremum};
+use super::extrema::{local_extremum, periodic_range, Extremum, Range};
 use super::figures::{Figure, Figures};
+use super::grashof::{GrashofClass, GrashofTerms};
 use super::AnalysisError;
+use crate::linkage::crank_loop::CrankLoop;
 use crate::linkage::signals::{coordinate_signal, signed_area, signed_area_signal};
+use crate::linkage::LineAngle;
 use crate::linkage::{CrankState, Mechanism, Placement, PointId, Pose, Vec2};
 use crate::model::{Beat, Flap, Model, Unit, Wing};
 use crate::motion::Motion;
@@ -82,8 +85,11 @@ impl<'a> Reading<'a> {
             };
             match wing.flap {
                 Flap::Line(line) => {
-                    let shortest = self.samples(|x| (x[line.to.0] - x[line.from.0]).norm());
-                    let shortest = shortest.iter().copied().fold(f64::INFINITY, f64::min);
+                    let shortest = self
+                        .motion
+                        .samples()
+                        .map(|x| (x[line.to.0] - x[line.from.0]).norm_squared())
+                        .fold(f64::INFINITY, f64::min);
                     if shortest.is_nan() || shortest <= 0.0 {
                         return Err(AnalysisError::WingLineVanishes {
                             wing: wing.label.clone(),
@@ -91,11 +97,16 @@ impl<'a> Reading<'a> {
                             to: self.mechanism.name(line.to).to_string(),
                         });
                     }
-                    let keys = self.samples(|x| line.key(x));
-                    self.turns_fully(wing, &keys)?;
-                    let range = periodic_range(self.motion.angles(), &keys, |a| {
-                        self.at(a, |p| line.signal(p))
-                    });
+                    let range = match self.limits_in_closed_form(line) {
+                        Some(range) => range,
+                        None => {
+                            let keys = self.samples(|x| line.key(x));
+                            self.turns_fully(wing, &keys)?;
+                            periodic_range(self.motion.angles(), &keys, |a| {
+                                self.at(a, |p| line.signal(p))
+                            })
+                        }
+                    };
                     let middle = 0.5 * (range.max.value + range.min.value);
                     if middle.cos() < 0.0 {
                         return Err(AnalysisError::WingPointsInboard {
@@ -151,6 +162,43 @@ impl<'a> Reading<'a> {
             }
         }
         Ok(strokes)
+    }
+
+    /// The extremes of a line fixed to the rocker of a crank-rocker loop: at the rocker's
+    /// limit positions ([`CrankLoop::limit_angles`]), so nothing is located on samples.
+    /// `None` for any other line.
+    fn limits_in_closed_form(&self, line: LineAngle) -> Option<Range> {
+        let mechanism = self.mechanism;
+        let on_rocker = |l: &CrankLoop| {
+            mechanism.links().iter().any(|link| {
+                [l.rocker_pivot, l.dyad, line.from, line.to]
+                    .iter()
+                    .all(|p| link.points.contains(p))
+            })
+        };
+        let crank_rocker = |l: &CrankLoop| {
+            let [a, h, b, g] = l.lengths();
+            GrashofTerms::new(a, h, b, g).class() == GrashofClass::CrankRocker
+        };
+        let found = (0..mechanism.point_count())
+            .filter_map(|p| CrankLoop::of(mechanism, PointId(p)))
+            .find(|l| crank_rocker(l) && on_rocker(l))?;
+        let [first, second] = found.limit_angles()?.map(|angle| {
+            self.at(angle, |p| line.signal(p).value)
+                .map(|value| Extremum { angle, value })
+        });
+        let (first, mut second) = (first?, second?);
+        // A rocker swings less than half a turn: read both limits on one side of the line
+        // angle's branch cut.
+        if (first.value - second.value).abs() > std::f64::consts::PI {
+            second.value += TAU.copysign(first.value - second.value);
+        }
+        let (max, min) = if first.value >= second.value {
+            (first, second)
+        } else {
+            (second, first)
+        };
+        Some(Range { max, min })
     }
 
     /// A wing line that turns fully over the cycle has no flap limits: its direction winds
@@ -507,7 +555,6 @@ impl<'a> Reading<'a> {
             let sampled: Vec<(f64, usize, f64)> = moving_x
                 .iter()
                 .map(|x| {
-                    let n = x.len();
                     let (k, min) =
                         x.iter()
                             .copied()
@@ -516,9 +563,7 @@ impl<'a> Reading<'a> {
                                 (0, f64::INFINITY),
                                 |b, (k, v)| if v < b.1 { (k, v) } else { b },
                             );
-                    let bend = (0..n)
-                        .map(|k| (x[(k + 1) % n] - 2.0 * x[k] + x[(k + n - 1) % n]).abs())
-                        .fold(0.0, f64::max);
+                    let bend = largest_second_difference(x);
                     (min, k, bend)
                 })
                 .collect();
@@ -689,4 +734,22 @@ fn reach_of(points: &[PointId], position: &[Vec2]) -> f64 {
         .iter()
         .map(|p| position[p.0].x)
         .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The largest second difference `|x[k+1] - 2 x[k] + x[k-1]|` of a periodic sequence (its
+/// ends wrap round), with no division or remainder per sample.
+fn largest_second_difference(x: &[f64]) -> f64 {
+    let n = x.len();
+    if n < 3 {
+        return (0..n)
+            .map(|k| (x[(k + 1) % n] - 2.0 * x[k] + x[(k + n - 1) % n]).abs())
+            .fold(0.0, f64::max);
+    }
+    let inner = x
+        .windows(3)
+        .map(|w| (w[2] - 2.0 * w[1] + w[0]).abs())
+        .fold(0.0, f64::max);
+    let first = (x[1] - 2.0 * x[0] + x[n - 1]).abs();
+    let last = (x[0] - 2.0 * x[n - 1] + x[n - 2]).abs();
+    inner.max(first).max(last)
 }

@@ -175,6 +175,12 @@ impl Mechanism {
         &self.links
     }
 
+    /// For a rigid point whose base length follows from the placements: its `along` and
+    /// `across` divided by that length (no square root is then needed to place it).
+    pub(crate) fn rigid_frame(&self, i: usize) -> Option<(f64, f64)> {
+        self.rigid_frames[i]
+    }
+
     /// Gear meshes (higher pairs) between links, by index into [`Mechanism::links`].
     pub fn gears(&self) -> &[(usize, usize)] {
         &self.gears

@@ -5,6 +5,8 @@
 //! [`Mechanism`] is the one solver; [`fourbar::FourBar`] builds an instance of it. This module
 //! imports nothing else of the crate.
 
+pub mod crank_loop;
+pub mod cycle;
 pub mod dyad;
 pub mod fourbar;
 pub mod mechanism;
