@@ -110,7 +110,9 @@ impl CrankLoop {
         } else {
             return None;
         };
-        Some(turn.rem_euclid(TAU))
+        // A turn a rounding short of a whole one is the crank angle 0.
+        let angle = turn.rem_euclid(TAU);
+        Some(if TAU - angle <= 1e-12 { 0.0 } else { angle })
     }
 
     /// The transmission angle (radians) with the pin at distance `d` from the rocker pivot,
