@@ -36,10 +36,12 @@
 
 #[path = "fuzz/checks.rs"]
 mod checks;
+mod common;
 #[path = "fuzz/mutate.rs"]
 mod mutate;
 
 use checks::{check_error_stderr, check_json, clip, Class, Exit};
+use common::without_wall_time;
 use mutate::{budget_raised, diff, mutate, shrink_budget, Pool};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
@@ -747,20 +749,6 @@ fn signature(detail: &str) -> String {
         }
     }
     clip(&out, 160)
-}
-
-/// `design.json` with the value of `"wall_time_s"` blanked.
-fn without_wall_time(text: &str) -> String {
-    text.lines()
-        .map(|l| match l.find("\"wall_time_s\":") {
-            Some(k) => {
-                let tail = if l.trim_end().ends_with(',') { "," } else { "" };
-                format!("{}\"wall_time_s\": <blanked>{tail}", &l[..k])
-            }
-            None => l.to_string(),
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
 }
 
 /// A seeded search run twice gives the same `design.json`, byte for byte, but for the wall

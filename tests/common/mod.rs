@@ -1,5 +1,6 @@
 //! Helpers shared by the integration tests: committed problem texts edited in place, the
-//! lines of a text, and the binary run on a file it must refuse.
+//! lines of a text, the binary run on a file it must refuse, and a `design.json` without its
+//! wall time.
 
 #![allow(dead_code)] // each test file uses some of these
 
@@ -137,4 +138,18 @@ pub fn analyze_json_on_threads(text: &str, threads: &str) -> Vec<u8> {
         String::from_utf8_lossy(&out.stderr)
     );
     out.stdout
+}
+
+/// `design.json` with the value of `"wall_time_s"` blanked.
+pub fn without_wall_time(text: &str) -> String {
+    text.lines()
+        .map(|l| match l.find("\"wall_time_s\":") {
+            Some(k) => {
+                let tail = if l.trim_end().ends_with(',') { "," } else { "" };
+                format!("{}\"wall_time_s\": <blanked>{tail}", &l[..k])
+            }
+            None => l.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
 }
