@@ -5,7 +5,7 @@
 //! one-line messages (the file, the line where known, the field, what is wrong). The summary
 //! itself is the report's ([`flapsynth::report::summary`]).
 
-use flapsynth::optimize::{Progress, Study, StudyError};
+use flapsynth::optimize::{Progress, ProgressSink, Study, StudyError};
 use flapsynth::problem::{Problem, ProblemError};
 use flapsynth::report::{self, ReportError};
 use std::fmt::Write as _;
@@ -64,6 +64,17 @@ pub fn study(path: &Path, mode: Mode) -> Result<Study, CliError> {
     study_of(&problem, path, &text, mode, None)
 }
 
+/// The most threads `--threads` may ask for.
+pub const MAX_THREADS: u64 = 1024;
+
+/// Size rayon's global pool, which every parallel part of a command runs on, to `threads`.
+pub fn use_threads(threads: u64) -> Result<(), CliError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads as usize)
+        .build_global()
+        .map_err(|e| CliError::Usage(format!("--threads {threads}: {e}")))
+}
+
 /// The study of `problem`, loaded from `path` whose text is `text`, telling `progress` how a
 /// design search goes.
 pub fn study_of(
@@ -71,7 +82,7 @@ pub fn study_of(
     path: &Path,
     text: &str,
     mode: Mode,
-    progress: Option<&dyn Fn(&Progress)>,
+    progress: Option<ProgressSink<'_>>,
 ) -> Result<Study, CliError> {
     let result = match mode {
         Mode::Analyze => Study::analyze(problem),

@@ -33,6 +33,8 @@ enum Command {
         /// Print the figures as one JSON object instead of a summary.
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        threads: Threads,
     },
     /// Analyse a problem, optimise it when it has an [optimize] section, and write its report.
     Run {
@@ -44,6 +46,8 @@ enum Command {
         /// Print nothing but errors.
         #[arg(long)]
         quiet: bool,
+        #[command(flatten)]
+        threads: Threads,
     },
     /// Search a problem with particle_swarm, gpso and nelder_mead over several seeds and
     /// write the comparison.
@@ -57,6 +61,8 @@ enum Command {
         /// Folder under which the comparison folder `<problem name>_optimizers/` is written.
         #[arg(long, value_name = "DIR", default_value = "reports")]
         out: PathBuf,
+        #[command(flatten)]
+        threads: Threads,
     },
     /// Run two problems (typically one flight under two aerodynamic models) and write their
     /// answers side by side, term by term.
@@ -68,6 +74,8 @@ enum Command {
         /// Folder under which `<first>_beside_<second>/` is written.
         #[arg(long, value_name = "DIR", default_value = "reports")]
         out: PathBuf,
+        #[command(flatten)]
+        threads: Threads,
     },
     /// Write a commented starter problem file for a mechanism kind: four_bar, fold_wing,
     /// bat_wing, linkage, spring_wing or unfolding_wing.
@@ -112,6 +120,8 @@ enum Command {
         /// Replace files of the same names already in the folder.
         #[arg(long)]
         overwrite: bool,
+        #[command(flatten)]
+        threads: Threads,
     },
     /// Draw builds of one design within its [tolerance] section's tolerances, and write how
     /// each figure spreads and how often each constraint margin breaks.
@@ -137,7 +147,34 @@ enum Command {
         /// Replace files of the same names already in the folder.
         #[arg(long)]
         overwrite: bool,
+        #[command(flatten)]
+        threads: Threads,
     },
+}
+
+/// The threads a command computes on.
+#[derive(Debug, Clone, Copy, clap::Args)]
+struct Threads {
+    /// Threads to compute on, from 1 to 1024 (default: every core, or RAYON_NUM_THREADS).
+    /// Any count gives the same results.
+    #[arg(long, value_name = "N", allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u64).range(1..=cli::MAX_THREADS))]
+    threads: Option<u64>,
+}
+
+impl Command {
+    /// The `--threads` given to a command that computes.
+    fn threads(&self) -> Option<u64> {
+        match self {
+            Command::Analyze { threads, .. }
+            | Command::Run { threads, .. }
+            | Command::Compare { threads, .. }
+            | Command::Beside { threads, .. }
+            | Command::Export { threads, .. }
+            | Command::Tolerance { threads, .. } => threads.threads,
+            Command::Init { .. } => None,
+        }
+    }
 }
 
 /// Which design `export` writes.
@@ -209,10 +246,13 @@ const EXIT_BAD_INPUT: u8 = 2;
 const EXIT_NO_FEASIBLE_DESIGN: u8 = 3;
 
 fn execute(command: Command) -> Result<Outcome, CliError> {
+    if let Some(threads) = command.threads() {
+        cli::use_threads(threads)?;
+    }
     let mut stdout = std::io::stdout().lock();
     let mut outcome = Outcome::Done;
     match command {
-        Command::Analyze { file, json } => {
+        Command::Analyze { file, json, .. } => {
             let study = cli::study(&file, Mode::Analyze)?;
             if json {
                 writeln!(stdout, "{}", cli::figures_json(&study))?;
@@ -220,7 +260,9 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
                 write!(stdout, "{}", flapsynth::report::summary::summary(&study))?;
             }
         }
-        Command::Run { file, out, quiet } => {
+        Command::Run {
+            file, out, quiet, ..
+        } => {
             let (problem, text) = Problem::load_with_source(&file)?;
             cli::preflight(&file, &text, &out, &problem.name)?;
             let line = (!quiet).then(cli::ProgressLine::on_terminal).flatten();
@@ -229,7 +271,7 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
                     line.update(p);
                 }
             };
-            let progress: Option<&dyn Fn(&flapsynth::optimize::Progress)> =
+            let progress: Option<flapsynth::optimize::ProgressSink<'_>> =
                 line.as_ref().map(|_| &update as _);
             let study = cli::study_of(&problem, &file, &text, Mode::Run, progress);
             if let Some(line) = &line {
@@ -245,7 +287,9 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
                 outcome = Outcome::NoFeasibleDesign;
             }
         }
-        Command::Compare { file, seeds, out } => {
+        Command::Compare {
+            file, seeds, out, ..
+        } => {
             let (problem, text) = Problem::load_with_source(&file)?;
             let spec = problem
                 .optimize
@@ -283,7 +327,9 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
                 .map_err(|e| cli::output_error(&file, &text, e))?;
             writeln!(stdout, "{}", comparison::summary_line(&comparison, &folder))?;
         }
-        Command::Beside { file, other, out } => {
+        Command::Beside {
+            file, other, out, ..
+        } => {
             let mut studies = Vec::with_capacity(2);
             let mut texts = Vec::with_capacity(2);
             for path in [&file, &other] {
@@ -302,8 +348,12 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
             let name =
                 flapsynth::report::beside::folder_name_of(&studies[0].name, &studies[1].name);
             cli::preflight(&file, &texts[0], &out, &name)?;
-            let a = cli::study_of(&studies[0], &file, &texts[0], Mode::Run, None)?;
-            let b = cli::study_of(&studies[1], &other, &texts[1], Mode::Run, None)?;
+            // The two studies at once; the first one's error is reported first.
+            let (a, b) = rayon::join(
+                || cli::study_of(&studies[0], &file, &texts[0], Mode::Run, None),
+                || cli::study_of(&studies[1], &other, &texts[1], Mode::Run, None),
+            );
+            let (a, b) = (a?, b?);
             let files = flapsynth::report::beside::render(&a, &b);
             let folder = flapsynth::report::folder::write_folder(&out, &name, &files)
                 .map_err(|e| cli::output_error(&file, &texts[0], e))?;
@@ -324,6 +374,7 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
             out,
             pin_mm,
             overwrite,
+            ..
         } => {
             use flapsynth::export::{self, Format, Options};
             let (problem, text) = Problem::load_with_source(&file)?;
@@ -374,6 +425,7 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
             out,
             json,
             overwrite,
+            ..
         } => {
             let (problem, text) = Problem::load_with_source(&file)?;
             let Some(section) = &problem.tolerance else {

@@ -2,10 +2,13 @@
 //! ([`compare`]), each run's final objective and convergence kept, and a summary per optimiser
 //! (best, median and worst final objective, feasible runs, mean evaluations) from which the
 //! optimisers are ranked. Objectives keep their own sense: a maximised one is compared by its
-//! largest value, a minimised one by its smallest.
+//! largest value, a minimised one by its smallest. The runs are made in parallel (each one
+//! itself parallel inside) and collected in (optimiser, seed) order: the same comparison for
+//! any number of threads, but for the wall times.
 
 use super::{Study, StudyError};
 use crate::problem::{Objective, OptimizeSpec, OptimizerSpec, Problem};
+use rayon::prelude::*;
 use std::cmp::Ordering;
 use std::time::Duration;
 
@@ -146,30 +149,23 @@ pub fn compare(
     for o in optimizers {
         check_budget(o)?;
     }
+    // Every (optimiser, seed) run in parallel, collected in their order; the first failure
+    // in that order is the one reported.
+    let jobs: Vec<(&OptimizerSpec, u64)> = optimizers
+        .iter()
+        .flat_map(|o| seeds.iter().map(move |&seed| (o, seed)))
+        .collect();
+    let records: Vec<Result<RunRecord, StudyError>> = jobs
+        .par_iter()
+        .map(|&(optimizer, seed)| run_once(problem, spec, optimizer, seed))
+        .collect();
+    let mut records = records.into_iter();
     let mut entries = Vec::with_capacity(optimizers.len());
     for (index, optimizer) in optimizers.iter().enumerate() {
-        let mut runs = Vec::with_capacity(seeds.len());
-        for &seed in seeds {
-            let mut copy = problem.clone();
-            copy.optimize = Some(OptimizeSpec {
-                optimizer: optimizer.clone(),
-                seed,
-                ..spec.clone()
-            });
-            let study = Study::run(&copy)?;
-            let result = study
-                .search
-                .expect("a problem with an optimize section is searched");
-            runs.push(RunRecord {
-                optimizer: optimizer.name(),
-                seed,
-                objective: result.objective,
-                feasible: result.feasible,
-                evaluations: result.evaluations,
-                feasible_progress: result.feasible_progress,
-                wall_time: result.wall_time,
-            });
-        }
+        let runs = records
+            .by_ref()
+            .take(seeds.len())
+            .collect::<Result<Vec<RunRecord>, StudyError>>()?;
         let summary = summarise(&runs, spec.objective);
         entries.push(OptimizerRuns {
             spec: optimizer.clone(),
@@ -183,6 +179,34 @@ pub fn compare(
         objective: spec.objective,
         seeds: seeds.to_vec(),
         optimizers: entries,
+    })
+}
+
+/// One search of `problem` (searched as `spec`) with `optimizer` and `seed`.
+fn run_once(
+    problem: &Problem,
+    spec: &OptimizeSpec,
+    optimizer: &OptimizerSpec,
+    seed: u64,
+) -> Result<RunRecord, StudyError> {
+    let mut copy = problem.clone();
+    copy.optimize = Some(OptimizeSpec {
+        optimizer: optimizer.clone(),
+        seed,
+        ..spec.clone()
+    });
+    let study = Study::run(&copy)?;
+    let result = study
+        .search
+        .expect("a problem with an optimize section is searched");
+    Ok(RunRecord {
+        optimizer: optimizer.name(),
+        seed,
+        objective: result.objective,
+        feasible: result.feasible,
+        evaluations: result.evaluations,
+        feasible_progress: result.feasible_progress,
+        wall_time: result.wall_time,
     })
 }
 

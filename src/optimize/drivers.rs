@@ -1,9 +1,16 @@
 //! The optimisers: a grid (the seed's own method), multi-start Nelder-Mead, and the two swarms
 //! (argmin's particle swarm and the hybrid GA / particle swarm of [`super::gpso`]), all through
 //! argmin's Executor, and the Nelder-Mead polish that the grid and the swarms end with.
+//!
+//! In parallel (rayon), with the same result for any number of threads: the grid's points and
+//! each swarm iteration's particles are evaluated together and recorded in their order
+//! ([`Merit::trials_all`]); the starts of a multi-start search each run on a fork of the merit
+//! with a history of their own, and are then recorded in start order ([`Merit::absorb`],
+//! [`super::history::shifted`]), as if they had run one after another (no start reads what an
+//! earlier one found).
 
 use super::gpso::{Gpso, GpsoState};
-use super::history::{HistoryObserver, HistoryPoint};
+use super::history::{shifted, HistoryObserver, HistoryPoint};
 use super::merit::{Merit, MeritProblem};
 use argmin::core::observers::ObserverMode;
 use argmin::core::{Executor, Solver, State};
@@ -11,15 +18,35 @@ use argmin::solver::neldermead::NelderMead;
 use argmin::solver::particleswarm::ParticleSwarm;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
-use std::cell::RefCell;
-use std::rc::Rc;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex, PoisonError};
 
 /// Shared state of one search: the merit function and the history all runs append to.
 pub struct Search<'a> {
     /// The merit every run minimises.
     pub merit: Merit<'a>,
     /// Every iteration of every run so far.
-    pub history: Rc<RefCell<Vec<HistoryPoint>>>,
+    history: Arc<Mutex<Vec<HistoryPoint>>>,
+    runs: usize,
+}
+
+/// Grid points evaluated together (then recorded in order) per batch.
+const GRID_BATCH: usize = 256;
+
+/// One start of a multi-start search, run apart: its fork of the merit (holding its trials),
+/// its history numbered from its own first run and evaluation, and its runs.
+struct StartOutcome<'a> {
+    merit: Merit<'a>,
+    history: Vec<HistoryPoint>,
+    runs: usize,
+}
+
+/// The starts of a multi-start search as they finish: the next to record, those finished
+/// before it, and the search's runs so far.
+struct StartMerge<'a> {
+    next: usize,
+    waiting: BTreeMap<usize, StartOutcome<'a>>,
     runs: usize,
 }
 
@@ -37,9 +64,18 @@ impl<'a> Search<'a> {
     pub fn new(merit: Merit<'a>) -> Self {
         Search {
             merit,
-            history: Rc::new(RefCell::new(Vec::new())),
+            history: Arc::new(Mutex::new(Vec::new())),
             runs: 0,
         }
+    }
+
+    /// Every iteration of every run so far, in order.
+    pub fn history(&self) -> Vec<HistoryPoint> {
+        self.history_list().clone()
+    }
+
+    fn history_list(&self) -> std::sync::MutexGuard<'_, Vec<HistoryPoint>> {
+        self.history.lock().unwrap_or_else(PoisonError::into_inner)
     }
 
     /// Optimiser runs made so far.
@@ -52,7 +88,7 @@ impl<'a> Search<'a> {
         self.runs += 1;
         HistoryObserver {
             run: self.runs,
-            evaluations: self.merit.evaluations.clone(),
+            evaluations: self.merit.evaluation_counter(),
             history: self.history.clone(),
         }
     }
@@ -124,9 +160,42 @@ impl<'a> Search<'a> {
         while points.len() < starts {
             points.push((0..n).map(|_| rng.random::<f64>()).collect());
         }
-        for p in points.iter().take(starts) {
-            self.polish(p, START_EDGE, max_iterations);
-        }
+        points.truncate(starts);
+        // Each start runs apart; a finished start is recorded as soon as every earlier one
+        // is (so progress is reported as the search goes), always in start order.
+        let merit = &self.merit;
+        let history = &self.history;
+        let merge = Mutex::new(StartMerge {
+            next: 0,
+            waiting: BTreeMap::new(),
+            runs: self.runs,
+        });
+        points.par_iter().enumerate().for_each(|(index, p)| {
+            let mut apart = Search::new(merit.fork());
+            apart.polish(p, START_EDGE, max_iterations);
+            let outcome = StartOutcome {
+                history: apart.history(),
+                runs: apart.runs,
+                merit: apart.merit,
+            };
+            let mut guard = merge.lock().unwrap_or_else(PoisonError::into_inner);
+            let merge = &mut *guard;
+            merge.waiting.insert(index, outcome);
+            while let Some(outcome) = merge.waiting.remove(&merge.next) {
+                let evaluations_before = merit.absorb(outcome.merit);
+                let runs_before = merge.runs;
+                merge.runs += outcome.runs;
+                merge.next += 1;
+                history
+                    .lock()
+                    .unwrap_or_else(PoisonError::into_inner)
+                    .extend(shifted(outcome.history, runs_before, evaluations_before));
+            }
+        });
+        self.runs = merge
+            .into_inner()
+            .unwrap_or_else(PoisonError::into_inner)
+            .runs;
     }
 
     /// Every point of a grid with `points` values per variable, then a polish of the best.
@@ -134,23 +203,31 @@ impl<'a> Search<'a> {
         let n = self.merit.space.dimension();
         let total = points.pow(n as u32);
         let mut best: Option<(f64, Vec<f64>)> = None;
-        let mut unit = vec![0.0; n];
-        for index in 0..total {
+        let point = |index: usize| -> Vec<f64> {
             let mut rest = index;
-            for u in unit.iter_mut() {
-                *u = (rest % points) as f64 / (points - 1) as f64;
-                rest /= points;
-            }
-            let m = self.merit.trial(&unit).merit;
-            if best.as_ref().is_none_or(|(b, _)| m < *b) {
-                best = Some((m, unit.clone()));
+            (0..n)
+                .map(|_| {
+                    let u = (rest % points) as f64 / (points - 1) as f64;
+                    rest /= points;
+                    u
+                })
+                .collect()
+        };
+        for first in (0..total).step_by(GRID_BATCH) {
+            let units: Vec<Vec<f64>> = (first..total.min(first + GRID_BATCH)).map(point).collect();
+            let trials = self.merit.trials_all(&units);
+            for (unit, trial) in units.into_iter().zip(trials) {
+                let m = trial.merit;
+                if best.as_ref().is_none_or(|(b, _)| m < *b) {
+                    best = Some((m, unit));
+                }
             }
         }
         self.runs += 1;
-        let evaluations = self.merit.evaluations.get();
+        let evaluations = self.merit.evaluations();
         if let Some((m, x)) = best {
             let run = self.runs;
-            self.history.borrow_mut().push(HistoryPoint {
+            self.history_list().push(HistoryPoint {
                 run,
                 iteration: 0,
                 evaluations,

@@ -8,16 +8,18 @@
 //! the design the rest of the report shows.
 
 use super::drivers::Search;
-use super::merit::{Merit, UNASSEMBLED};
+use super::merit::{Merit, Trial, UNASSEMBLED};
 use super::nsga2::{first_front, Member, Nsga2, Nsga2State};
 use super::pareto::{dominates, knee, Assessment};
 use crate::constraints::Margin;
+use crate::evaluate::Evaluation;
 use crate::problem::Objective;
 use argmin::core::observers::ObserverMode;
-use argmin::core::{CostFunction, Error, Executor};
+use argmin::core::{CostFunction, Error, Executor, SendAlias, SyncAlias};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
-use std::cell::RefCell;
+use rayon::prelude::*;
+use std::sync::{Mutex, PoisonError};
 
 /// Evaluations kept for the front's plot, at most (later ones are not kept).
 pub const MAX_CLOUD: usize = 20_000;
@@ -81,19 +83,23 @@ pub struct ParetoFront {
 }
 
 /// The merit as a multi-objective argmin problem: every objective (minimised) and the total
-/// violation of one evaluation, recorded.
+/// violation of one evaluation, recorded. A generation's designs are evaluated in parallel
+/// and recorded (and added to the cloud) in their order.
 struct ParetoProblem<'m, 'a> {
     merit: &'m Merit<'a>,
     objectives: &'m [Objective],
-    cloud: RefCell<Vec<CloudPoint>>,
+    cloud: Mutex<Vec<CloudPoint>>,
 }
 
-impl CostFunction for ParetoProblem<'_, '_> {
-    type Param = Vec<f64>;
-    type Output = Assessment;
-
-    fn cost(&self, unit: &Vec<f64>) -> Result<Assessment, Error> {
-        let (trial, evaluation) = self.merit.assess(unit);
+impl ParetoProblem<'_, '_> {
+    /// The assessment of the design at `unit`, measured as `trial` and `evaluation` (already
+    /// recorded), its point added to the cloud while there is room.
+    fn assessment(
+        &self,
+        unit: &[f64],
+        trial: &Trial,
+        evaluation: Option<Evaluation>,
+    ) -> Assessment {
         let values: Option<Vec<f64>> = evaluation.as_ref().and_then(|ev| {
             let values: Vec<f64> = self.objectives.iter().map(|&o| ev.objective(o)).collect();
             values.iter().all(|v| v.is_finite()).then_some(values)
@@ -106,21 +112,21 @@ impl CostFunction for ParetoProblem<'_, '_> {
             } else {
                 f64::MAX
             };
-            return Ok(Assessment {
+            return Assessment {
                 objectives: vec![0.0; self.objectives.len()],
                 violation,
-            });
+            };
         };
         let violation: f64 = ev.margins.iter().map(|m| (-m.margin).max(0.0)).sum();
-        let mut cloud = self.cloud.borrow_mut();
+        let mut cloud = self.cloud.lock().unwrap_or_else(PoisonError::into_inner);
         if cloud.len() < MAX_CLOUD {
             cloud.push(CloudPoint {
-                unit: unit.clone(),
+                unit: unit.to_vec(),
                 objectives: values.clone(),
                 feasible: ev.feasible(),
             });
         }
-        Ok(Assessment {
+        Assessment {
             objectives: minimised(self.objectives, &values),
             // A margin that cannot be found ranks the design with those that do not close.
             violation: if violation.is_finite() {
@@ -128,7 +134,33 @@ impl CostFunction for ParetoProblem<'_, '_> {
             } else {
                 UNASSEMBLED
             },
-        })
+        }
+    }
+}
+
+impl CostFunction for ParetoProblem<'_, '_> {
+    type Param = Vec<f64>;
+    type Output = Assessment;
+
+    fn cost(&self, unit: &Vec<f64>) -> Result<Assessment, Error> {
+        let (trial, evaluation) = self.merit.assess(unit);
+        Ok(self.assessment(unit, &trial, evaluation))
+    }
+
+    /// A generation, evaluated in parallel and recorded in its order.
+    fn bulk_cost<P>(&self, params: &[P]) -> Result<Vec<Assessment>, Error>
+    where
+        P: std::borrow::Borrow<Vec<f64>> + SyncAlias,
+        Assessment: SendAlias,
+        Self: SyncAlias,
+    {
+        let units: Vec<Vec<f64>> = params.iter().map(|p| p.borrow().clone()).collect();
+        let assessed = self.merit.assess_all(&units);
+        Ok(units
+            .iter()
+            .zip(assessed)
+            .map(|(unit, (trial, evaluation))| self.assessment(unit, &trial, evaluation))
+            .collect())
     }
 }
 
@@ -170,7 +202,7 @@ pub fn pareto_search(
     let problem = ParetoProblem {
         merit: &search.merit,
         objectives,
-        cloud: RefCell::new(Vec::new()),
+        cloud: Mutex::new(Vec::new()),
     };
     let result = Executor::new(problem, solver)
         .configure(|s: Nsga2State| s.max_iters(settings.generations))
@@ -182,7 +214,7 @@ pub fn pareto_search(
             let cloud = r
                 .problem
                 .take_problem()
-                .map(|p| p.cloud.into_inner())
+                .map(|p| p.cloud.into_inner().unwrap_or_else(PoisonError::into_inner))
                 .unwrap_or_default();
             (population, cloud)
         }
@@ -192,13 +224,23 @@ pub fn pareto_search(
     let front: Vec<&Member> = first_front(&population);
     let front_size = front.len();
     let picked = pick(&front, settings.front_points);
-    let mut designs: Vec<FrontDesign> = picked
-        .iter()
-        .filter_map(|m| front_design(merit, objectives, &m.position, settings.refine))
+    // Each picked design is refined apart (in parallel), then recorded in the order picked.
+    let refined: Vec<(Merit, Option<FrontDesign>)> = picked
+        .par_iter()
+        .map(|m| {
+            let apart = merit.fork();
+            let design = front_design(&apart, objectives, &m.position, settings.refine);
+            (apart, design)
+        })
         .collect();
+    let mut designs: Vec<FrontDesign> = Vec::with_capacity(refined.len());
+    for (apart, design) in refined {
+        merit.absorb(apart);
+        designs.extend(design);
+    }
     if designs.is_empty() {
         // Nothing could be evaluated: the search's lowest-merit design, as it stands.
-        let best = merit.record.borrow().best_merit.clone();
+        let best = merit.recorded().best_merit.clone();
         if let Some(d) = best.and_then(|t| front_design(merit, objectives, &t.unit, false)) {
             designs.push(d);
         }

@@ -734,14 +734,15 @@ mod tests {
     use argmin::core::observers::ObserverMode;
     use argmin::core::Executor;
     use argmin::solver::particleswarm::ParticleSwarm;
-    use std::cell::{Cell, RefCell};
-    use std::rc::Rc;
+    use std::cell::RefCell;
+    use std::sync::atomic::{self, AtomicUsize};
+    use std::sync::{Arc, Mutex};
 
     /// A cost function that records every point it is asked about and counts evaluations.
     struct Recorded {
         f: fn(&[f64]) -> f64,
         points: RefCell<Vec<Vec<f64>>>,
-        evaluations: Rc<Cell<usize>>,
+        evaluations: Arc<AtomicUsize>,
     }
 
     impl Recorded {
@@ -749,8 +750,12 @@ mod tests {
             Recorded {
                 f,
                 points: RefCell::new(Vec::new()),
-                evaluations: Rc::new(Cell::new(0)),
+                evaluations: Arc::new(AtomicUsize::new(0)),
             }
+        }
+
+        fn evaluations(&self) -> usize {
+            self.evaluations.load(atomic::Ordering::SeqCst)
         }
     }
 
@@ -759,7 +764,7 @@ mod tests {
         type Output = f64;
         fn cost(&self, x: &Vec<f64>) -> Result<f64, Error> {
             self.points.borrow_mut().push(x.clone());
-            self.evaluations.set(self.evaluations.get() + 1);
+            self.evaluations.fetch_add(1, atomic::Ordering::SeqCst);
             Ok((self.f)(x))
         }
     }
@@ -970,7 +975,7 @@ mod tests {
         let (particles, iterations) = (20, 40);
         let problem = Recorded::new(rastrigin);
         let evaluations = problem.evaluations.clone();
-        let history = Rc::new(RefCell::new(Vec::new()));
+        let history = Arc::new(Mutex::new(Vec::new()));
         let observer = HistoryObserver {
             run: 1,
             evaluations: evaluations.clone(),
@@ -981,7 +986,7 @@ mod tests {
             .add_observer(observer, ObserverMode::Always)
             .run()
             .expect("GPSO runs");
-        let history = history.borrow();
+        let history = history.lock().unwrap();
         assert_eq!(history.len(), iterations as usize);
         for (k, point) in history.iter().enumerate() {
             assert_eq!(point.run, 1);
@@ -1010,7 +1015,10 @@ mod tests {
             history.last().map(|p| p.best_merit.to_bits()),
             Some(least.to_bits())
         );
-        assert_eq!(evaluations.get(), particles * (iterations as usize + 1));
+        assert_eq!(
+            evaluations.load(atomic::Ordering::SeqCst),
+            particles * (iterations as usize + 1)
+        );
     }
 
     #[test]
@@ -1029,7 +1037,7 @@ mod tests {
             Some(&TerminationReason::SolverConverged)
         );
         assert_eq!(
-            result.problem().problem.as_ref().unwrap().evaluations.get(),
+            result.problem().problem.as_ref().unwrap().evaluations(),
             8 * 8
         );
     }
@@ -1080,7 +1088,7 @@ mod tests {
             .run()
             .expect("GPSO runs");
         // No evaluation is spent on a given swarm; its best is (-0.25, 0) with cost 0.0625.
-        assert_eq!(evaluations.get(), 0);
+        assert_eq!(evaluations.load(atomic::Ordering::SeqCst), 0);
         assert_eq!(result.state().get_best_cost(), 0.0625);
         let best = result.state().get_best_param().expect("a best particle");
         assert_eq!(best.position, vec![-0.25, 0.0]);

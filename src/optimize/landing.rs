@@ -29,7 +29,7 @@ const BISECTIONS: usize = 60;
 /// The design to report, from everything `merit` has recorded.
 pub fn land(merit: &Merit) -> Trial {
     let (best, feasible) = {
-        let r = merit.record.borrow();
+        let r = merit.recorded();
         (
             r.best_merit
                 .clone()

@@ -68,7 +68,7 @@ pub fn polish(merit: &Merit) -> Option<f64> {
         return None;
     }
     let start = {
-        let record = merit.record.borrow();
+        let record = merit.recorded();
         record
             .best_feasible
             .clone()

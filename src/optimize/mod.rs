@@ -26,7 +26,7 @@ use crate::synthesis::freudenstein::{StructuralErrorSample, Synthesis, Synthesis
 use drivers::Search;
 use history::HistoryPoint;
 use merit::Merit;
-pub use merit::Progress;
+pub use merit::{Progress, ProgressSink};
 use serde::Serialize;
 use space::SearchSpace;
 use std::borrow::Cow;
@@ -259,7 +259,7 @@ impl Study {
     /// [`Study::run`], telling `progress` how the search goes.
     pub fn run_with_progress(
         problem: &Problem,
-        progress: Option<&dyn Fn(&Progress)>,
+        progress: Option<ProgressSink<'_>>,
     ) -> Result<Study, StudyError> {
         Study::make(problem, true, Extras::All, progress)
     }
@@ -280,7 +280,7 @@ impl Study {
         problem: &Problem,
         with_search: bool,
         extras: Extras,
-        progress: Option<&dyn Fn(&Progress)>,
+        progress: Option<ProgressSink<'_>>,
     ) -> Result<Study, StudyError> {
         let (problem, synthesis) = synthesised(problem)?;
         let problem = problem.as_ref();
@@ -403,7 +403,7 @@ fn sweep_of(
 fn search(
     problem: &Problem,
     nominal: &Evaluation,
-    progress: Option<&dyn Fn(&Progress)>,
+    progress: Option<ProgressSink<'_>>,
 ) -> SearchResult {
     let spec = problem
         .optimize
@@ -473,9 +473,9 @@ fn search(
     least_squares::polish(&search.merit);
     let best = landing::land(&search.merit);
     let merit = &search.merit;
-    let record = merit.record.borrow();
+    let record = merit.recorded();
     let evaluation = merit.shown(&best.unit).unwrap_or_else(|_| nominal.clone());
-    let history = search.history.borrow().clone();
+    let history = search.history();
     SearchResult {
         objective: evaluation.objective(spec.objective),
         feasible: best.feasible && evaluation.feasible(),
@@ -484,7 +484,7 @@ fn search(
         optimizer: spec.optimizer.name().to_string(),
         seed: spec.seed,
         runs: search.runs(),
-        evaluations: merit.evaluations.get(),
+        evaluations: merit.evaluations(),
         wall_time: started.elapsed(),
         history,
         feasible_progress: record.feasible_progress.clone(),
@@ -515,8 +515,8 @@ fn pareto_result(
     );
     let evaluation = merit.shown(&unit).unwrap_or_else(|_| nominal.clone());
     let feasible = chosen.is_some_and(|d| d.feasible) && evaluation.feasible();
-    let history = search.history.borrow().clone();
-    let progress = merit.record.borrow().feasible_progress.clone();
+    let history = search.history();
+    let progress = merit.recorded().feasible_progress.clone();
     SearchResult {
         objective: evaluation.objective(spec.objective),
         feasible,
@@ -525,7 +525,7 @@ fn pareto_result(
         optimizer: spec.optimizer.name().to_string(),
         seed: spec.seed,
         runs: search.runs(),
-        evaluations: merit.evaluations.get(),
+        evaluations: merit.evaluations(),
         wall_time: started.elapsed(),
         history,
         feasible_progress: progress,
@@ -563,7 +563,7 @@ fn variable_values(space: &SearchSpace, unit: &[f64]) -> Vec<VariableValue> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::cell::RefCell;
+    use std::sync::Mutex;
 
     /// The progress a search reports counts its evaluations in order and ends on the best
     /// feasible objective it found; a study without a search reports nothing.
@@ -571,10 +571,10 @@ mod tests {
     fn progress_follows_the_search() {
         let text = include_str!("../../problems/seed003_single_crank.toml");
         let problem = Problem::parse(text, "seed003_single_crank.toml").unwrap();
-        let seen = RefCell::new(Vec::<Progress>::new());
-        let report = |p: &Progress| seen.borrow_mut().push(*p);
+        let seen = Mutex::new(Vec::<Progress>::new());
+        let report = |p: &Progress| seen.lock().unwrap().push(*p);
         let study = Study::run_with_progress(&problem, Some(&report)).unwrap();
-        let seen = seen.into_inner();
+        let seen = seen.into_inner().unwrap();
         let search = study.search.unwrap();
         assert!(seen.len() >= search.evaluations / merit::PROGRESS_EVERY);
         assert!(seen.windows(2).all(|w| w[0].evaluations < w[1].evaluations));
@@ -592,9 +592,9 @@ mod tests {
 
         let mut analysis_only = problem.clone();
         analysis_only.optimize = None;
-        let quiet = RefCell::new(0);
-        let count = |_: &Progress| *quiet.borrow_mut() += 1;
+        let quiet = Mutex::new(0);
+        let count = |_: &Progress| *quiet.lock().unwrap() += 1;
         Study::run_with_progress(&analysis_only, Some(&count)).unwrap();
-        assert_eq!(quiet.into_inner(), 0);
+        assert_eq!(quiet.into_inner().unwrap(), 0);
     }
 }

@@ -67,6 +67,15 @@ struct Linearisation {
 /// one per held objective (its value's distance on the good side of the bound, in its unit).
 fn values(merit: &Merit, held: &[(Objective, f64)], x: &[f64]) -> Option<Values> {
     let (_, evaluation) = merit.assess(x);
+    values_of(merit, held, evaluation)
+}
+
+/// [`values`] of an evaluation already made (`None`: the design could not be built).
+fn values_of(
+    merit: &Merit,
+    held: &[(Objective, f64)],
+    evaluation: Option<crate::evaluate::Evaluation>,
+) -> Option<Values> {
     let ev = evaluation?;
     let sense = merit.sense();
     let terms = ev.objective_terms(merit.objective);
@@ -89,21 +98,37 @@ fn values(merit: &Merit, held: &[(Objective, f64)], x: &[f64]) -> Option<Values>
     })
 }
 
+/// The values at `x` and their finite-difference derivatives. The point and its `2n` probes
+/// (central differences inside the box, one-sided at its faces) are evaluated in parallel,
+/// then recorded in the order of a column-by-column walk: `x`, then each variable's upper and
+/// lower probe, stopping where that walk stops (at `x` when it cannot be built, after the
+/// first variable neither of whose probes can be).
 fn linearise(merit: &Merit, held: &[(Objective, f64)], x: &[f64]) -> Option<Linearisation> {
-    let at = values(merit, held, x)?;
     let n = x.len();
-    let mut term_jacobian = DMatrix::zeros(at.terms.len(), n);
-    let mut jacobian = DMatrix::zeros(at.margins.len(), n);
-    for j in 0..n {
-        // Central differences inside the box, one-sided at its faces.
-        let up = (x[j] + STEP).min(1.0);
-        let down = (x[j] - STEP).max(0.0);
-        let probe = |v: f64| {
+    let probes: Vec<(f64, f64)> = x
+        .iter()
+        .map(|&v| ((v + STEP).min(1.0), (v - STEP).max(0.0)))
+        .collect();
+    let mut points = vec![x.to_vec()];
+    for (j, &(up, down)) in probes.iter().enumerate() {
+        for v in [up, down] {
             let mut p = x.to_vec();
             p[j] = v;
-            values(merit, held, &p)
-        };
-        let ((x_hi, hi), (x_lo, lo)) = match (probe(up), probe(down)) {
+            points.push(p);
+        }
+    }
+    let mut measured = merit.measure_all(&points).into_iter();
+    let mut next = || {
+        let (trial, evaluation) = measured.next().expect("one evaluation per point");
+        merit.record(&trial);
+        values_of(merit, held, evaluation)
+    };
+    let at = next()?;
+    let mut term_jacobian = DMatrix::zeros(at.terms.len(), n);
+    let mut jacobian = DMatrix::zeros(at.margins.len(), n);
+    for (j, &(up, down)) in probes.iter().enumerate() {
+        let (hi, lo) = (next(), next());
+        let ((x_hi, hi), (x_lo, lo)) = match (hi, lo) {
             (Some(h), Some(l)) => ((up, h), (down, l)),
             (Some(h), None) => ((up, h), (x[j], at.clone())),
             (None, Some(l)) => ((x[j], at.clone()), (down, l)),
