@@ -10,8 +10,8 @@ ARG DEBIAN_RELEASE=bookworm
 
 FROM rust:${RUST_VERSION}-slim-${DEBIAN_RELEASE} AS build
 WORKDIR /src
-# The manifest names the benches, so cargo needs them to read it; tests and examples are
-# found by their folders and are not needed for the binary.
+# The manifest declares the benches by name, so they come too, and every target it names is
+# there; tests and examples are found by their folders and are not needed for the binary.
 COPY Cargo.toml Cargo.lock ./
 COPY benches benches
 COPY src src
