@@ -13,6 +13,7 @@ use std::hint::black_box;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
+use flapsynth::linkage::cycle::{CrankTable, CycleArrays, Rates};
 use flapsynth::linkage::fourbar::{Circuit, FourBar, FourBarMechanism};
 use flapsynth::linkage::Lock;
 
@@ -23,14 +24,31 @@ const MAX_TURNS: u64 = 10_000_000;
 /// Most repeats.
 const MAX_REPEATS: u32 = 100;
 
-/// Places every point of the four-bar at each of one turn's crank steps. The one function
-/// the timing calls, so that a faster kernel can be timed by changing only this.
+/// Places every point of the four-bar at each of one turn's crank steps: the whole turn at
+/// once over the shared crank table, into arrays reused from turn to turn (the path every
+/// analysis takes). The one function the timing calls.
 fn place_one_turn(four_bar: &FourBarMechanism) -> Result<(), Lock> {
-    four_bar
-        .mechanism
-        .sweep_positions(STEPS_PER_TURN, |_, _, positions| {
-            black_box(positions);
-        })
+    let table = CrankTable::shared(STEPS_PER_TURN);
+    ARRAYS.with(|arrays| {
+        let mut arrays = arrays.borrow_mut();
+        match four_bar
+            .mechanism
+            .sweep_arrays(&table, Rates::None, &mut arrays)
+        {
+            Ok(()) => {
+                black_box(&*arrays);
+                Ok(())
+            }
+            // The point-by-point sweep names where it locks.
+            Err(_) => four_bar
+                .mechanism
+                .sweep_positions(STEPS_PER_TURN, |_, _, _| {}),
+        }
+    })
+}
+
+thread_local! {
+    static ARRAYS: std::cell::RefCell<CycleArrays> = std::cell::RefCell::new(CycleArrays::default());
 }
 
 /// The rocker's direction O4 -> B at crank angle 0, degrees counter-clockwise from +x.
