@@ -1,6 +1,8 @@
 //! The `[simulation]` of the reported design: the case the file sets flown and classed, the
 //! trim at the wanted speed with its modes, and the safe-zone chart, its cells flown in
-//! parallel (rayon, collected in index order: the same for any thread count).
+//! parallel (rayon, collected in index order: the same for any thread count). A chart cell is
+//! the simulation's work unit ([`chart_cells`], [`chart_cell`]); [`assemble`] flies the case
+//! and the trim and puts the chart together.
 
 use super::EvaluationError;
 use crate::dynamics::free_flight::outcome::{classify, Outcome, Verdict};
@@ -113,38 +115,75 @@ pub struct FreeFlight {
     pub flap_range_deg: (f64, f64),
 }
 
-/// Fly `spec` on `model` (whose primary wing gives the beat when the section asks).
-pub fn free_flight(spec: &SimulationSpec, model: &Model) -> Result<FreeFlight, EvaluationError> {
+/// The ornithopter of `spec` on `model` (whose primary wing gives the beat when the section
+/// asks): what every flight of the simulation starts from.
+pub fn ornithopter(spec: &SimulationSpec, model: &Model) -> Result<Ornithopter, EvaluationError> {
     let fail = |e: String| EvaluationError::Flight(e);
     let flap = linkage_flap(spec, model).map_err(|e| fail(e.message))?;
-    let bird = spec.ornithopter(flap).map_err(|e| fail(e.message))?;
-    let case = fly(spec, &bird).map_err(fail)?;
+    spec.ornithopter(flap).map_err(|e| fail(e.message))
+}
+
+/// The safe-zone chart's cells (frequency Hz, tail elevation deg), row-major: each frequency,
+/// then each tail elevation (the chart's work units; none without a chart).
+pub fn chart_cells(spec: &SimulationSpec) -> Vec<(f64, f64)> {
+    let Some(zone) = spec.safe_zone.as_ref() else {
+        return Vec::new();
+    };
+    zone.frequencies_hz
+        .iter()
+        .flat_map(|&f| zone.tail_elevations_deg.iter().map(move |&e| (f, e)))
+        .collect()
+}
+
+/// One cell of the chart: `bird` flown at frequency `f` (Hz) with tail elevation `e` (deg).
+pub fn chart_cell(
+    spec: &SimulationSpec,
+    bird: &Ornithopter,
+    (f, e): (f64, f64),
+) -> Result<SafeZoneCell, String> {
+    let bird = bird.with_frequency(f).with_tail_elevation(e.to_radians());
+    fly(spec, &bird).map(|c| SafeZoneCell {
+        frequency_hz: f,
+        tail_elevation_deg: e,
+        outcome: c.verdict.outcome,
+        reason: c.verdict.reason.clone(),
+        final_speed_m_s: c.final_speed(),
+        mean_climb_rate_m_s: c.verdict.mean_climb_rate,
+    })
+}
+
+/// Fly `spec` on `model` (whose primary wing gives the beat when the section asks): the
+/// chart's cells in parallel (rayon, collected in order), then [`assemble`].
+pub fn free_flight(spec: &SimulationSpec, model: &Model) -> Result<FreeFlight, EvaluationError> {
+    let bird = ornithopter(spec, model)?;
+    let cells: Vec<Result<SafeZoneCell, String>> = chart_cells(spec)
+        .par_iter()
+        .map(|&cell| chart_cell(spec, &bird, cell))
+        .collect();
+    assemble(spec, &bird, cells)
+}
+
+/// The free flight of `bird` from its chart's cells in [`chart_cells`]' order: the case the
+/// section sets flown, the trim, and the chart (the first failed cell's error, in that
+/// order, when one failed).
+pub fn assemble(
+    spec: &SimulationSpec,
+    bird: &Ornithopter,
+    cells: Vec<Result<SafeZoneCell, String>>,
+) -> Result<FreeFlight, EvaluationError> {
+    let fail = |e: String| EvaluationError::Flight(e);
+    let case = fly(spec, bird).map_err(fail)?;
     let trim = spec
         .trim_bounds()
         .map(|(speed, bounds)| bird.trim(speed, &bounds).map_err(|e| e.to_string()));
-    let (frequencies, tails) = spec
+    let axes = spec
         .safe_zone
         .as_ref()
         .map_or((Vec::new(), Vec::new()), |z| {
             (z.frequencies_hz.clone(), z.tail_elevations_deg.clone())
         });
-    let cells: Vec<(f64, f64)> = frequencies
-        .iter()
-        .flat_map(|&f| tails.iter().map(move |&e| (f, e)))
-        .collect();
     let safe_zone = cells
-        .par_iter()
-        .map(|&(f, e)| {
-            let bird = bird.with_frequency(f).with_tail_elevation(e.to_radians());
-            fly(spec, &bird).map(|c| SafeZoneCell {
-                frequency_hz: f,
-                tail_elevation_deg: e,
-                outcome: c.verdict.outcome,
-                reason: c.verdict.reason.clone(),
-                final_speed_m_s: c.final_speed(),
-                mean_climb_rate_m_s: c.verdict.mean_climb_rate,
-            })
-        })
+        .into_iter()
         .collect::<Result<Vec<_>, _>>()
         .map_err(fail)?;
     let (low, high) = bird
@@ -156,7 +195,7 @@ pub fn free_flight(spec: &SimulationSpec, model: &Model) -> Result<FreeFlight, E
         case,
         trim,
         safe_zone,
-        axes: (frequencies, tails),
+        axes,
         flap_range_deg: (low.to_degrees(), high.to_degrees()),
     })
 }

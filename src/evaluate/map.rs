@@ -1,7 +1,9 @@
 //! A two-parameter map of one design (`[map]`): every grid point evaluated (in parallel, in a
 //! fixed order, so the map is the same for any thread count), and, where one axis is the
 //! frequency, the frequency of largest stroke amplitude along each line refined between grid
-//! points by golden-section search, so a resonance is not quantised to the grid.
+//! points by golden-section search, so a resonance is not quantised to the grid. A line across
+//! the frequency axis (its points and its refinement) is the map's work unit ([`map_line`]);
+//! [`assemble`] puts the lines back into the grid.
 
 use super::{evaluate_with_loads, Evaluation};
 use crate::analysis::Shapes;
@@ -137,13 +139,83 @@ fn shown(e: &Evaluation, quantity: &str) -> Option<f64> {
         .filter(|v| v.is_finite())
 }
 
-/// The map of `spec` (the problem's reported design) over `map`.
-pub fn map(problem: &Problem, spec: &MechanismSpec, map: &MapSpec) -> Map {
+/// One point's figures: stroke amplitude, mean lift, mean input power and kinematic phase
+/// (each `None` where the design gives none), or why the point could not be evaluated.
+pub type PointFigures = Result<[Option<f64>; 4], String>;
+
+/// One line of a map, its work unit: every grid point along the frequency axis at one value
+/// of the other key (along x when neither axis is the frequency), and that line's refined
+/// amplitude resonance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapLine {
+    /// The points in the order of the frequency axis (of x without one).
+    pub points: Vec<PointFigures>,
+    /// The refined resonance, where one axis is the frequency and some point has a stroke.
+    pub resonance: Option<Resonance>,
+}
+
+/// How a map's grid is cut into lines: whether the frequency runs along x, along y or
+/// neither (then the lines run along x, unrefined).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Lines {
+    AlongX { refined: bool },
+    AlongY,
+}
+
+impl Lines {
+    fn of(map: &MapSpec) -> Lines {
+        if map.y.key == FREQUENCY_KEY && map.x.key != FREQUENCY_KEY {
+            Lines::AlongY
+        } else {
+            Lines::AlongX {
+                refined: map.x.key == FREQUENCY_KEY,
+            }
+        }
+    }
+
+    /// (line count, points per line) of an `nx` by `ny` grid.
+    fn shape(self, nx: usize, ny: usize) -> (usize, usize) {
+        match self {
+            Lines::AlongX { .. } => (ny, nx),
+            Lines::AlongY => (nx, ny),
+        }
+    }
+
+    /// The row-major index of point `k` of `line` in a grid `nx` wide.
+    fn index(self, nx: usize, line: usize, k: usize) -> usize {
+        match self {
+            Lines::AlongX { .. } => line * nx + k,
+            Lines::AlongY => k * nx + line,
+        }
+    }
+}
+
+/// The number of lines of `map` (its work units).
+pub fn line_count(map: &MapSpec) -> usize {
+    Lines::of(map)
+        .shape(map.x.values().len(), map.y.values().len())
+        .0
+}
+
+/// The number of points on each line of `map`.
+pub fn line_length(map: &MapSpec) -> usize {
+    Lines::of(map)
+        .shape(map.x.values().len(), map.y.values().len())
+        .1
+}
+
+/// Line `line` of the map of `spec` over `map`: its points evaluated in parallel (collected in
+/// order) and then, where one axis is the frequency, its resonance refined by golden-section
+/// search between the grid points beside its largest amplitude.
+pub fn map_line(problem: &Problem, spec: &MechanismSpec, map: &MapSpec, line: usize) -> MapLine {
     let (x, y) = (map.x.values(), map.y.values());
     let (xk, yk) = (map.x.key.as_str(), map.y.key.as_str());
-    let points: Vec<Result<[Option<f64>; 4], String>> = (0..x.len() * y.len())
+    let lines = Lines::of(map);
+    let (_, length) = lines.shape(x.len(), y.len());
+    let points: Vec<PointFigures> = (0..length)
         .into_par_iter()
-        .map(|i| {
+        .map(|k| {
+            let i = lines.index(x.len(), line, k);
             let (ix, iy) = (i % x.len(), i / x.len());
             evaluate_at(problem, spec, [(xk, x[ix]), (yk, y[iy])]).map(|e| {
                 [
@@ -155,6 +227,40 @@ pub fn map(problem: &Problem, spec: &MechanismSpec, map: &MapSpec) -> Map {
             })
         })
         .collect();
+    let resonance = match lines {
+        Lines::AlongX { refined: false } => None,
+        Lines::AlongX { refined: true } => resonance(problem, spec, &x, (yk, y[line]), &points),
+        Lines::AlongY => resonance(problem, spec, &y, (xk, x[line]), &points),
+    };
+    MapLine { points, resonance }
+}
+
+/// The map of `spec` (the problem's reported design) over `map`: every line computed in
+/// parallel and assembled in order.
+pub fn map(problem: &Problem, spec: &MechanismSpec, map: &MapSpec) -> Map {
+    let lines: Vec<MapLine> = (0..line_count(map))
+        .into_par_iter()
+        .map(|line| map_line(problem, spec, map, line))
+        .collect();
+    assemble(map, lines)
+}
+
+/// The map over `map` from its lines, in line order (one per [`line_count`]).
+pub fn assemble(map: &MapSpec, lines: Vec<MapLine>) -> Map {
+    let (x, y) = (map.x.values(), map.y.values());
+    let shape = Lines::of(map);
+    let mut grid: Vec<Option<PointFigures>> = vec![None; x.len() * y.len()];
+    let mut resonance = Vec::new();
+    for (line, l) in lines.into_iter().enumerate() {
+        for (k, p) in l.points.into_iter().enumerate() {
+            grid[shape.index(x.len(), line, k)] = Some(p);
+        }
+        resonance.extend(l.resonance);
+    }
+    let points: Vec<PointFigures> = grid
+        .into_iter()
+        .map(|p| p.unwrap_or_else(|| Err("the point was not computed".into())))
+        .collect();
     let column = |j: usize| -> Vec<Option<f64>> {
         points
             .iter()
@@ -163,8 +269,6 @@ pub fn map(problem: &Problem, spec: &MechanismSpec, map: &MapSpec) -> Map {
     };
     let failed_points = points.iter().filter(|p| p.is_err()).count();
     let first_failure = points.iter().find_map(|p| p.as_ref().err().cloned());
-    let amplitude = column(0);
-    let resonance = resonances(problem, spec, map, &x, &y, &amplitude);
     let amplitude_resonance_hz = resonance
         .iter()
         .max_by(|a, b| a.stroke_amplitude_deg.total_cmp(&b.stroke_amplitude_deg))
@@ -172,7 +276,7 @@ pub fn map(problem: &Problem, spec: &MechanismSpec, map: &MapSpec) -> Map {
     Map {
         x_key: map.x.key.clone(),
         y_key: map.y.key.clone(),
-        stroke_amplitude_deg: amplitude,
+        stroke_amplitude_deg: column(0),
         mean_lift_N: column(1),
         mean_input_power_W: column(2),
         kinematic_phase_deg: column(3),
@@ -185,68 +289,47 @@ pub fn map(problem: &Problem, spec: &MechanismSpec, map: &MapSpec) -> Map {
     }
 }
 
-/// The refined amplitude resonance along every line across the frequency axis (none when
-/// neither axis is the frequency).
-fn resonances(
+/// The refined amplitude resonance of one line across the frequency axis (`frequencies`), at
+/// `(other_key, other)`, from the line's `points` (none when no point has a stroke).
+fn resonance(
     problem: &Problem,
     spec: &MechanismSpec,
-    map: &MapSpec,
-    x: &[f64],
-    y: &[f64],
-    amplitude: &[Option<f64>],
-) -> Vec<Resonance> {
-    let frequency_is_x = map.x.key == FREQUENCY_KEY;
-    if !frequency_is_x && map.y.key != FREQUENCY_KEY {
-        return Vec::new();
+    frequencies: &[f64],
+    (other_key, other): (&str, f64),
+    points: &[PointFigures],
+) -> Option<Resonance> {
+    let (best, peak) = points
+        .iter()
+        .enumerate()
+        .filter_map(|(k, p)| p.as_ref().ok().and_then(|v| v[0]).map(|a| (k, a)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))?;
+    let base = Resonance {
+        at: other,
+        frequency_hz: frequencies[best],
+        stroke_amplitude_deg: peak,
+        refined: false,
+    };
+    if best == 0 || best + 1 == frequencies.len() {
+        return Some(base);
     }
-    let (frequencies, others, other_key) = if frequency_is_x {
-        (x, y, map.y.key.as_str())
-    } else {
-        (y, x, map.x.key.as_str())
+    let amplitude_at = |f: f64| {
+        evaluate_at(problem, spec, [(FREQUENCY_KEY, f), (other_key, other)])
+            .ok()
+            .and_then(|e| shown(&e, AMPLITUDE))
+            .unwrap_or(f64::NEG_INFINITY)
     };
-    let at = |line: usize, k: usize| {
-        let (ix, iy) = if frequency_is_x { (k, line) } else { (line, k) };
-        amplitude[iy * x.len() + ix]
-    };
-    (0..others.len())
-        .into_par_iter()
-        .filter_map(|line| {
-            let (best, peak) = (0..frequencies.len())
-                .filter_map(|k| at(line, k).map(|a| (k, a)))
-                .max_by(|a, b| a.1.total_cmp(&b.1))?;
-            let base = Resonance {
-                at: others[line],
-                frequency_hz: frequencies[best],
-                stroke_amplitude_deg: peak,
-                refined: false,
-            };
-            if best == 0 || best + 1 == frequencies.len() {
-                return Some(base);
-            }
-            let amplitude_at = |f: f64| {
-                evaluate_at(
-                    problem,
-                    spec,
-                    [(FREQUENCY_KEY, f), (other_key, others[line])],
-                )
-                .ok()
-                .and_then(|e| shown(&e, AMPLITUDE))
-                .unwrap_or(f64::NEG_INFINITY)
-            };
-            let (f, a) = golden_maximum(
-                amplitude_at,
-                frequencies[best - 1],
-                frequencies[best + 1],
-                (frequencies[best], peak),
-            );
-            Some(Resonance {
-                frequency_hz: f,
-                stroke_amplitude_deg: a,
-                refined: true,
-                ..base
-            })
-        })
-        .collect()
+    let (f, a) = golden_maximum(
+        amplitude_at,
+        frequencies[best - 1],
+        frequencies[best + 1],
+        (frequencies[best], peak),
+    );
+    Some(Resonance {
+        frequency_hz: f,
+        stroke_amplitude_deg: a,
+        refined: true,
+        ..base
+    })
 }
 
 /// The maximum of `f` on `[low, high]` by golden-section search, never below the `known`

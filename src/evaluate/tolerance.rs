@@ -21,6 +21,11 @@
 //!   margin as normal, the break fraction `Phi(-m / sigma_m)`: an estimate independent of the
 //!   builds, stated beside them with the gap in standard errors.
 //!
+//! - **Work units.** Each build ([`build`]) and each side of a central difference
+//!   ([`difference_side`]) is a unit, read against the [`plan`] (the drawn design evaluated
+//!   once); [`assemble`] makes the analysis from them in index order, so [`analyse`] computes
+//!   them all in parallel and a sharded run computes a slice.
+//!
 //! [`robust_margins`] is what a search with `robust_k` holds: each margin less `k` linearised
 //! standard deviations.
 
@@ -338,9 +343,12 @@ fn moved(spec: &MechanismSpec, tolerance: &ToleranceSpec, deltas: &[f64]) -> Mec
 }
 
 /// What one build gave: its figures (by the drawn design's figure list) and margins.
-struct Build {
-    figures: Vec<Option<f64>>,
-    margins: Vec<f64>,
+#[derive(Debug, Clone, PartialEq)]
+pub struct Build {
+    /// The figures of [`Plan::keys`], each where the build gives it finite.
+    pub figures: Vec<Option<f64>>,
+    /// The margins of [`Plan::margin_names`] (`-inf` for one the build does not give).
+    pub margins: Vec<f64>,
 }
 
 /// The number figures of the design as a whole: (key, label, unit symbol, value).
@@ -387,17 +395,35 @@ fn read(e: &Evaluation, keys: &[String], margin_names: &[String]) -> Build {
     }
 }
 
-/// Central-difference sensitivities of the figures `keys` and the margins `margin_names` of
-/// `spec` to each dimension, per unit of the dimension: `[dimension][quantity]`, figures
-/// first. A side that cannot be evaluated leaves the one-sided difference; none, `None`.
-fn central_differences(
+/// Side `k` of the central differences (the sensitivities' work units, `2 n` for `n`
+/// dimensions): dimension `k / 2` moved up by its step for even `k`, down for odd, and the
+/// figures `keys` and margins `margin_names` read off it (`None` when it cannot be evaluated).
+pub fn difference_side(
     setting: &Setting,
     spec: &MechanismSpec,
     tolerance: &ToleranceSpec,
     keys: &[String],
     margin_names: &[String],
+    k: usize,
+) -> Option<Build> {
+    let n = tolerance.dimensions.len();
+    let (j, sign) = (k / 2, if k.is_multiple_of(2) { 1.0 } else { -1.0 });
+    let mut deltas = vec![0.0; n];
+    deltas[j] = sign * (STEP_FRACTION * tolerance.dimensions[j].tolerance);
+    setting
+        .evaluate(&moved(spec, tolerance, &deltas))
+        .ok()
+        .map(|e| read(&e, keys, margin_names))
+}
+
+/// Central-difference sensitivities of the quantities of `base` (figures first, then
+/// margins) to each dimension, per unit of the dimension, from the `sides` of
+/// [`difference_side`]: `[dimension][quantity]`. A side that cannot be evaluated leaves the
+/// one-sided difference; none, `None`.
+fn central_differences(
+    tolerance: &ToleranceSpec,
     base: &Build,
-    parallel: bool,
+    sides: &[Option<Build>],
 ) -> Vec<Vec<Option<f64>>> {
     let n = tolerance.dimensions.len();
     let steps: Vec<f64> = tolerance
@@ -405,20 +431,6 @@ fn central_differences(
         .iter()
         .map(|d| STEP_FRACTION * d.tolerance)
         .collect();
-    let side = |k: usize| {
-        let (j, sign) = (k / 2, if k.is_multiple_of(2) { 1.0 } else { -1.0 });
-        let mut deltas = vec![0.0; n];
-        deltas[j] = sign * steps[j];
-        setting
-            .evaluate(&moved(spec, tolerance, &deltas))
-            .ok()
-            .map(|e| read(&e, keys, margin_names))
-    };
-    let sides: Vec<Option<Build>> = if parallel {
-        (0..2 * n).into_par_iter().map(side).collect()
-    } else {
-        (0..2 * n).map(side).collect()
-    };
     let values = |b: &Build| -> Vec<Option<f64>> {
         b.figures
             .iter()
@@ -503,7 +515,62 @@ fn analytic_transmission(four_bar: &FourBarSpec, figure: f64) -> Option<[(&'stat
     None
 }
 
-/// Analyse the tolerance of the design `spec` (named `design`) with `samples` builds.
+/// What every build of one design is read against: the drawn design's number figures and
+/// margins (one evaluation of the design itself).
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// The drawn design's number figures: (key, label, unit symbol, value).
+    figure_list: Vec<(String, String, String, f64)>,
+    /// Their keys.
+    pub keys: Vec<String>,
+    /// The drawn design's margins, by name.
+    pub margin_names: Vec<String>,
+    /// The drawn design's own figures and margins.
+    base: Build,
+    /// The drawn design's margins.
+    drawn_margins: Vec<Margin>,
+}
+
+/// The plan of the builds of the design `spec`: the design evaluated once.
+pub fn plan(setting: &Setting, spec: &MechanismSpec) -> Result<Plan, EvaluationError> {
+    let drawn = setting.evaluate(spec)?;
+    let figure_list = number_figures(&drawn);
+    let keys: Vec<String> = figure_list.iter().map(|f| f.0.clone()).collect();
+    let margin_names: Vec<String> = drawn.margins.iter().map(|m| m.name.clone()).collect();
+    let base = read(&drawn, &keys, &margin_names);
+    Ok(Plan {
+        figure_list,
+        keys,
+        margin_names,
+        base,
+        drawn_margins: drawn.margins,
+    })
+}
+
+/// Build `index` of `spec` (a work unit): its deviations drawn ([`deviations`]), the moved
+/// design evaluated and read against `plan`, or why it cannot be evaluated.
+pub fn build(
+    setting: &Setting,
+    spec: &MechanismSpec,
+    tolerance: &ToleranceSpec,
+    plan: &Plan,
+    index: u64,
+) -> Result<Build, String> {
+    let deltas = deviations(tolerance, index);
+    setting
+        .evaluate(&moved(spec, tolerance, &deltas))
+        .map(|e| read(&e, &plan.keys, &plan.margin_names))
+        .map_err(|e| e.to_string())
+}
+
+/// The number of central-difference sides of `tolerance` (two per dimension).
+pub fn side_count(tolerance: &ToleranceSpec) -> usize {
+    2 * tolerance.dimensions.len()
+}
+
+/// Analyse the tolerance of the design `spec` (named `design`) with `samples` builds: the
+/// builds and the central differences' sides computed in parallel (collected in order), then
+/// [`assemble`]d.
 pub fn analyse(
     setting: &Setting,
     spec: &MechanismSpec,
@@ -511,21 +578,37 @@ pub fn analyse(
     samples: usize,
     design: &str,
 ) -> Result<ToleranceAnalysis, EvaluationError> {
-    let drawn = setting.evaluate(spec)?;
-    let figure_list = number_figures(&drawn);
-    let keys: Vec<String> = figure_list.iter().map(|f| f.0.clone()).collect();
-    let margin_names: Vec<String> = drawn.margins.iter().map(|m| m.name.clone()).collect();
-    let base = read(&drawn, &keys, &margin_names);
-    let outcomes: Vec<(Vec<f64>, Result<Build, String>)> = (0..samples as u64)
+    let plan = plan(setting, spec)?;
+    let builds: Vec<Result<Build, String>> = (0..samples as u64)
         .into_par_iter()
-        .map(|i| {
-            let deltas = deviations(tolerance, i);
-            let result = setting
-                .evaluate(&moved(spec, tolerance, &deltas))
-                .map(|e| read(&e, &keys, &margin_names))
-                .map_err(|e| e.to_string());
-            (deltas, result)
-        })
+        .map(|i| build(setting, spec, tolerance, &plan, i))
+        .collect();
+    let sides: Vec<Option<Build>> = (0..side_count(tolerance))
+        .into_par_iter()
+        .map(|k| difference_side(setting, spec, tolerance, &plan.keys, &plan.margin_names, k))
+        .collect();
+    Ok(assemble(
+        setting, spec, tolerance, &plan, builds, &sides, design,
+    ))
+}
+
+/// The tolerance analysis of the design `spec` (named `design`) from its `builds` (build `i`
+/// at index `i`) and its central differences' `sides` (side `k` at index `k`).
+pub fn assemble(
+    setting: &Setting,
+    spec: &MechanismSpec,
+    tolerance: &ToleranceSpec,
+    plan: &Plan,
+    builds: Vec<Result<Build, String>>,
+    sides: &[Option<Build>],
+    design: &str,
+) -> ToleranceAnalysis {
+    let (keys, margin_names, base) = (&plan.keys, &plan.margin_names, &plan.base);
+    let figure_list = &plan.figure_list;
+    let outcomes: Vec<(Vec<f64>, Result<Build, String>)> = builds
+        .into_iter()
+        .enumerate()
+        .map(|(i, b)| (deviations(tolerance, i as u64), b))
         .collect();
     let n = outcomes.len();
     let builds: Vec<&Build> = outcomes
@@ -556,8 +639,7 @@ pub fn analyse(
         })
         .collect();
 
-    let differences =
-        central_differences(setting, spec, tolerance, &keys, &margin_names, &base, true);
+    let differences = central_differences(tolerance, base, sides);
     let mut sensitivity: Vec<Vec<Sensitivity>> = (0..keys.len() + margin_names.len())
         .map(|q| {
             differences
@@ -635,8 +717,8 @@ pub fn analyse(
         b.as_ref()
             .map_or(true, |b| b.margins[k].is_nan() || b.margins[k] < 0.0)
     };
-    let margins: Vec<MarginSpread> = drawn
-        .margins
+    let margins: Vec<MarginSpread> = plan
+        .drawn_margins
         .iter()
         .enumerate()
         .map(|(k, m)| {
@@ -680,7 +762,7 @@ pub fn analyse(
         let most = s.iter().copied().fold(0.0, f64::max);
         (most, s.iter().sum::<f64>().min(1.0))
     });
-    Ok(ToleranceAnalysis {
+    ToleranceAnalysis {
         design: design.to_string(),
         distribution: tolerance.distribution,
         seed: tolerance.seed,
@@ -693,7 +775,7 @@ pub fn analyse(
         any_broken: Fraction::new(any, n),
         linear_any_broken,
         robust_k: tolerance.robust_k,
-    })
+    }
 }
 
 /// Replace the sensitivities to the four lengths by the closed form `grad` times `sign`; the
@@ -746,7 +828,10 @@ pub fn robust_margins(
         figures: Vec::new(),
         margins: margins.iter().map(|m| m.margin).collect(),
     };
-    let differences = central_differences(setting, spec, tolerance, &[], &names, &base, false);
+    let sides: Vec<Option<Build>> = (0..side_count(tolerance))
+        .map(|k| difference_side(setting, spec, tolerance, &[], &names, k))
+        .collect();
+    let differences = central_differences(tolerance, &base, &sides);
     let sigmas = tolerance.sigmas();
     margins
         .iter()

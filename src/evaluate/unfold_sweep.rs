@@ -1,6 +1,8 @@
 //! The `[[unfold_sweep]]`s of one design: every listed value of each swept key built and
 //! its hand's unfolding simulated, in parallel (rayon, collected in the sweeps' order, so the
-//! result is the same for any number of threads).
+//! result is the same for any number of threads). One value is one work unit ([`jobs`],
+//! [`point`]); [`assemble`] groups the units' outcomes back into their sweeps. A unit's run is
+//! all its cost: [`prepare`] rebuilds everything else about a value from the design alone.
 
 use super::EvaluationError;
 use crate::analysis::unfolding::driven_wing;
@@ -118,28 +120,48 @@ pub fn sweeps_json(sweeps: &[UnfoldSweep]) -> serde_json::Value {
     serde_json::Value::Array(sweeps.iter().map(UnfoldSweep::to_json).collect())
 }
 
+/// The work units of `sweeps`: (sweep index, value), every value of every sweep in the file's
+/// order.
+pub fn jobs(sweeps: &[UnfoldSweepSpec]) -> Vec<(usize, f64)> {
+    sweeps
+        .iter()
+        .enumerate()
+        .flat_map(|(i, s)| s.values.iter().map(move |&v| (i, v)))
+        .collect()
+}
+
+/// What one work unit gives: the value's design simulated, or why the value is not a valid
+/// design; an error when the design cannot be built or simulated at all.
+pub type Outcome = Result<Result<UnfoldSweepPoint, String>, EvaluationError>;
+
 /// Simulate every value of every sweep on the design `spec`.
 pub fn unfold_sweeps(
     spec: &MechanismSpec,
     sweeps: &[UnfoldSweepSpec],
 ) -> Result<Vec<UnfoldSweep>, EvaluationError> {
-    let jobs: Vec<(usize, f64)> = sweeps
-        .iter()
-        .enumerate()
-        .flat_map(|(i, s)| s.values.iter().map(move |&v| (i, v)))
-        .collect();
-    type Outcome = Result<Result<UnfoldSweepPoint, String>, EvaluationError>;
-    let results: Vec<Outcome> = jobs
+    let results: Vec<Outcome> = jobs(sweeps)
         .par_iter()
         .map(|&(i, value)| point(spec, &sweeps[i].key, value))
         .collect();
+    assemble(sweeps, results)
+}
+
+/// The sweeps from their units' outcomes, in the order of [`jobs`]; the first error in that
+/// order when one failed.
+pub fn assemble(
+    sweeps: &[UnfoldSweepSpec],
+    results: Vec<Outcome>,
+) -> Result<Vec<UnfoldSweep>, EvaluationError> {
     let mut results = results.into_iter();
     sweeps
         .iter()
         .map(|s| {
             let (mut points, mut skipped) = (Vec::new(), Vec::new());
             for &value in &s.values {
-                match results.next().expect("one result per value")? {
+                let outcome = results
+                    .next()
+                    .ok_or_else(|| EvaluationError::Sweep("a sweep value has no result".into()))?;
+                match outcome? {
                     Ok(p) => points.push(p),
                     Err(why) => skipped.push((value, why)),
                 }
@@ -153,12 +175,52 @@ pub fn unfold_sweeps(
         .collect()
 }
 
+/// One value's design, ready to simulate: its hand's wing and what is known before the run.
+#[derive(Debug, Clone)]
+pub struct PreparedPoint {
+    /// The key's value, file units.
+    pub value: f64,
+    /// The hand's wing.
+    pub wing: UnfoldingWing,
+    /// The first-principles estimate of the unfold time, wingbeats.
+    pub averaged_wingbeats: Option<f64>,
+    /// Seed 002's pi_1 and pi_2 at f_fold = f_flap.
+    pub groups: (f64, f64),
+}
+
+impl PreparedPoint {
+    /// The point with its hand's `run`.
+    pub fn with_run(self, run: UnfoldingRun) -> UnfoldSweepPoint {
+        UnfoldSweepPoint {
+            value: self.value,
+            averaged_wingbeats: self.averaged_wingbeats,
+            groups: self.groups,
+            wing: Arc::new(self.wing),
+            run: Arc::new(run),
+        }
+    }
+}
+
 /// One value's design simulated, or why it is not a valid design.
-fn point(
+pub fn point(spec: &MechanismSpec, key: &str, value: f64) -> Outcome {
+    let prepared = match prepare(spec, key, value)? {
+        Ok(p) => p,
+        Err(why) => return Ok(Err(why)),
+    };
+    let run = prepared
+        .wing
+        .simulate()
+        .map_err(|e| EvaluationError::Sweep(format!("{key} = {value}: {e}")))?;
+    Ok(Ok(prepared.with_run(run)))
+}
+
+/// One value's design built and its hand's wing made (everything but the run), or why the
+/// value is not a valid design.
+pub fn prepare(
     spec: &MechanismSpec,
     key: &str,
     value: f64,
-) -> Result<Result<UnfoldSweepPoint, String>, EvaluationError> {
+) -> Result<Result<PreparedPoint, String>, EvaluationError> {
     let design = spec
         .with_parameter(key, value)
         .ok_or_else(|| EvaluationError::Sweep(format!("'{key}' is not a key of the design")))?;
@@ -175,9 +237,6 @@ fn point(
         .ok_or_else(|| EvaluationError::Sweep("the design has no passive hand wing".into()))?;
     let wing = driven_wing(&model, hand)
         .map_err(|e| EvaluationError::Sweep(format!("{key} = {value}: {e}")))?;
-    let run = wing
-        .simulate()
-        .map_err(|e| EvaluationError::Sweep(format!("{key} = {value}: {e}")))?;
     let amplitude = match &wing.flap {
         crate::dynamics::unfolding::FlapLaw::Sinusoid { amplitude, .. } => *amplitude,
         _ => crate::analysis::unfolding::flap_amplitude(&wing),
@@ -190,11 +249,10 @@ fn point(
         wing.frequency_hz,
         wing.frequency_hz,
     );
-    Ok(Ok(UnfoldSweepPoint {
+    Ok(Ok(PreparedPoint {
         value,
         averaged_wingbeats: wing.averaged_unfold_time().map(|t| t * wing.frequency_hz),
         groups,
-        wing: Arc::new(wing),
-        run: Arc::new(run),
+        wing,
     }))
 }

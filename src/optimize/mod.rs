@@ -329,18 +329,7 @@ impl Study {
     ) -> Option<Result<crate::evaluate::tolerance::ToleranceAnalysis, EvaluationError>> {
         use crate::evaluate::tolerance::{analyse, Setting};
         let tolerance = self.problem.tolerance.as_ref()?;
-        let mut settings = self.problem.analysis.clone();
-        let (spec, design) = match &self.search {
-            Some(search) => {
-                for v in &search.variables {
-                    if v.name == crate::problem::FREQUENCY_VARIABLE {
-                        settings.frequency_hz = v.value;
-                    }
-                }
-                (&search.best.spec, "optimum")
-            }
-            None => (&self.nominal.spec, "nominal design"),
-        };
+        let (settings, spec, design) = self.tolerance_design();
         let setting = Setting::of(&self.problem, &settings);
         Some(analyse(
             &setting,
@@ -349,6 +338,32 @@ impl Study {
             samples.unwrap_or(tolerance.samples),
             design,
         ))
+    }
+}
+
+impl Study {
+    /// The design a tolerance analysis draws builds of: its sampling (at the search's
+    /// frequency, where the search sets one), the design (the search's best, else the nominal
+    /// one) and what it is called.
+    pub fn tolerance_design(
+        &self,
+    ) -> (
+        crate::problem::AnalysisSettings,
+        &MechanismSpec,
+        &'static str,
+    ) {
+        let mut settings = self.problem.analysis.clone();
+        match &self.search {
+            Some(search) => {
+                for v in &search.variables {
+                    if v.name == crate::problem::FREQUENCY_VARIABLE {
+                        settings.frequency_hz = v.value;
+                    }
+                }
+                (settings, &search.best.spec, "optimum")
+            }
+            None => (settings, &self.nominal.spec, "nominal design"),
+        }
     }
 }
 
