@@ -1,5 +1,5 @@
-//! The command line's work behind `flapsynth analyze`, `run`, `compare`, `export`, `tolerance`
-//! and `init`:
+//! The command line's work behind `flapsynth analyze`, `run` (and `run --shard`), `merge`,
+//! `compare`, `export`, `tolerance` and `init`:
 //! loading a problem file into a study, the JSON of `analyze --json`, the line printed after a
 //! run, writing a report without leaving anything behind when that fails, and failures as
 //! one-line messages (the file, the line where known, the field, what is wrong). The summary
@@ -451,6 +451,57 @@ pub fn tolerance_files(
             note: None,
         },
     ]
+}
+
+/// Shard `shard` of the problem file `file`, written in `out` ([`flapsynth::shard`]); returns
+/// the file written. Where the shard file would go is checked before any work.
+pub fn run_shard(
+    file: &Path,
+    out: &Path,
+    shard: flapsynth::shard::Shard,
+) -> Result<PathBuf, CliError> {
+    let (problem, text) = Problem::load_with_source(file)?;
+    flapsynth::shard::preflight(out, &problem.name, shard)
+        .map_err(|e| shard_error(file, &text, e))?;
+    let written = flapsynth::shard::run_shard(&problem, &file.display().to_string(), &text, shard)
+        .map_err(|e| CliError::Problem(nominal_error(file, &text, &e)))?;
+    flapsynth::shard::write_shard(out, &problem.name, &written)
+        .map_err(|e| shard_error(file, &text, e))
+}
+
+/// The report of the shards in `dir`, merged and written under `out` as `flapsynth run` writes
+/// it; returns the study and the folder written.
+pub fn merge(dir: &Path, out: &Path) -> Result<(Study, PathBuf), CliError> {
+    use flapsynth::shard::MergeError;
+    let set = flapsynth::shard::read_shards(dir).map_err(|e| CliError::Usage(e.to_string()))?;
+    let path = PathBuf::from(set.problem_path());
+    let text = set.problem_text().to_string();
+    let mut problem = Problem::parse(&text, set.problem_path())?;
+    problem.path = Some(path.clone());
+    preflight(&path, &text, out, &problem.name)?;
+    let study = flapsynth::shard::merge(&problem, set).map_err(|e| match e {
+        MergeError::Study(e) => CliError::Problem(nominal_error(&path, &text, &e)),
+        other => CliError::Usage(other.to_string()),
+    })?;
+    let folder = write_report(&study, out).map_err(|e| output_error(&path, &text, e))?;
+    Ok((study, folder))
+}
+
+/// A shard file that cannot be written: an error of the problem file's `name` when the name
+/// or what stands at the shard file's place is the cause.
+fn shard_error(path: &Path, text: &str, error: flapsynth::shard::ShardError) -> CliError {
+    use flapsynth::shard::ShardError;
+    match error {
+        ShardError::Name { .. } | ShardError::Occupied { .. } => {
+            CliError::Problem(ProblemError::at_field(
+                path.display().to_string(),
+                text,
+                "name",
+                one_line(&error.to_string()),
+            ))
+        }
+        other => CliError::Usage(other.to_string()),
+    }
 }
 
 #[cfg(test)]

@@ -4,7 +4,8 @@
 //! into a [`model::Model`] by its kind) -> [`motion`] (one sampled cycle) -> [`analysis`] (the
 //! figure table) -> [`constraints`] (signed margins bound to figures) -> [`evaluate`](mod@evaluate) (one
 //! design, everything about it) -> [`optimize`] (design search) -> [`report`] (Markdown,
-//! SVG, JSON); [`export`] writes one design's workshop files (DXF, CSV, SVG). See
+//! SVG, JSON); [`shard`] splits a run's parallel work over processes and merges it back;
+//! [`export`] writes one design's workshop files (DXF, CSV, SVG). See
 //! ARCHITECTURE.md.
 
 #![warn(missing_docs)]
@@ -22,6 +23,7 @@ pub mod motion;
 pub mod optimize;
 pub mod problem;
 pub mod report;
+pub mod shard;
 pub mod synthesis;
 
 pub use analysis::{analyze, analyze_cycle, Analysis, Figure, Figures, Shapes};

@@ -44,6 +44,18 @@ enum Command {
         /// Print nothing but errors.
         #[arg(long)]
         quiet: bool,
+        /// Run shard I of N (I from 0): the serial part and block I of every stage's work
+        /// units, written as `DIR/<problem name>.shard-<I>-of-<N>.json` for `flapsynth merge`.
+        #[arg(long, value_name = "I/N", value_parser = flapsynth::shard::parse_shard)]
+        shard: Option<flapsynth::shard::Shard>,
+    },
+    /// Merge the shard files of one sharded run in DIR into the report `flapsynth run` writes.
+    Merge {
+        /// Folder holding the files `<problem name>.shard-<I>-of-<N>.json`.
+        dir: PathBuf,
+        /// Folder under which the report folder `<problem name>/` is written.
+        #[arg(long, value_name = "DIR", default_value = "reports")]
+        out: PathBuf,
     },
     /// Search a problem with particle_swarm, gpso and nelder_mead over several seeds and
     /// write the comparison.
@@ -173,7 +185,7 @@ fn main() -> ExitCode {
             eprintln!(
                 "error: {}",
                 cli::usage_error_line(
-                    "error: no command given: use analyze, run, compare, beside, export, tolerance or init"
+                    "error: no command given: use analyze, run, merge, compare, beside, export, tolerance or init"
                 )
             );
             return ExitCode::from(EXIT_BAD_INPUT);
@@ -220,7 +232,30 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
                 write!(stdout, "{}", flapsynth::report::summary::summary(&study))?;
             }
         }
-        Command::Run { file, out, quiet } => {
+        Command::Run {
+            file,
+            out,
+            quiet,
+            shard: Some(shard),
+        } => {
+            let written = cli::run_shard(&file, &out, shard)?;
+            if !quiet {
+                writeln!(stdout, "wrote {}", written.display())?;
+            }
+        }
+        Command::Merge { dir, out } => {
+            let (study, folder) = cli::merge(&dir, &out)?;
+            writeln!(stdout, "{}", cli::run_line(&study, &folder))?;
+            if !study.reported_feasible() {
+                outcome = Outcome::NoFeasibleDesign;
+            }
+        }
+        Command::Run {
+            file,
+            out,
+            quiet,
+            shard: None,
+        } => {
             let (problem, text) = Problem::load_with_source(&file)?;
             cli::preflight(&file, &text, &out, &problem.name)?;
             let line = (!quiet).then(cli::ProgressLine::on_terminal).flatten();
