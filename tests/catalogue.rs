@@ -265,7 +265,7 @@ fn cases() -> Vec<Case> {
         case("an unknown command", Nothing, &["optimise", "problems/target_flap.toml"],
             "error: unrecognized subcommand 'optimise' (see 'flapsynth --help')"),
         case("no command", Nothing, &[],
-            "error: no command given: use analyze, run, compare, beside, export, tolerance or init (see 'flapsynth --help')"),
+            "error: no command given: use analyze, run, merge, compare, beside, export, tolerance or init (see 'flapsynth --help')"),
         case("a frequency the design does not read", Text("name = \"hand\"\n\n[mechanism]\nkind = \"unfolding_wing\"\n\n[analysis]\nsteps = 60\nfrequency_hz = 14\n"), ANALYZE,
             "error: DIR/p.toml:8: analysis.frequency_hz: this design runs at its own frequency (14 Hz, from [mechanism]): leave this out"),
         case("a starter of an unknown kind", Nothing, &["init", "six_bar", "--out", "DIR"],
