@@ -48,6 +48,20 @@ enum Command {
         quiet: bool,
         #[command(flatten)]
         threads: Threads,
+        /// Run shard I of N (I from 0): the serial part and block I of every stage's work
+        /// units, written as `DIR/<problem name>.shard-<I>-of-<N>.json` for `flapsynth merge`.
+        #[arg(long, value_name = "I/N", value_parser = flapsynth::shard::parse_shard)]
+        shard: Option<flapsynth::shard::Shard>,
+    },
+    /// Merge the shard files of one sharded run in DIR into the report `flapsynth run` writes.
+    Merge {
+        /// Folder holding the files `<problem name>.shard-<I>-of-<N>.json`.
+        dir: PathBuf,
+        /// Folder under which the report folder `<problem name>/` is written.
+        #[arg(long, value_name = "DIR", default_value = "reports")]
+        out: PathBuf,
+        #[command(flatten)]
+        threads: Threads,
     },
     /// Search a problem with particle_swarm, gpso and nelder_mead over several seeds and
     /// write the comparison.
@@ -168,6 +182,7 @@ impl Command {
         match self {
             Command::Analyze { threads, .. }
             | Command::Run { threads, .. }
+            | Command::Merge { threads, .. }
             | Command::Compare { threads, .. }
             | Command::Beside { threads, .. }
             | Command::Export { threads, .. }
@@ -210,7 +225,7 @@ fn main() -> ExitCode {
             eprintln!(
                 "error: {}",
                 cli::usage_error_line(
-                    "error: no command given: use analyze, run, compare, beside, export, tolerance or init"
+                    "error: no command given: use analyze, run, merge, compare, beside, export, tolerance or init"
                 )
             );
             return ExitCode::from(EXIT_BAD_INPUT);
@@ -261,7 +276,30 @@ fn execute(command: Command) -> Result<Outcome, CliError> {
             }
         }
         Command::Run {
-            file, out, quiet, ..
+            file,
+            out,
+            quiet,
+            shard: Some(shard),
+            ..
+        } => {
+            let written = cli::run_shard(&file, &out, shard)?;
+            if !quiet {
+                writeln!(stdout, "wrote {}", written.display())?;
+            }
+        }
+        Command::Merge { dir, out, .. } => {
+            let (study, folder) = cli::merge(&dir, &out)?;
+            writeln!(stdout, "{}", cli::run_line(&study, &folder))?;
+            if !study.reported_feasible() {
+                outcome = Outcome::NoFeasibleDesign;
+            }
+        }
+        Command::Run {
+            file,
+            out,
+            quiet,
+            shard: None,
+            ..
         } => {
             let (problem, text) = Problem::load_with_source(&file)?;
             cli::preflight(&file, &text, &out, &problem.name)?;
