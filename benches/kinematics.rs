@@ -199,6 +199,16 @@ fn study(c: &mut Criterion) {
     group.bench_function("study_seed003_single_crank", |b| {
         b.iter(|| black_box(Study::run(black_box(&problem)).expect("the seed problem runs")))
     });
+    // The search alone, by SQP from 8 starts (the certified optimum to 0.05 deg, as
+    // tests/optimum.rs checks), without the file's tolerance analysis.
+    let mut sqp = problem.clone();
+    if let Some(optimize) = sqp.optimize.as_mut() {
+        optimize.optimizer = flapsynth::problem::OptimizerSpec::Sqp { starts: 8 };
+    }
+    sqp.tolerance = None;
+    group.bench_function("study_seed003_single_crank_sqp", |b| {
+        b.iter(|| black_box(Study::run(black_box(&sqp)).expect("the seed problem runs")))
+    });
     group.finish();
 }
 

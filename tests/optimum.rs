@@ -193,7 +193,12 @@ fn exhaustive(t: Table) -> (f64, [f64; 3]) {
 /// Run the problem file's search and compare it with the exhaustive search.
 fn check_against_exhaustive(file: &str, table: Table, seed_range: f64) {
     let problem = Problem::load(Path::new(file)).unwrap();
-    let study = Study::run(&problem).unwrap();
+    check_problem_against_exhaustive(file, &problem, table, seed_range);
+}
+
+/// Run `problem`'s search (read from `file`) and compare it with the exhaustive search.
+fn check_problem_against_exhaustive(file: &str, problem: &Problem, table: Table, seed_range: f64) {
+    let study = Study::run(problem).unwrap();
     let search = study.search.expect("the file has an optimize section");
     assert!(search.feasible);
     let (reference, at) = exhaustive(table);
@@ -236,6 +241,19 @@ fn check_against_exhaustive(file: &str, table: Table, seed_range: f64) {
 #[test]
 fn single_crank_optimum_matches_exhaustive_search() {
     check_against_exhaustive("problems/seed003_single_crank.toml", SINGLE, 55.14);
+}
+
+/// The same problem searched by SQP from 8 starts (the nominal design and 7 seeded random
+/// points) instead of 16 Nelder-Mead starts, without the tolerance analysis: the same certified
+/// optimum, to 0.05 deg.
+#[test]
+fn single_crank_sqp_multistart_matches_exhaustive_search() {
+    let file = "problems/seed003_single_crank.toml";
+    let mut problem = Problem::load(Path::new(file)).unwrap();
+    let optimize = problem.optimize.as_mut().unwrap();
+    optimize.optimizer = flapsynth::problem::OptimizerSpec::Sqp { starts: 8 };
+    problem.tolerance = None;
+    check_problem_against_exhaustive(file, &problem, SINGLE, 55.14);
 }
 
 #[test]

@@ -154,6 +154,29 @@ impl<'a> Search<'a> {
         max_iterations: u64,
         seed: u64,
     ) {
+        self.from_starts(nominal, starts, seed, |apart, p| {
+            apart.polish(p, START_EDGE, max_iterations);
+        });
+    }
+
+    /// The SQP refinement from `starts` points: the nominal design (when given) and seeded
+    /// random ones (the same points [`Search::multi_start`] takes).
+    pub fn multi_start_sqp(&mut self, nominal: Option<Vec<f64>>, starts: usize, seed: u64) {
+        self.from_starts(nominal, starts, seed, |apart, p| {
+            super::sqp::refine(&apart.merit, p);
+            apart.runs += 1;
+        });
+    }
+
+    /// `run` from `starts` points, the nominal design (when given) and seeded random ones,
+    /// each start on its own fork of the merit, recorded in start order.
+    fn from_starts(
+        &mut self,
+        nominal: Option<Vec<f64>>,
+        starts: usize,
+        seed: u64,
+        run: impl Fn(&mut Search, &[f64]) + Sync,
+    ) {
         let mut rng = StdRng::seed_from_u64(seed);
         let n = self.merit.space.dimension();
         let mut points: Vec<Vec<f64>> = nominal.into_iter().collect();
@@ -172,7 +195,7 @@ impl<'a> Search<'a> {
         });
         points.par_iter().enumerate().for_each(|(index, p)| {
             let mut apart = Search::new(merit.fork());
-            apart.polish(p, START_EDGE, max_iterations);
+            run(&mut apart, p);
             let outcome = StartOutcome {
                 history: apart.history(),
                 runs: apart.runs,

@@ -438,6 +438,7 @@ fn search(
             starts,
             max_iterations,
         } => search.multi_start(nominal_unit, starts, max_iterations, spec.seed),
+        OptimizerSpec::Sqp { starts } => search.multi_start_sqp(nominal_unit, starts, spec.seed),
         OptimizerSpec::ParticleSwarm {
             particles,
             iterations,

@@ -25,7 +25,7 @@ use nalgebra::{DMatrix, DVector};
 
 /// Finite-difference step in the unit box.
 const STEP: f64 = 1e-6;
-const MAX_ITERATIONS: usize = 80;
+const MAX_ITERATIONS: usize = crate::problem::search::SQP_ITERATIONS as usize;
 /// Trust-region radius (unit box) to start with, and below which the refinement stops.
 const START_RADIUS: f64 = 0.05;
 const MIN_RADIUS: f64 = 1e-11;

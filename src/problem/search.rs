@@ -252,6 +252,10 @@ pub struct Swarm {
     pub polish: bool,
 }
 
+/// Iterations of one SQP refinement at most, in the budget of
+/// [`OptimizerSpec::evaluation_budget`] (the refinement's own limit).
+pub const SQP_ITERATIONS: f64 = 80.0;
+
 /// Evaluations per design variable that a Nelder-Mead polish and the final refinement take, at
 /// most, in the budget of [`OptimizerSpec::evaluation_budget`].
 pub const POLISH_EVALUATIONS_PER_VARIABLE: f64 = 600.0;
@@ -279,6 +283,16 @@ pub enum OptimizerSpec {
         /// Iterations per start and per restart (at least 1); default 300.
         #[serde(default = "default_nm_iterations")]
         max_iterations: u64,
+    },
+    /// Sequential quadratic programming from `starts` points (the nominal design when it lies
+    /// inside the bounds, then seeded random ones), each start refined to its local optimum on
+    /// the figures' central-difference derivatives ([`crate::optimize::sqp`]): for smooth
+    /// problems whose optimum lies on curved active constraints, where it needs far fewer
+    /// evaluations than a simplex or a swarm.
+    Sqp {
+        /// Starts (at least 1); default 12.
+        #[serde(default = "default_starts")]
+        starts: usize,
     },
     /// Particle swarm, best particle polished by Nelder-Mead when `polish`.
     ParticleSwarm {
@@ -386,6 +400,10 @@ impl OptimizerSpec {
                 starts,
                 max_iterations,
             } => starts as f64 * (2.0 * max_iterations as f64 + n + 1.0) + polish,
+            // An SQP iteration probes 2n + 1 points and tries at most a few steps.
+            OptimizerSpec::Sqp { starts } => {
+                starts as f64 * SQP_ITERATIONS * (2.0 * n + 4.0) + polish
+            }
             OptimizerSpec::ParticleSwarm { .. } | OptimizerSpec::Gpso { .. } => {
                 let swarm = self.swarm().unwrap_or_default();
                 swarm.starts as f64
@@ -439,6 +457,7 @@ impl OptimizerSpec {
         match self {
             OptimizerSpec::Grid { .. } => "grid",
             OptimizerSpec::NelderMead { .. } => "nelder_mead",
+            OptimizerSpec::Sqp { .. } => "sqp",
             OptimizerSpec::ParticleSwarm { .. } => "particle_swarm",
             OptimizerSpec::Gpso { .. } => "gpso",
             OptimizerSpec::Nsga2 { .. } => "nsga2",
@@ -653,6 +672,9 @@ impl OptimizeSpec {
                     1,
                     limits::MAX_ITERATIONS,
                 )?;
+            }
+            OptimizerSpec::Sqp { starts } => {
+                count(&at("starts"), starts, 1, limits::MAX_STARTS)?;
             }
             OptimizerSpec::ParticleSwarm { .. } | OptimizerSpec::Gpso { .. } => {
                 let swarm = self.optimizer.swarm().unwrap_or_default();

@@ -303,6 +303,15 @@ fn budget(spec: &OptimizerSpec) -> String {
                 String::new()
             }
         ),
+        OptimizerSpec::Sqp { starts: n } => format!(
+            "SQP from {n} {} (the nominal design{}), each refined to its local optimum",
+            starts(n),
+            if n > 1 {
+                format!(" and {} seeded random points", n - 1)
+            } else {
+                String::new()
+            }
+        ),
         OptimizerSpec::ParticleSwarm {
             particles,
             iterations,
