@@ -424,7 +424,7 @@ fn check_budget(optimizer: &OptimizerSpec) -> Result<(), CompareError> {
         } if starts == 0 || max_iterations == 0 => {
             refuse("needs at least one start and one iteration")
         }
-        OptimizerSpec::Sqp { starts } if starts == 0 => refuse("needs at least one start"),
+        OptimizerSpec::Sqp { starts: 0 } => refuse("needs at least one start"),
         OptimizerSpec::ParticleSwarm { .. } | OptimizerSpec::Gpso { .. }
             if optimizer
                 .swarm()

@@ -154,7 +154,7 @@ impl<'a> Search<'a> {
         max_iterations: u64,
         seed: u64,
     ) {
-        self.from_starts(nominal, starts, seed, |apart, p| {
+        self.run_each_start(nominal, starts, seed, |apart, p| {
             apart.polish(p, START_EDGE, max_iterations);
         });
     }
@@ -162,7 +162,7 @@ impl<'a> Search<'a> {
     /// The SQP refinement from `starts` points: the nominal design (when given) and seeded
     /// random ones (the same points [`Search::multi_start`] takes).
     pub fn multi_start_sqp(&mut self, nominal: Option<Vec<f64>>, starts: usize, seed: u64) {
-        self.from_starts(nominal, starts, seed, |apart, p| {
+        self.run_each_start(nominal, starts, seed, |apart, p| {
             super::sqp::refine(&apart.merit, p);
             apart.runs += 1;
         });
@@ -170,7 +170,7 @@ impl<'a> Search<'a> {
 
     /// `run` from `starts` points, the nominal design (when given) and seeded random ones,
     /// each start on its own fork of the merit, recorded in start order.
-    fn from_starts(
+    fn run_each_start(
         &mut self,
         nominal: Option<Vec<f64>>,
         starts: usize,
