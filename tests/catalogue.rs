@@ -173,7 +173,7 @@ fn cases() -> Vec<Case> {
         case("a search of years", Edit("iterations = 5", "iterations = 100000\nstarts = 1000"), ANALYZE,
             "error: DIR/p.toml:28: optimize.optimizer: this search may make 8.012e8 evaluations of 4.500e2 sample-evaluations each, 3.61e11 in all, more than the 1e11 one run may do: lower its particles, iterations, starts or grid points, or analysis.steps"),
         case("an unknown optimiser", Edit("\"particle_swarm\"", "\"pso\""), ANALYZE,
-            "error: DIR/p.toml:29: optimize.optimizer.kind: unknown variant `pso`, expected one of `grid`, `nelder_mead`, `particle_swarm`, `gpso`, `nsga2`"),
+            "error: DIR/p.toml:29: optimize.optimizer.kind: unknown variant `pso`, expected one of `grid`, `nelder_mead`, `sqp`, `particle_swarm`, `gpso`, `nsga2`"),
         // A Pareto search.
         case("four objectives", Edit("objective = \"maximize_flap_range\"", "objectives = [\"maximize_flap_range\", \"minimize_transmission_deviation\", \"minimize_flap_amplitude\", \"minimize_peak_torque\"]"), ANALYZE,
             "error: DIR/p.toml:26: optimize.objectives: a Pareto search takes at most 3 objectives, got 4"),
