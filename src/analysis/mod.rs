@@ -391,9 +391,13 @@ fn loops(
     let mut extremes: Option<Range> = None;
     let mut grashof = None;
     for &p in &loops {
-        // A crank loop (whose crank turns fully: checked before) in closed form, any other
-        // loop located on the samples and refined.
-        let closed = CrankLoop::of(mechanism, p).and_then(|l| l.transmission_extremes());
+        // A crank loop (whose crank turns fully: checked before) driven over a whole turn in
+        // closed form; any other loop, or a crank rocked or integrated over part of a turn,
+        // located on the samples and refined.
+        let closed = (!motion.angles_are_phases())
+            .then(|| CrankLoop::of(mechanism, p))
+            .flatten()
+            .and_then(|l| l.transmission_extremes());
         let range = match closed {
             Some([least, largest]) => Range {
                 min: Extremum {

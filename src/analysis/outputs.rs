@@ -164,10 +164,14 @@ impl<'a> Reading<'a> {
         Ok(strokes)
     }
 
-    /// The extremes of a line fixed to the rocker of a crank-rocker loop: at the rocker's
-    /// limit positions ([`CrankLoop::limit_angles`]), so nothing is located on samples.
+    /// The extremes of a line fixed to the rocker of a crank-rocker loop whose crank turns
+    /// steadily over the whole cycle: at the rocker's limit positions ([`CrankLoop::limit_angles`]), so nothing is located on samples.
     /// `None` for any other line.
     fn limits_in_closed_form(&self, line: LineAngle) -> Option<Range> {
+        // Only a crank turning over the whole turn reaches both limit positions.
+        if self.motion.angles_are_phases() {
+            return None;
+        }
         let mechanism = self.mechanism;
         let on_rocker = |l: &CrankLoop| {
             mechanism.links().iter().any(|link| {
