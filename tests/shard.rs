@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{committed, edited, failure_line, flapsynth};
+use common::{committed, edited, failure_line, flapsynth, without_wall_time};
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -23,25 +23,6 @@ fn run(args: &[&str]) -> (Option<i32>, String) {
     let out = flapsynth(args);
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     (out.status.code(), stderr)
-}
-
-/// `text` with the search's wall time blanked: design.json's `wall_time_s` and the "wall
-/// time" row of report.md and report.html, the only things two runs of one study do not
-/// share.
-fn without_wall_time(text: &str) -> String {
-    text.lines()
-        .map(|l| {
-            if let Some(k) = l.find("\"wall_time_s\":") {
-                let tail = if l.trim_end().ends_with(',') { "," } else { "" };
-                format!("{}\"wall_time_s\": <blanked>{tail}", &l[..k])
-            } else if l.starts_with("| wall time |") || l.starts_with("<tr><td>wall time</td>") {
-                "<wall time blanked>".to_string()
-            } else {
-                l.to_string()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
 }
 
 /// The files of `folder` (names sorted, hidden ones included).

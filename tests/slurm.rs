@@ -8,6 +8,8 @@
 
 mod common;
 
+use common::without_wall_time;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -60,25 +62,6 @@ fn slurm_missing() -> Option<String> {
             }
         }
     }
-}
-
-/// `text` with the search's wall time blanked wherever a report shows it: the
-/// `"wall_time_s"` value of design.json and the "wall time" row of report.md and report.html.
-/// Every other line is kept as it is.
-fn without_wall_time(text: &str) -> String {
-    text.lines()
-        .map(|l| {
-            if let Some(k) = l.find("\"wall_time_s\":") {
-                let tail = if l.trim_end().ends_with(',') { "," } else { "" };
-                format!("{}\"wall_time_s\": <blanked>{tail}", &l[..k])
-            } else if l.starts_with("| wall time |") || l.starts_with("<tr><td>wall time</td>") {
-                "wall time: <blanked>".to_string()
-            } else {
-                l.to_string()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
 }
 
 /// Every file under `folder`, as paths relative to it, sorted.

@@ -140,15 +140,20 @@ pub fn analyze_json_on_threads(text: &str, threads: &str) -> Vec<u8> {
     out.stdout
 }
 
-/// `design.json` with the value of `"wall_time_s"` blanked.
+/// A report's text with the search's wall time blanked wherever a report shows it: the
+/// `"wall_time_s"` value of design.json and the "wall time" row of report.md and report.html,
+/// the only things two runs of one study do not share. Every other line is kept as it is.
 pub fn without_wall_time(text: &str) -> String {
     text.lines()
-        .map(|l| match l.find("\"wall_time_s\":") {
-            Some(k) => {
+        .map(|l| {
+            if let Some(k) = l.find("\"wall_time_s\":") {
                 let tail = if l.trim_end().ends_with(',') { "," } else { "" };
                 format!("{}\"wall_time_s\": <blanked>{tail}", &l[..k])
+            } else if l.starts_with("| wall time |") || l.starts_with("<tr><td>wall time</td>") {
+                "wall time: <blanked>".to_string()
+            } else {
+                l.to_string()
             }
-            None => l.to_string(),
         })
         .collect::<Vec<_>>()
         .join("\n")
